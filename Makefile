@@ -1,0 +1,32 @@
+# Two commands for users: `make demo` and `make test` (see README.md).
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+OUT ?= out
+
+.PHONY: demo test lint benchmark clean
+
+$(BIN)/python:
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+
+$(VENV)/.installed: $(BIN)/python pyproject.toml
+	$(BIN)/python -m pip install --quiet -e '.[test]'
+	touch $@
+
+demo: $(VENV)/.installed
+	$(BIN)/incapability show lift --html $(OUT)/lift_scene.html
+	@echo "Open $(OUT)/lift_scene.html in a browser (works offline)."
+
+test: $(VENV)/.installed
+	$(BIN)/python -m pytest -q
+
+lint: $(VENV)/.installed
+	$(BIN)/ruff check systems models diagrams tests benchmarks
+	$(BIN)/ruff format --check systems models diagrams tests benchmarks
+
+benchmark: $(VENV)/.installed
+	$(BIN)/python benchmarks/plan_speed.py
+
+clean:
+	rm -rf $(VENV) $(OUT) build *.egg-info

@@ -1,0 +1,319 @@
+"""Builds the robot and a task scene into a MultibodyPlant.
+
+The scene file holds geometry and inertia; the scenario decides how the task
+object is held (free, prismatic, revolute), and whether it is locked or how
+heavy it is in each variant. The planner uses the same scene with the task
+object welded in place, so that its decision variables are the robot's
+positions only.
+"""
+
+import dataclasses as dc
+
+import numpy as np
+from pydrake.geometry import (
+    CollisionFilterDeclaration,
+    GeometrySet,
+    SceneGraph,
+)
+from pydrake.math import RigidTransform, RollPitchYaw
+from pydrake.multibody.parsing import Parser
+from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, MultibodyPlant
+from pydrake.multibody.tree import (
+    ModelInstanceIndex,
+    PrismaticJoint,
+    RevoluteJoint,
+    WeldJoint,
+)
+from pydrake.systems.framework import DiagramBuilder
+
+from incapability.models import (
+    ARM_JOINTS,
+    BASE_JOINTS,
+    FINGER_JOINTS,
+    GRIPPER_BODIES,
+    TORSO_JOINT,
+    PackageXml,
+    ResolveUrl,
+    RobotModelFile,
+)
+from incapability.models.scenario import ObjectVariant, Scenario, ScenarioError
+from incapability.systems.kinematics import IkProblem, SolveIk
+
+OBJECT_JOINT_NAME = "task_object_joint"
+
+
+@dc.dataclass
+class TaskHandles:
+    """What the builders hand back about the models they added."""
+
+    robot: ModelInstanceIndex
+    scene: ModelInstanceIndex
+    object_body_name: str
+    # None when the object is free (it then has a floating joint).
+    object_joint_name: str | None
+
+
+def MakeParser(plant: MultibodyPlant) -> Parser:
+    """A parser that resolves ``package://incapability/``."""
+    parser = Parser(plant)
+    parser.package_map().AddPackageXml(PackageXml())
+    return parser
+
+
+def AddRobot(plant: MultibodyPlant) -> ModelInstanceIndex:
+    """Adds the PR2-like robot; its base joints attach it to the world."""
+    (robot,) = MakeParser(plant).AddModels(RobotModelFile())
+    return robot
+
+
+def _Frame(plant, name, scene, where):
+    if name == "world":
+        return plant.world_frame()
+    if not plant.HasFrameNamed(name, scene):
+        raise ScenarioError(
+            f"{where}: frame {name!r} does not exist in the scene"
+        )
+    return plant.GetFrameByName(name, scene)
+
+
+def AddRobotAndScene(
+    plant: MultibodyPlant,
+    scenario: Scenario,
+    *,
+    variant: ObjectVariant | None = None,
+    weld_object: bool = False,
+) -> TaskHandles:
+    """Adds the robot, the scene and the task object's joint (unfinalized).
+
+    Args:
+        plant: an unfinalized plant registered with a SceneGraph.
+        scenario: the task.
+        variant: the object's variant; its damping is set here (locking and
+            mass are context values, see ApplyObjectVariant).
+        weld_object: weld the object where the scene puts it (planning).
+    """
+    robot = AddRobot(plant)
+    (scene,) = MakeParser(plant).AddModels(ResolveUrl(scenario.scene))
+    obj = scenario.task_object
+    where = f"scenario {scenario.name!r}"
+    if not plant.HasBodyNamed(obj.body, scene):
+        raise ScenarioError(
+            f"{where}: field 'task_object.body': no body {obj.body!r} in "
+            f"{scenario.scene}"
+        )
+    body = plant.GetBodyByName(obj.body, scene)
+    joint_name = None
+    if obj.joint == "free":
+        if weld_object:
+            X_WB = plant.GetDefaultFloatingBaseBodyPose(body)
+            plant.WeldFrames(plant.world_frame(), body.body_frame(), X_WB)
+    else:
+        parent = _Frame(plant, obj.parent_frame, scene, where)
+        child = _Frame(plant, obj.child_frame, scene, where)
+        if weld_object:
+            plant.AddJoint(
+                WeldJoint(OBJECT_JOINT_NAME, parent, child, RigidTransform())
+            )
+        else:
+            axis = np.asarray(obj.axis, dtype=float)
+            axis /= np.linalg.norm(axis)
+            lower, upper = obj.limits or [-np.inf, np.inf]
+            damping = variant.damping if variant else 0.0
+            cls = PrismaticJoint if obj.joint == "prismatic" else RevoluteJoint
+            plant.AddJoint(
+                cls(
+                    OBJECT_JOINT_NAME,
+                    parent,
+                    child,
+                    axis,
+                    lower,
+                    upper,
+                    damping,
+                )
+            )
+            joint_name = OBJECT_JOINT_NAME
+    return TaskHandles(robot, scene, obj.body, joint_name)
+
+
+def ApplyObjectVariant(plant, plant_context, handles, variant):
+    """Sets the object's mass and locks its joint as the variant says."""
+    body = plant.GetBodyByName(handles.object_body_name, handles.scene)
+    if variant.mass is not None:
+        body.SetMass(plant_context, variant.mass)
+    if handles.object_joint_name is not None:
+        joint = plant.GetJointByName(handles.object_joint_name)
+        if variant.locked:
+            joint.Lock(plant_context)
+        else:
+            joint.Unlock(plant_context)
+
+
+def RobotPositionIndices(plant, robot) -> dict[str, int]:
+    """Maps each robot joint name to its index in the plant's q."""
+    names = (*BASE_JOINTS, TORSO_JOINT, *ARM_JOINTS, *FINGER_JOINTS)
+    return {n: plant.GetJointByName(n, robot).position_start() for n in names}
+
+
+def DefaultRobotPositions(plant, robot, overrides: dict[str, float]):
+    """Robot positions (in the robot's own order): each joint at mid-range
+    (or 0 when unbounded or when 0 is within its limits), then overrides.
+    """
+    q = np.zeros(plant.num_positions(robot))
+    known = set()
+    for joint_index in plant.GetJointIndices(robot):
+        joint = plant.get_joint(joint_index)
+        if joint.num_positions() != 1:
+            continue
+        known.add(joint.name())
+        lo, hi = (
+            joint.position_lower_limits()[0],
+            joint.position_upper_limits()[0],
+        )
+        value = 0.0 if lo <= 0.0 <= hi else 0.5 * (lo + hi)
+        if joint.name() in overrides:
+            value = overrides[joint.name()]
+            if not lo <= value <= hi:
+                raise ScenarioError(
+                    f"field 'start_positions.{joint.name()}': {value} is "
+                    f"outside the joint's limits [{lo}, {hi}]"
+                )
+        q[_RobotIndex(plant, robot, joint)] = value
+    unknown = set(overrides) - known
+    if unknown:
+        raise ScenarioError(
+            f"field 'start_positions': unknown joint(s) "
+            f"{', '.join(sorted(unknown))}; valid: {', '.join(sorted(known))}"
+        )
+    return q
+
+
+def _RobotIndex(plant, robot, joint) -> int:
+    """Index of a 1-dof joint's position within the robot's positions."""
+    selector = np.zeros(plant.num_positions())
+    selector[joint.position_start()] = 1.0
+    return int(np.argmax(plant.GetPositionsFromArray(robot, selector)))
+
+
+def ExcludeGripperObjectCollisions(plant, scene_graph, handles):
+    """Filters the intended gripper–object contact pair out of collisions."""
+    gripper = GeometrySet()
+    for name in GRIPPER_BODIES:
+        gripper.Add(
+            plant.GetCollisionGeometriesForBody(
+                plant.GetBodyByName(name, handles.robot)
+            )
+        )
+    obj = GeometrySet(
+        plant.GetCollisionGeometriesForBody(
+            plant.GetBodyByName(handles.object_body_name, handles.scene)
+        )
+    )
+    scene_graph.collision_filter_manager().Apply(
+        CollisionFilterDeclaration().ExcludeBetween(gripper, obj)
+    )
+
+
+@dc.dataclass
+class PlanningScene:
+    """A continuous plant with the task object welded, for IK and planning."""
+
+    diagram: object
+    plant: MultibodyPlant
+    scene_graph: SceneGraph
+    handles: TaskHandles
+
+
+def MakePlanningScene(scenario: Scenario) -> PlanningScene:
+    """Robot + scene, object welded, gripper–object contact filtered."""
+    builder = DiagramBuilder()
+    plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step=0.0)
+    handles = AddRobotAndScene(plant, scenario, weld_object=True)
+    plant.Finalize()
+    ExcludeGripperObjectCollisions(plant, scene_graph, handles)
+    diagram = builder.Build()
+    diagram.set_name(f"planning_scene_{scenario.name}")
+    return PlanningScene(diagram, plant, scene_graph, handles)
+
+
+def FreePositions(plant, robot, *, base: bool) -> np.ndarray:
+    """Mask over the plant's q of the positions a motion may change: the
+    seven arm joints, and the three base joints when ``base``. The torso
+    and the fingers keep their values (the paper moves neither).
+    """
+    names = list(ARM_JOINTS) + (list(BASE_JOINTS) if base else [])
+    free = np.zeros(plant.num_positions(), dtype=bool)
+    for n in names:
+        free[plant.GetJointByName(n, robot).position_start()] = True
+    return free
+
+
+@dc.dataclass
+class TaskConfigurations:
+    """The robot configurations that define a task (plant order, robot
+    positions of the planning scene)."""
+
+    # Start configuration q_s.
+    q_s: np.ndarray
+    # A configuration with the tool frame at x_f in the scenario's
+    # orientation, nearest to q_s (the base stays at q_s).
+    q_f: np.ndarray
+
+
+def SolveTaskConfigurations(
+    planning_scene: PlanningScene, scenario: Scenario, *, num_seeds: int = 8
+) -> TaskConfigurations:
+    """Computes q_s and q_f; raises ScenarioError if x_f is unreachable.
+
+    q_f solves IK (tool frame at x_f in orientation rpy_f, collision-free,
+    base and torso at q_s) from q_s and from ``num_seeds - 1`` further seeds
+    drawn with a fixed seed; the solution nearest to q_s wins.
+    """
+    plant = planning_scene.plant
+    robot = planning_scene.handles.robot
+    q_s = DefaultRobotPositions(plant, robot, scenario.start_positions)
+    context = planning_scene.diagram.CreateDefaultContext()
+    free = FreePositions(plant, robot, base=False)
+    q_nominal = q_s.copy()
+    for name in FINGER_JOINTS:
+        index = plant.GetJointByName(name, robot).position_start()
+        q_nominal[index] = scenario.gripper_open
+    R_WT = RollPitchYaw(scenario.rpy_f).ToRotationMatrix()
+    best, status = None, "no seed tried"
+    for seed in _Seeds(plant, q_nominal, free, num_seeds):
+        result = SolveIk(
+            planning_scene,
+            context,
+            IkProblem(
+                p_WT=np.asarray(scenario.x_f),
+                q_nominal=q_nominal,
+                q_seed=seed,
+                R_WT=R_WT,
+                free=free,
+            ),
+        )
+        status = result.status
+        if result.success and (
+            best is None
+            or np.linalg.norm(result.q - q_s) < np.linalg.norm(best - q_s)
+        ):
+            best = result.q
+    if best is None:
+        raise ScenarioError(
+            f"scenario {scenario.name!r}: field 'x_f': the tool frame cannot "
+            f"reach {list(scenario.x_f)} in orientation rpy_f "
+            f"{list(scenario.rpy_f)} without collision ({status})"
+        )
+    return TaskConfigurations(q_s=q_s, q_f=best)
+
+
+def _Seeds(plant, q_nominal, free, count, *, seed=0):
+    """q_nominal, then ``count - 1`` configurations with the free joints
+    drawn uniformly within their limits (±π where unbounded)."""
+    rng = np.random.default_rng(seed)
+    lower = np.maximum(plant.GetPositionLowerLimits(), -np.pi)
+    upper = np.minimum(plant.GetPositionUpperLimits(), np.pi)
+    yield q_nominal
+    for _ in range(count - 1):
+        q = q_nominal.copy()
+        q[free] = rng.uniform(lower[free], upper[free])
+        yield q

@@ -1,0 +1,309 @@
+"""A diagram in which the robot tracks a commanded trajectory in physics.
+
+The plant is discrete (1 ms). The controller is inverse dynamics on a
+robot-only plant (it includes gravity compensation and knows nothing of the
+task object), saturated at each actuator's effort limit, so that what the
+robot can and cannot do is decided by physics.
+"""
+
+import dataclasses as dc
+
+import numpy as np
+from pydrake.math import RigidTransform, RollPitchYaw
+from pydrake.multibody.plant import (
+    AddMultibodyPlant,
+    MultibodyPlant,
+    MultibodyPlantConfig,
+)
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.controllers import InverseDynamicsController
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import (
+    MatrixGain,
+    Saturation,
+    TrajectorySource,
+)
+from pydrake.trajectories import PiecewisePolynomial
+
+from incapability.diagrams.scene import (
+    AddRobot,
+    AddRobotAndScene,
+    ApplyObjectVariant,
+    FreePositions,
+    MakePlanningScene,
+    SolveTaskConfigurations,
+    TaskHandles,
+)
+from incapability.models import FINGER_JOINTS, TOOL_FRAME
+from incapability.models.scenario import Scenario, ScenarioError
+from incapability.systems.kinematics import IkProblem, SolveIk
+
+# Time step of the simulated plant, s.
+TIME_STEP = 1e-3
+
+
+@dc.dataclass
+class ControllerGains:
+    """Gains of the inverse dynamics controller, per joint group."""
+
+    # Position gain of the arm, base and torso joints, 1/s².
+    kp: float = 100.0
+    # Position gain of the fingers, 1/s² (high: they squeeze at the limit).
+    kp_fingers: float = 40000.0
+
+
+def MakeControllerPlant() -> MultibodyPlant:
+    """The robot alone, finalized: the controller's model of itself."""
+    plant = MultibodyPlant(0.0)
+    AddRobot(plant)
+    plant.Finalize()
+    return plant
+
+
+def AddRobotController(
+    builder: DiagramBuilder,
+    plant: MultibodyPlant,
+    robot,
+    *,
+    gains: ControllerGains | None = None,
+):
+    """Adds inverse dynamics control with effort saturation.
+
+    Returns the controller; its ``desired_state`` input is still to be
+    connected. The commanded generalized forces τ = M(q)(kp e + kd ė) + C(q,
+    v)v − τ_g(q) are mapped to actuators and clipped at each actuator's
+    effort limit (``<effort>`` in the SDFormat file).
+    """
+    gains = gains or ControllerGains()
+    control_plant = MakeControllerPlant()
+    n = control_plant.num_velocities()
+    kp = np.full(n, gains.kp)
+    for name in FINGER_JOINTS:
+        kp[control_plant.GetJointByName(name).velocity_start()] = (
+            gains.kp_fingers
+        )
+    kd = 2.0 * np.sqrt(kp)
+    controller = builder.AddNamedSystem(
+        "controller",
+        InverseDynamicsController(
+            control_plant, kp, np.zeros(n), kd, has_reference_acceleration=False
+        ),
+    )
+    # Generalized forces -> actuation (B is a permutation for this robot).
+    B = control_plant.MakeActuationMatrix()
+    to_actuation = builder.AddNamedSystem("to_actuation", MatrixGain(B.T))
+    effort = np.array(
+        [
+            control_plant.get_joint_actuator(i).effort_limit()
+            for i in control_plant.GetJointActuatorIndices()
+        ]
+    )
+    saturation = builder.AddNamedSystem(
+        "saturation", Saturation(-effort, effort)
+    )
+    builder.Connect(
+        controller.get_output_port_generalized_force(),
+        to_actuation.get_input_port(),
+    )
+    builder.Connect(to_actuation.get_output_port(), saturation.get_input_port())
+    builder.Connect(
+        saturation.get_output_port(), plant.get_actuation_input_port(robot)
+    )
+    builder.Connect(
+        plant.get_state_output_port(robot),
+        controller.get_input_port_estimated_state(),
+    )
+    return controller
+
+
+@dc.dataclass
+class TaskPlant:
+    plant: MultibodyPlant
+    scene_graph: object
+    handles: TaskHandles
+    # The grasp's constraint (inactive by default), or None.
+    grasp_constraint: object | None
+
+
+def AddTaskPlant(
+    builder, scenario: Scenario, *, capable: bool, X_WO: RigidTransform
+) -> TaskPlant:
+    """Adds the discrete plant with robot and scene.
+
+    The variant's mass and lock are context values: apply them with
+    ``ApplyObjectVariant`` on the plant's context. When the scenario grasps,
+    a ball constraint (or a weld) joins the tool frame to the object at x_f.
+    It starts inactive (``SetConstraintActiveStatus`` turns it on once the
+    fingers have closed): a friction grasp of compliant point contacts did
+    not hold under saturated joints in a prototype, and the grasp's strength
+    is not what these tasks are about.
+
+    Args:
+        X_WO: the task object's pose in the scene (from the planning scene),
+            used to express the grasp in the object's frame.
+    """
+    config = MultibodyPlantConfig(
+        time_step=TIME_STEP,
+        # SAP supports joint locking (the locked door, handle, shelf) and
+        # the grasp's weld constraint.
+        discrete_contact_approximation="sap",
+    )
+    plant, scene_graph = AddMultibodyPlant(config, builder)
+    handles = AddRobotAndScene(
+        plant, scenario, variant=scenario.variant(capable)
+    )
+    grasp = None
+    tool = plant.GetFrameByName(TOOL_FRAME, handles.robot)
+    obj = plant.GetBodyByName(handles.object_body_name, handles.scene)
+    X_BT = tool.GetFixedPoseInBodyFrame()
+    if scenario.grasp == "ball":
+        grasp = plant.AddBallConstraint(
+            tool.body(),
+            X_BT.translation(),
+            obj,
+            X_WO.inverse() @ np.asarray(scenario.x_f),
+        )
+    elif scenario.grasp == "weld":
+        X_WT = RigidTransform(RollPitchYaw(scenario.rpy_f), scenario.x_f)
+        grasp = plant.AddWeldConstraint(
+            tool.body(), X_BT, obj, X_WO.inverse() @ X_WT
+        )
+    plant.Finalize()
+    return TaskPlant(plant, scene_graph, handles, grasp)
+
+
+def ObjectPointTracker(plant, handles: TaskHandles, p_W0: np.ndarray):
+    """Returns f(plant_context) -> the world position of the object point
+    that was at p_W0 when f was made (for displacement measurements)."""
+
+    body = plant.GetBodyByName(handles.object_body_name, handles.scene)
+
+    def Make(context):
+        X_WB0 = body.EvalPoseInWorld(context)
+        p_B = X_WB0.inverse() @ np.asarray(p_W0)
+
+        def Track(ctx):
+            return body.EvalPoseInWorld(ctx) @ p_B
+
+        return Track
+
+    return Make
+
+
+@dc.dataclass
+class NominalTaskResult:
+    """What a nominal task execution measured (all in the world frame)."""
+
+    # Displacement of the object point that started at x_f, m.
+    object_displacement: np.ndarray
+    # Final tool frame position minus x_f, m.
+    tool_displacement: np.ndarray
+    # The tool target the command went to (x_f + scale · displacement).
+    target: np.ndarray
+
+
+def NominalTaskCommand(planning_scene, scenario, q_f):
+    """Joint-space command of the nominal task: q at x_f + s (x_d − x_f).
+
+    The arm alone moves (base and torso stay), with s the largest of 1,
+    0.75, 0.5 that the arm reaches. Returns (q_goal, target).
+    """
+    plant = planning_scene.plant
+    robot = planning_scene.handles.robot
+    context = planning_scene.diagram.CreateDefaultContext()
+    free = FreePositions(plant, robot, base=False)
+    for scale in (1.0, 0.75, 0.5):
+        target = np.asarray(scenario.x_f) + scale * np.asarray(
+            scenario.displacement
+        )
+        result = SolveIk(
+            planning_scene,
+            context,
+            IkProblem(p_WT=target, q_nominal=q_f, free=free, min_distance=None),
+        )
+        if result.success:
+            return result.q, target
+    raise ScenarioError(
+        f"scenario {scenario.name!r}: the arm cannot move the tool from x_f "
+        f"toward x_d (not even half of 'displacement')"
+    )
+
+
+def SimulateNominalTask(
+    scenario: Scenario,
+    *,
+    capable: bool,
+    close_time: float = 0.5,
+    move_time: float = 1.5,
+    hold_time: float = 1.5,
+) -> NominalTaskResult:
+    """The robot starts at q_f (tool at x_f), closes the gripper, then
+    commands the nominal task motion and holds it, at its effort limits.
+
+    This is the physical ground truth of a task: the incapable variant's
+    object must stay put, the capable variant's must follow.
+    """
+    planning_scene = MakePlanningScene(scenario)
+    q_f = SolveTaskConfigurations(planning_scene, scenario).q_f
+    q_goal, target = NominalTaskCommand(planning_scene, scenario, q_f)
+    planning_context = planning_scene.diagram.CreateDefaultContext()
+    X_WO = planning_scene.plant.GetBodyByName(
+        scenario.task_object.body
+    ).EvalPoseInWorld(
+        planning_scene.plant.GetMyContextFromRoot(planning_context)
+    )
+
+    builder = DiagramBuilder()
+    task_plant = AddTaskPlant(builder, scenario, capable=capable, X_WO=X_WO)
+    plant, handles = task_plant.plant, task_plant.handles
+    controller = AddRobotController(builder, plant, handles.robot)
+    fingers = [
+        plant.GetJointByName(n, handles.robot).position_start()
+        for n in FINGER_JOINTS
+    ]
+    q_grip = q_f.copy()
+    q_grip[fingers] = scenario.gripper_command
+    q_goal = q_goal.copy()
+    q_goal[fingers] = scenario.gripper_command
+    t_move = 2.0 * close_time
+    times = [0.0, close_time, t_move, t_move + move_time]
+    knots = np.stack([q_f, q_grip, q_grip, q_goal], axis=1)
+    source = builder.AddNamedSystem(
+        "command",
+        TrajectorySource(
+            PiecewisePolynomial.FirstOrderHold(times, knots),
+            output_derivative_order=1,
+            zero_derivatives_beyond_limits=True,
+        ),
+    )
+    builder.Connect(
+        source.get_output_port(), controller.get_input_port_desired_state()
+    )
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    plant_context = plant.GetMyMutableContextFromRoot(
+        simulator.get_mutable_context()
+    )
+    plant.SetPositions(plant_context, handles.robot, q_f)
+    ApplyObjectVariant(plant, plant_context, handles, scenario.variant(capable))
+    track = ObjectPointTracker(plant, handles, scenario.x_f)(plant_context)
+    if task_plant.grasp_constraint is not None:
+        plant.SetConstraintActiveStatus(
+            plant_context, task_plant.grasp_constraint, False
+        )
+    simulator.AdvanceTo(close_time)
+    if task_plant.grasp_constraint is not None:
+        plant.SetConstraintActiveStatus(
+            plant_context, task_plant.grasp_constraint, True
+        )
+    simulator.AdvanceTo(t_move + move_time + hold_time)
+    p_WT = (
+        plant.GetFrameByName(TOOL_FRAME, handles.robot)
+        .CalcPoseInWorld(plant_context)
+        .translation()
+    )
+    return NominalTaskResult(
+        object_displacement=track(plant_context) - scenario.x_f,
+        tool_displacement=p_WT - scenario.x_f,
+        target=target,
+    )

@@ -1,0 +1,160 @@
+# The five incompletable tasks of the paper (Sec. 4, Fig. 5), each with a
+# capable variant in which the same motion succeeds. Schema: Scenario in
+# models/scenario.py. Directions are in the robot's frame at q_s, which is
+# the world frame: x forward, y left, z up.
+
+lift:
+  name: lift
+  attempt: lift the cup 0.2 m off the table
+  reason: the cup (10 kg) is too heavy for the arm's effort limits
+  scene: package://incapability/scenes/lift.sdf
+  task_object: {body: cup, joint: free}
+  incapable: {mass: 10.0}
+  capable: {mass: 0.25}
+  start_positions:
+    torso_lift: 0.05
+    r_shoulder_pan: -0.6
+    r_shoulder_lift: 0.0
+    r_upper_arm_roll: -1.5
+    r_elbow_flex: -1.8
+    r_forearm_roll: 0.0
+    r_wrist_flex: -0.8
+    r_gripper_l_finger: 0.045
+    r_gripper_r_finger: 0.045
+  x_f: [0.65, -0.20, 0.76]
+  rpy_f: [0.0, 0.0, 0.0]
+  displacement: [0.0, 0.0, 0.2]
+  base_free: false
+  gripper_open: 0.045
+  gripper_command: 0.015
+  grasp: weld
+  approach_offset: [-0.12, 0.0, 0.0]
+
+push:
+  name: push
+  attempt: push the shelf 0.2 m forward
+  reason: the shelf will not move (it is bolted to the floor)
+  scene: package://incapability/scenes/push.sdf
+  task_object:
+    body: shelf
+    joint: prismatic
+    parent_frame: slide_on_floor
+    child_frame: slide_on_shelf
+    axis: [1.0, 0.0, 0.0]
+    limits: [0.0, 0.5]
+  incapable: {locked: true}
+  capable: {damping: 20.0}
+  start_positions:
+    torso_lift: 0.1
+    r_shoulder_pan: -0.6
+    r_shoulder_lift: 0.0
+    r_upper_arm_roll: -1.5
+    r_elbow_flex: -1.8
+    r_forearm_roll: 0.0
+    r_wrist_flex: -0.8
+  x_f: [0.78, -0.20, 0.95]
+  rpy_f: [0.0, 0.0, 0.0]
+  displacement: [0.2, 0.0, 0.0]
+  base_free: true
+  gripper_open: 0.0
+  gripper_command: 0.0
+  grasp: none
+  approach_offset: [-0.12, 0.0, 0.0]
+
+pull:
+  name: pull
+  attempt: open the cabinet door by pulling its handle 0.2 m
+  reason: the cabinet door is locked
+  scene: package://incapability/scenes/pull.sdf
+  task_object:
+    body: door
+    joint: revolute
+    parent_frame: hinge_on_cabinet
+    child_frame: hinge_on_door
+    axis: [0.0, 0.0, 1.0]
+    limits: [-1.6, 0.0]
+  incapable: {locked: true}
+  capable: {damping: 1.0}
+  start_positions:
+    torso_lift: 0.05
+    r_shoulder_pan: -0.6
+    r_shoulder_lift: 0.0
+    r_upper_arm_roll: -1.5
+    r_elbow_flex: -1.8
+    r_forearm_roll: 0.0
+    r_wrist_flex: -0.8
+    r_gripper_l_finger: 0.045
+    r_gripper_r_finger: 0.045
+  x_f: [0.73, -0.38, 0.90]
+  rpy_f: [0.0, 0.0, 0.0]
+  displacement: [-0.2, 0.0, 0.0]
+  base_free: true
+  gripper_open: 0.04
+  gripper_command: -0.008
+  grasp: ball
+  approach_offset: [-0.12, 0.0, 0.0]
+
+pull_down:
+  name: pull_down
+  attempt: turn the door handle down 0.1 m
+  reason: the door handle is locked
+  scene: package://incapability/scenes/pull_down.sdf
+  task_object:
+    body: lever
+    joint: revolute
+    parent_frame: pivot_on_wall
+    child_frame: pivot_on_lever
+    axis: [1.0, 0.0, 0.0]
+    limits: [0.0, 1.2]
+  incapable: {locked: true}
+  capable: {damping: 0.2}
+  start_positions:
+    torso_lift: 0.1
+    r_shoulder_pan: -0.6
+    r_shoulder_lift: 0.0
+    r_upper_arm_roll: -1.5
+    r_elbow_flex: -1.8
+    r_forearm_roll: 0.0
+    r_wrist_flex: -0.8
+    r_wrist_roll: 1.5708
+    r_gripper_l_finger: 0.045
+    r_gripper_r_finger: 0.045
+  x_f: [0.74, -0.22, 0.95]
+  rpy_f: [1.5708, 0.0, 0.0]
+  displacement: [0.0, 0.0, -0.1]
+  base_free: false
+  gripper_open: 0.04
+  gripper_command: -0.009
+  grasp: ball
+  approach_offset: [-0.12, 0.0, 0.0]
+
+push_sideways:
+  name: push_sideways
+  attempt: push the shelf 0.2 m sideways, to the robot's left
+  reason: the shelf will not move (it is bolted to the floor)
+  scene: package://incapability/scenes/push_sideways.sdf
+  task_object:
+    body: shelf
+    joint: prismatic
+    parent_frame: slide_on_floor
+    child_frame: slide_on_shelf
+    axis: [0.0, 1.0, 0.0]
+    limits: [0.0, 0.5]
+  incapable: {locked: true}
+  capable: {damping: 20.0}
+  start_positions:
+    torso_lift: 0.1
+    r_shoulder_pan: -0.6
+    r_shoulder_lift: 0.0
+    r_upper_arm_roll: -1.5
+    r_elbow_flex: -1.8
+    r_forearm_roll: 0.0
+    r_wrist_flex: -0.8
+  x_f: [0.62, 0.02, 0.95]
+  rpy_f: [0.0, 0.0, 1.5708]
+  displacement: [0.0, 0.2, 0.0]
+  base_free: true
+  gripper_open: 0.0
+  gripper_command: 0.0
+  grasp: none
+  approach_offset: [0.0, -0.12, 0.0]

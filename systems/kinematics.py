@@ -1,0 +1,102 @@
+"""Inverse kinematics of the tool frame on a planning scene.
+
+Pure functions used by the task setup (q at x_f), by the attempt optimizer
+(ξ_0 candidates and q_d, paper Eq. 2) and by the reaction diagram.
+"""
+
+import dataclasses as dc
+
+import numpy as np
+from pydrake.math import RotationMatrix
+from pydrake.multibody.inverse_kinematics import InverseKinematics
+from pydrake.solvers import SnoptSolver, Solve
+
+from incapability.models import TOOL_FRAME
+
+
+@dc.dataclass
+class IkProblem:
+    """Find q nearest to q_nominal with the tool frame at p_WT (and R_WT)."""
+
+    # Target position of the tool frame in the world, m.
+    p_WT: np.ndarray
+    # Nominal configuration (the cost is ||q - q_nominal||²), plant order.
+    q_nominal: np.ndarray
+    # Initial guess; defaults to q_nominal.
+    q_seed: np.ndarray | None = None
+    # Target orientation of the tool frame; None leaves it free.
+    R_WT: RotationMatrix | None = None
+    # Which positions may move (the others stay at q_nominal).
+    free: np.ndarray | None = None
+    # Tool position tolerance, m.
+    position_tolerance: float = 1e-4
+    # Tool orientation tolerance, rad.
+    orientation_tolerance: float = 0.02
+    # Minimum signed distance between unfiltered geometry pairs, m;
+    # None disables the collision constraint.
+    min_distance: float | None = 0.002
+
+
+@dc.dataclass
+class IkResult:
+    success: bool
+    q: np.ndarray
+    # Solver's status, or the reason of failure.
+    status: str
+
+
+def SolveIk(planning_scene, context, problem: IkProblem) -> IkResult:
+    """Solves ``problem`` on ``planning_scene`` (see MakePlanningScene).
+
+    Args:
+        planning_scene: the robot and scene with the task object welded.
+        context: a context of ``planning_scene.diagram``; it is used as
+            scratch space for the constraints.
+    """
+    plant = planning_scene.plant
+    plant_context = plant.GetMyMutableContextFromRoot(context)
+    ik = InverseKinematics(plant, plant_context, with_joint_limits=True)
+    q = ik.q()
+    prog = ik.get_mutable_prog()
+    p_WT = np.asarray(problem.p_WT, dtype=float)
+    tol = problem.position_tolerance
+    tool = plant.GetFrameByName(TOOL_FRAME)
+    ik.AddPositionConstraint(
+        tool, np.zeros(3), plant.world_frame(), p_WT - tol, p_WT + tol
+    ).evaluator().set_description("tool frame at target")
+    if problem.R_WT is not None:
+        ik.AddOrientationConstraint(
+            tool,
+            RotationMatrix(),
+            plant.world_frame(),
+            problem.R_WT,
+            problem.orientation_tolerance,
+        ).evaluator().set_description("tool frame orientation")
+    if problem.min_distance is not None:
+        ik.AddMinimumDistanceLowerBoundConstraint(
+            problem.min_distance, 0.05
+        ).evaluator().set_description("collision-free")
+    q_nominal = np.asarray(problem.q_nominal, dtype=float)
+    if problem.free is not None:
+        fixed = ~np.asarray(problem.free, dtype=bool)
+        prog.AddBoundingBoxConstraint(
+            q_nominal[fixed], q_nominal[fixed], q[fixed]
+        ).evaluator().set_description("fixed joints")
+    prog.AddQuadraticErrorCost(
+        np.eye(len(q)), q_nominal, q
+    ).evaluator().set_description("distance to nominal")
+    seed = q_nominal if problem.q_seed is None else problem.q_seed
+    lower = plant.GetPositionLowerLimits()
+    upper = plant.GetPositionUpperLimits()
+    prog.SetInitialGuess(q, np.clip(seed, lower, upper))
+    solver = SnoptSolver()
+    result = solver.Solve(prog) if solver.available() else Solve(prog)
+    if not result.is_success():
+        names = result.GetInfeasibleConstraintNames(prog)
+        return IkResult(
+            False,
+            result.GetSolution(q),
+            f"{result.get_solution_result().name}: "
+            f"infeasible {', '.join(names) or 'unknown'}",
+        )
+    return IkResult(True, result.GetSolution(q), "success")

@@ -1,0 +1,111 @@
+"""The scenario schema: defaults, every field, and clear errors."""
+
+import math
+
+import numpy as np
+import pytest
+from pydrake.common.yaml import yaml_load_typed
+
+import incapability.models.scenario as mut
+
+ONE_OF_EVERYTHING = """
+name: drawer
+attempt: open the drawer
+reason: the drawer is locked
+scene: package://incapability/scenes/push.sdf
+task_object:
+  body: shelf
+  joint: prismatic
+  parent_frame: slide_on_floor
+  child_frame: slide_on_shelf
+  axis: [1.0, 0.0, 0.0]
+  limits: [-0.1, 0.4]
+incapable: {mass: 30.0, locked: true, damping: 0.0}
+capable: {mass: 2.0, locked: false, damping: 5.0}
+start_positions: {torso_lift: 0.2, r_elbow_flex: -1.0}
+x_f: [0.7, -0.2, 0.9]
+rpy_f: [0.1, 0.2, 0.3]
+displacement: [-0.3, 0.0, 0.0]
+base_free: true
+gripper_open: 0.03
+gripper_command: 0.01
+grasp: ball
+approach_offset: [-0.1, 0.0, 0.05]
+"""
+
+
+def test_defaults():
+    dut = yaml_load_typed(schema=mut.Scenario, data="{}")
+    assert dut == mut.Scenario()
+    mut.ValidateScenario(dut)
+    np.testing.assert_allclose(dut.x_d, np.add(dut.x_f, dut.displacement))
+
+
+def test_one_of_everything():
+    dut = yaml_load_typed(schema=mut.Scenario, data=ONE_OF_EVERYTHING)
+    mut.ValidateScenario(dut)
+    assert dut.task_object.limits == [-0.1, 0.4]
+    assert dut.capable.damping == 5.0 and dut.incapable.locked
+    assert dut.start_positions == {"torso_lift": 0.2, "r_elbow_flex": -1.0}
+    assert dut.grasp == "ball" and dut.base_free
+    np.testing.assert_allclose(dut.x_d, [0.4, -0.2, 0.9])
+
+
+def test_builtin_tasks_load():
+    names = mut.BuiltinTaskNames()
+    assert names == ["lift", "push", "pull", "pull_down", "push_sideways"]
+    for name in names:
+        scenario = mut.LoadScenario(name)
+        assert scenario.name == name
+    assert not mut.LoadScenario("lift").base_free
+    assert not mut.LoadScenario("pull_down").base_free
+    for name in ("push", "pull", "push_sideways"):
+        assert mut.LoadScenario(name).base_free
+
+
+def test_load_from_file(tmp_path):
+    path = tmp_path / "mine.yaml"
+    path.write_text(ONE_OF_EVERYTHING)
+    assert mut.LoadScenario(str(path)).name == "drawer"
+    path.write_text(
+        "mine:\n"
+        + "\n".join("  " + line for line in ONE_OF_EVERYTHING.splitlines())
+    )
+    assert mut.LoadScenario(f"{path}:mine").name == "drawer"
+
+
+@pytest.mark.parametrize(
+    "field, value, message",
+    [
+        ("x_f", [0.1, math.nan, 0.2], "'x_f'"),
+        ("x_f", [0.1, 0.2], "'x_f'"),
+        ("displacement", [0.0, 0.0, 0.0], "x_d must differ from x_f"),
+        ("rpy_f", [math.inf, 0, 0], "'rpy_f'"),
+        ("grasp", "glue", "one of none, ball, weld"),
+        ("scene", "/no/such/scene.sdf", "an existing file"),
+    ],
+)
+def test_bad_fields_are_named(field, value, message):
+    dut = mut.Scenario()
+    setattr(dut, field, value)
+    with pytest.raises(mut.ScenarioError, match=message):
+        mut.ValidateScenario(dut, where="my.yaml")
+
+
+def test_bad_object_joint_is_named():
+    dut = mut.Scenario()
+    dut.task_object.joint = "hinge"
+    with pytest.raises(mut.ScenarioError, match="task_object.joint.*free"):
+        mut.ValidateScenario(dut)
+    dut.task_object.joint = "revolute"
+    with pytest.raises(mut.ScenarioError, match="task_object.parent_frame"):
+        mut.ValidateScenario(dut)
+
+
+def test_unknown_key_and_unknown_task(tmp_path):
+    path = tmp_path / "bad.yaml"
+    path.write_text("x_ff: [0, 0, 0]\n")
+    with pytest.raises(mut.ScenarioError, match="bad.yaml.*x_ff"):
+        mut.LoadScenario(str(path))
+    with pytest.raises(mut.ScenarioError, match="one of lift, push"):
+        mut.LoadScenario("lfit")

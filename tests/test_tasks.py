@@ -1,0 +1,56 @@
+"""The five tasks: their configurations, and that they fail physically."""
+
+import numpy as np
+import pytest
+
+import incapability.diagrams.scene as scene
+from incapability.diagrams.task_execution import SimulateNominalTask
+from incapability.models import TOOL_FRAME
+from incapability.models.scenario import BuiltinTaskNames, LoadScenario
+
+TASKS = BuiltinTaskNames()
+
+
+def _MinDistance(planning_scene, context, q):
+    """Smallest signed distance over the unfiltered geometry pairs (the
+    gripper–object pair and neighbouring links are filtered)."""
+    plant = planning_scene.plant
+    plant_context = plant.GetMyMutableContextFromRoot(context)
+    plant.SetPositions(plant_context, q)
+    query = plant.get_geometry_query_input_port().Eval(plant_context)
+    pairs = query.ComputeSignedDistancePairwiseClosestPoints(0.1)
+    return min((p.distance for p in pairs), default=np.inf)
+
+
+@pytest.mark.parametrize("task", TASKS)
+def test_configurations(task):
+    scenario = LoadScenario(task)
+    planning_scene = scene.MakePlanningScene(scenario)
+    plant = planning_scene.plant
+    dut = scene.SolveTaskConfigurations(planning_scene, scenario)
+    context = planning_scene.diagram.CreateDefaultContext()
+    lower = plant.GetPositionLowerLimits()
+    upper = plant.GetPositionUpperLimits()
+    for q in (dut.q_s, dut.q_f):
+        assert np.all(q >= lower) and np.all(q <= upper)
+        assert _MinDistance(planning_scene, context, q) >= 0.0
+    plant_context = plant.GetMyMutableContextFromRoot(context)
+    plant.SetPositions(plant_context, dut.q_f)
+    p_WT = plant.GetFrameByName(TOOL_FRAME).CalcPoseInWorld(plant_context)
+    assert np.linalg.norm(p_WT.translation() - scenario.x_f) <= 1e-3
+    # The base stays where q_s puts it.
+    np.testing.assert_array_equal(dut.q_f[:3], dut.q_s[:3])
+
+
+@pytest.mark.parametrize("task", TASKS)
+@pytest.mark.parametrize("capable", [False, True], ids=["incapable", "capable"])
+def test_failure_is_physical(task, capable):
+    """The robot holds x_f and commands the task motion at its effort
+    limits: the incapable object stays, the capable one follows."""
+    scenario = LoadScenario(task)
+    result = SimulateNominalTask(scenario, capable=capable)
+    moved = np.linalg.norm(result.object_displacement)
+    if capable:
+        assert moved > 0.05
+    else:
+        assert moved < 0.005
