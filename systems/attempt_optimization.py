@@ -1,0 +1,736 @@
+"""The expressive attempt: the paper's trajectory optimization (Sec. 3–4).
+
+For a failure point x_f and a desired goal x_d, the attempt ξ = (ξ_0 … ξ_T)
+solves (paper Eq. 1, with the bias α of Sec. 4.1, footnote 2)
+
+    ξ* = argmin_ξ  c(ξ; x_f, x_d) + α + (1/λ) Σ_{t<T} ||ξ_{t+1} − ξ_t||²
+         s.t.      φ_ee(ξ_t) = x_f            for t = 0 … T,
+                   joint limits, collision-free(ξ_t) (the gripper–object
+                   pair excepted),
+
+with one of the similarity costs (φ'_b is the translation of body point b)
+
+    c_q  = d(ξ_T − ξ_0, q_d − ξ_0)                                 (Eq. 3)
+    c_b  = Σ_b d(φ'_b(ξ_T) − φ'_b(ξ_0), φ'_b(q_d) − φ'_b(ξ_0))     (Eq. 4)
+    c_ee = Σ_b d(φ'_b(ξ_T) − φ'_b(ξ_0), x_d − x_f)                 (Eq. 5)
+
+and q_d = argmin ||q − ξ_0||² s.t. φ_ee(q) = x_d (Eq. 2). As in the paper
+(Sec. 4.1), ξ_0 is fixed per candidate (IK solutions at x_f, plus any
+configurations the caller supplies), ξ_1 … ξ_T are optimized for each, and
+the candidate with the lowest objective wins.
+
+Choices beyond the paper, each an option:
+- The torso and the fingers do not move; the base moves only when the task
+  allows it, its yaw stays within ``max_base_yaw`` of ξ_0 (the similarity
+  costs are blind to yaw) and its x and y within ``max_base_travel``. The
+  reward of d_proj and d_dot grows linearly with motion while a straight
+  line's smoothness costs D²/(λT), so at λ = 20 nothing but collision or
+  the arm's reach bounds the base: unbounded, push_sideways drove the base
+  a metre sideways with the hand still on the shelf.
+- α is a constant: it shifts the objective but not its minimizer for an
+  exact NLP solver (SNOPT). The paper used it to balance TrajOpt's penalty
+  terms; ``sweep`` reports that it has no effect here.
+- ``fixed_base_fk`` (paper footnote 3) computes the non-base body points
+  with the base held at ξ_0's base pose.
+"""
+
+import dataclasses as dc
+import logging
+import time
+
+import numpy as np
+from pydrake.autodiffutils import AutoDiffXd, ExtractGradient, ExtractValue
+from pydrake.math import RotationMatrix
+from pydrake.multibody.inverse_kinematics import (
+    MinimumDistanceLowerBoundConstraint,
+    PositionConstraint,
+)
+from pydrake.multibody.tree import JacobianWrtVariable
+from pydrake.solvers import (
+    IpoptSolver,
+    MathematicalProgram,
+    SnoptSolver,
+    SolverOptions,
+)
+
+from incapability.models import BASE_JOINTS, BODY_FRAMES, TOOL_FRAME
+from incapability.systems.kinematics import IkProblem, SolveIk
+from incapability.systems.similarity import DISTANCES, Distance
+
+COSTS = ("ee", "b", "q")
+SOLVERS = ("snopt", "ipopt")
+# The paper's body points B per cost (Sec. 4.1).
+DEFAULT_BODY_POINTS = {
+    "ee": ("base", "elbow", "shoulder"),
+    "b": ("elbow", "shoulder"),
+    "q": (),
+}
+
+log = logging.getLogger(__name__)
+
+
+@dc.dataclass
+class AttemptOptions:
+    """Hyperparameters of the attempt; defaults are the paper's (Sec. 4)."""
+
+    # Similarity cost: "ee" (c_ee), "b" (c_b) or "q" (c_q).
+    cost: str = "ee"
+    # Distance metric: "proj", "dot" or "l2".
+    distance: str = "proj"
+    # Exponent k of d_proj.
+    k: float = 3.0
+    # Smoothness weight: the objective has (1/λ) Σ ||ξ_{t+1} − ξ_t||².
+    lam: float = 20.0
+    # Bias α added to the cost (paper footnote 2).
+    alpha: float = 0.3
+    # Number of time steps T (the attempt has T + 1 knots).
+    num_steps: int = 10
+    # Number of IK seeds for ξ_0 candidates at x_f.
+    num_seeds: int = 4
+    # Body points B; None uses the paper's for the cost.
+    body_points: tuple[str, ...] | None = None
+    # Compute non-base body points with the base at ξ_0 (paper fn. 3).
+    fixed_base_fk: bool = False
+    # Tool position tolerance at every knot, m (≤ 1 mm).
+    position_tolerance: float = 5e-4
+    # Minimum signed distance between unfiltered geometries, m.
+    min_distance: float = 0.005
+    # How far the base may turn from ξ_0, rad.
+    max_base_yaw: float = 0.35
+    # How far the base may travel from ξ_0 along x and along y, m.
+    max_base_travel: float = 0.25
+    # Size of the initial step along the tool's null space, rad (norm).
+    initial_step: float = 0.2
+    # "snopt" or "ipopt".
+    solver: str = "snopt"
+    # Major iteration limit of each solve.
+    max_iterations: int = 300
+    # Seed of the random IK seeds (deterministic for a given seed).
+    random_seed: int = 0
+
+
+@dc.dataclass
+class AttemptProblem:
+    """One attempt to plan, on a planning scene (object welded)."""
+
+    # The scene (see incapability.diagrams.scene.MakePlanningScene).
+    planning_scene: object
+    # Failure point x_f, world frame, m.
+    x_f: np.ndarray
+    # Desired goal x_d, world frame, m.
+    x_d: np.ndarray
+    # Reference configuration: seeds IK and gives the torso and fingers.
+    q_reference: np.ndarray
+    # Whether the base may move.
+    base_free: bool = False
+    # Tool orientation at x_f for the IK candidates; None leaves it free.
+    R_WT: RotationMatrix | None = None
+    # Further ξ_0 candidates (e.g. the measured configuration).
+    initial_configurations: list[np.ndarray] = dc.field(default_factory=list)
+
+
+@dc.dataclass
+class AttemptResult:
+    """The best attempt found, or why there is none."""
+
+    success: bool
+    # "success" or the reason of failure.
+    status: str
+    # Knots ξ_0 … ξ_T, shape (T + 1, num_positions); empty on failure.
+    knots: np.ndarray
+    # The chosen ξ_0 and its q_d.
+    xi_0: np.ndarray | None = None
+    q_d: np.ndarray | None = None
+    # Objective c + α + smoothness, and its terms.
+    objective: float = np.inf
+    terms: dict[str, float] = dc.field(default_factory=dict)
+    # φ'_b(ξ_T) − φ'_b(ξ_0) per body point (base, shoulder, elbow, ee).
+    displacements: dict[str, np.ndarray] = dc.field(default_factory=dict)
+    # Largest distance of the tool frame from x_f over the knots, m.
+    max_ee_drift: float = np.inf
+    # Which candidate won: "supplied_<i>" or "ik_<i>".
+    xi_0_source: str = ""
+    solver: str = ""
+    solver_status: str = ""
+    # Wall time of the whole call, and of the winning candidate's solve, s.
+    solve_time_s: float = 0.0
+    single_solve_time_s: float = 0.0
+    seeds_tried: int = 0
+    seeds_succeeded: int = 0
+
+
+def _CheckVector(value, name):
+    v = np.asarray(value, dtype=float)
+    if v.shape != (3,) or not np.all(np.isfinite(v)):
+        raise ValueError(f"{name}: expected 3 finite numbers, got {value!r}")
+    return v
+
+
+def ValidateAttempt(problem: AttemptProblem, options: AttemptOptions):
+    """Raises ValueError naming the first invalid input."""
+    _CheckVector(problem.x_f, "x_f")
+    _CheckVector(problem.x_d, "x_d")
+    if np.linalg.norm(np.subtract(problem.x_d, problem.x_f)) < 1e-6:
+        raise ValueError("x_d: must differ from x_f")
+    plant = problem.planning_scene.plant
+    for name, q in [("q_reference", problem.q_reference)] + [
+        (f"initial_configurations[{i}]", q)
+        for i, q in enumerate(problem.initial_configurations)
+    ]:
+        q = np.asarray(q, dtype=float)
+        if q.shape != (plant.num_positions(),) or not np.all(np.isfinite(q)):
+            raise ValueError(
+                f"{name}: expected {plant.num_positions()} finite positions"
+            )
+    choices = {"cost": COSTS, "distance": DISTANCES, "solver": SOLVERS}
+    for field, valid in choices.items():
+        if getattr(options, field) not in valid:
+            raise ValueError(
+                f"unknown {field} {getattr(options, field)!r}: expected one "
+                f"of {', '.join(valid)}"
+            )
+    for b in options.body_points or ():
+        if b not in BODY_FRAMES:
+            raise ValueError(
+                f"unknown body point {b!r}: expected one of "
+                f"{', '.join(BODY_FRAMES)}"
+            )
+    checks = [
+        ("k", options.k >= 1),
+        ("lam", options.lam > 0),
+        ("num_steps", options.num_steps >= 1),
+        ("num_seeds", options.num_seeds >= 0),
+        ("position_tolerance", 0 < options.position_tolerance <= 1e-3),
+        ("max_iterations", options.max_iterations >= 1),
+    ]
+    for field, ok in checks:
+        if not ok:
+            raise ValueError(
+                f"{field}: invalid value {getattr(options, field)}"
+            )
+    if not np.isfinite(options.alpha):
+        raise ValueError("alpha: must be finite")
+
+
+class _Kinematics:
+    """Body point positions and Jacobians (world frame) on a plant."""
+
+    def __init__(self, plant, fixed_base_fk: bool, base_indices):
+        self._plant = plant
+        self._context = plant.CreateDefaultContext()
+        self._frames = {
+            b: plant.GetFrameByName(f) for b, f in BODY_FRAMES.items()
+        }
+        self._frames["ee"] = plant.GetFrameByName(TOOL_FRAME)
+        self._fixed_base_fk = fixed_base_fk
+        self._base = base_indices
+
+    def Points(self, q, xi_0, names, *, jacobians=True):
+        """Returns {b: (p_WB, J)}; J is ∂p_WB/∂q (3 × n)."""
+        out = {}
+        for b in names:
+            qb = q
+            held = self._fixed_base_fk and b != "base"
+            if held:
+                qb = q.copy()
+                qb[self._base] = xi_0[self._base]
+            self._plant.SetPositions(self._context, qb)
+            frame = self._frames[b]
+            p = frame.CalcPoseInWorld(self._context).translation()
+            J = None
+            if jacobians:
+                J = self._plant.CalcJacobianTranslationalVelocity(
+                    self._context,
+                    JacobianWrtVariable.kQDot,
+                    frame,
+                    np.zeros(3),
+                    self._plant.world_frame(),
+                    self._plant.world_frame(),
+                )
+                if held:
+                    J[:, self._base] = 0.0
+            out[b] = (p, J)
+        return out
+
+
+class _SimilarityCost:
+    """c(ξ_T) with its analytic gradient, for one ξ_0 and q_d."""
+
+    def __init__(self, kinematics, options, xi_0, q_d, x_f, x_d):
+        self._kin = kinematics
+        self._opt = options
+        self._xi_0 = xi_0
+        self._q_d = q_d
+        self._points = (
+            options.body_points
+            if options.body_points is not None
+            else DEFAULT_BODY_POINTS[options.cost]
+        )
+        self._p0 = {
+            b: p
+            for b, (p, _) in kinematics.Points(
+                xi_0, xi_0, self._points, jacobians=False
+            ).items()
+        }
+        if options.cost == "ee":
+            target = np.asarray(x_d) - np.asarray(x_f)
+            self._targets = {b: target for b in self._points}
+        elif options.cost == "b":
+            pd = kinematics.Points(q_d, xi_0, self._points, jacobians=False)
+            self._targets = {b: pd[b][0] - self._p0[b] for b in self._points}
+
+    def Eval(self, q):
+        """Returns (c, ∂c/∂q)."""
+        o = self._opt
+        if o.cost == "q":
+            return Distance(
+                o.distance, q - self._xi_0, self._q_d - self._xi_0, o.k
+            )
+        value, grad = 0.0, np.zeros_like(q)
+        for b, (p, J) in self._kin.Points(q, self._xi_0, self._points).items():
+            d, dd = Distance(o.distance, p - self._p0[b], self._targets[b], o.k)
+            value += d
+            grad += dd @ J
+        return value, grad
+
+    def __call__(self, x):
+        if x.dtype == object:
+            value, grad = self.Eval(ExtractValue(x).ravel())
+            return AutoDiffXd(value, grad @ ExtractGradient(x))
+        return self.Eval(np.asarray(x, dtype=float))[0]
+
+
+def _Solver(name):
+    solver = SnoptSolver() if name == "snopt" else IpoptSolver()
+    if not solver.available() or not solver.enabled():
+        raise RuntimeError(f"solver {name} is not available in this pydrake")
+    return solver
+
+
+def _SolverOptions(solver, options: AttemptOptions) -> SolverOptions:
+    out = SolverOptions()
+    if options.solver == "snopt":
+        sid = solver.solver_id()
+        out.SetOption(sid, "Major iterations limit", options.max_iterations)
+        out.SetOption(sid, "Iterations limit", 50 * options.max_iterations)
+        out.SetOption(sid, "Major optimality tolerance", 1e-5)
+        out.SetOption(sid, "Major feasibility tolerance", 1e-6)
+    else:
+        sid = solver.solver_id()
+        out.SetOption(sid, "max_iter", options.max_iterations)
+        out.SetOption(sid, "tol", 1e-6)
+        out.SetOption(sid, "print_level", 0)
+    return out
+
+
+@dc.dataclass
+class _Context:
+    """What every candidate's solve shares."""
+
+    problem: AttemptProblem
+    options: AttemptOptions
+    plant: object
+    # Scratch context of the planning diagram (for the geometry queries).
+    diagram_context: object
+    plant_context: object
+    kinematics: _Kinematics
+    free: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+    yaw_index: int
+
+
+def _MakeContext(problem, options) -> _Context:
+    ps = problem.planning_scene
+    plant = ps.plant
+    robot = ps.handles.robot
+    base = [
+        plant.GetJointByName(n, robot).position_start() for n in BASE_JOINTS
+    ]
+    free = np.zeros(plant.num_positions(), dtype=bool)
+    for name in (
+        "r_shoulder_pan",
+        "r_shoulder_lift",
+        "r_upper_arm_roll",
+        "r_elbow_flex",
+        "r_forearm_roll",
+        "r_wrist_flex",
+        "r_wrist_roll",
+    ):
+        free[plant.GetJointByName(name, robot).position_start()] = True
+    if problem.base_free:
+        free[base] = True
+    diagram_context = ps.diagram.CreateDefaultContext()
+    return _Context(
+        problem=problem,
+        options=options,
+        plant=plant,
+        diagram_context=diagram_context,
+        plant_context=plant.GetMyMutableContextFromRoot(diagram_context),
+        kinematics=_Kinematics(plant, options.fixed_base_fk, base),
+        free=free,
+        lower=plant.GetPositionLowerLimits(),
+        upper=plant.GetPositionUpperLimits(),
+        yaw_index=base[2],
+    )
+
+
+def _ToolDrift(ctx: _Context, q, x_f) -> float:
+    p = ctx.kinematics.Points(q, q, ["ee"], jacobians=False)["ee"][0]
+    return float(np.linalg.norm(p - x_f))
+
+
+def _MinDistance(ctx: _Context, q) -> float:
+    ctx.plant.SetPositions(ctx.plant_context, q)
+    query = ctx.plant.get_geometry_query_input_port().Eval(ctx.plant_context)
+    pairs = query.ComputeSignedDistancePairwiseClosestPoints(0.05)
+    return min((p.distance for p in pairs), default=np.inf)
+
+
+def _Candidates(ctx: _Context):
+    """ξ_0 candidates: supplied configurations (projected onto x_f if they
+    are off by more than the tolerance), then IK solutions at x_f from the
+    reference and from random seeds. Yields (source, ξ_0)."""
+    problem, options = ctx.problem, ctx.options
+    x_f = np.asarray(problem.x_f, dtype=float)
+    # The base stays where the reference has it (the robot is there now).
+    arm_only = ctx.free.copy()
+    arm_only[list(ctx.kinematics._base)] = False
+    found = []
+
+    def Ik(q_nominal, seed, R_WT):
+        return SolveIk(
+            problem.planning_scene,
+            ctx.diagram_context,
+            IkProblem(
+                p_WT=x_f,
+                q_nominal=q_nominal,
+                q_seed=seed,
+                R_WT=R_WT,
+                free=arm_only,
+                position_tolerance=0.5 * options.position_tolerance,
+                min_distance=options.min_distance,
+            ),
+        )
+
+    for i, q in enumerate(problem.initial_configurations):
+        q = np.clip(np.asarray(q, dtype=float), ctx.lower, ctx.upper)
+        if _ToolDrift(ctx, q, x_f) > 0.5 * options.position_tolerance:
+            result = Ik(q, q, None)
+            if not result.success:
+                log.info("supplied ξ_0 %d: %s", i, result.status)
+                continue
+            q = result.q
+        found.append(q)
+        yield f"supplied_{i}", q
+    rng = np.random.default_rng(options.random_seed)
+    q_ref = np.clip(
+        np.asarray(problem.q_reference, float), ctx.lower, ctx.upper
+    )
+    lo = np.maximum(ctx.lower, -np.pi)
+    hi = np.minimum(ctx.upper, np.pi)
+    for i in range(options.num_seeds):
+        seed = q_ref.copy()
+        if i > 0:
+            seed[arm_only] = rng.uniform(lo[arm_only], hi[arm_only])
+        result = Ik(q_ref, seed, problem.R_WT)
+        if not result.success:
+            continue
+        if any(np.linalg.norm(result.q - q) < 1e-3 for q in found):
+            continue
+        found.append(result.q)
+        yield f"ik_{i}", result.q
+
+
+def _GoalConfiguration(ctx: _Context, xi_0):
+    """q_d = argmin ||q − ξ_0||² s.t. φ_ee(q) = x_d (paper Eq. 2)."""
+    return SolveIk(
+        ctx.problem.planning_scene,
+        ctx.diagram_context,
+        IkProblem(
+            p_WT=np.asarray(ctx.problem.x_d, dtype=float),
+            q_nominal=xi_0,
+            free=ctx.free,
+            position_tolerance=1e-4,
+            # q_d is where the arm would be had the task succeeded: the
+            # object would have moved, so the scene does not constrain it.
+            min_distance=None,
+        ),
+    )
+
+
+def _InitialStep(ctx: _Context, cost: _SimilarityCost, xi_0, q_d):
+    """A step of norm ``initial_step`` from ξ_0 along the tool's null space,
+    in the direction the cost wants (d_proj and d_dot have no gradient at
+    ξ_T = ξ_0, so repeating ξ_0 would leave the solver stuck)."""
+    o = ctx.options
+    free = ctx.free
+    J = ctx.kinematics.Points(xi_0, xi_0, ["ee"])["ee"][1][:, free]
+    N = np.eye(free.sum()) - np.linalg.pinv(J) @ J
+    if o.cost == "q":
+        direction = (q_d - xi_0)[free]
+    else:
+        direction = np.zeros(free.sum())
+        points = cost._kin.Points(xi_0, xi_0, cost._points)
+        for b, (_, Jb) in points.items():
+            direction += Jb[:, free].T @ cost._targets[b]
+    step = N @ direction
+    if np.linalg.norm(step) < 1e-9:
+        rng = np.random.default_rng(o.random_seed)
+        step = N @ rng.normal(size=free.sum())
+    full = np.zeros_like(xi_0)
+    full[free] = o.initial_step * step / np.linalg.norm(step)
+    return full
+
+
+def _SmoothnessCost(n, T, lam, xi_0):
+    """(1/λ) Σ_{t=0}^{T−1} ||ξ_{t+1} − ξ_t||² as 0.5 x'Hx + b'x + c over
+    x = (ξ_1, …, ξ_T)."""
+    D = np.eye(T) - np.eye(T, k=-1)  # rows: ξ_1 − ξ_0, ξ_2 − ξ_1, …
+    H = (2.0 / lam) * np.kron(D.T @ D, np.eye(n))
+    b = np.zeros(n * T)
+    b[:n] = -(2.0 / lam) * xi_0
+    return H, b, float(xi_0 @ xi_0) / lam
+
+
+def _Bounds(ctx: _Context, xi_0):
+    """Position bounds of ξ_1 … ξ_T: joint limits for the free joints (the
+    base yaw within max_base_yaw of ξ_0), ξ_0 for the others."""
+    o = ctx.options
+    lower = np.where(ctx.free, ctx.lower, xi_0)
+    upper = np.where(ctx.free, ctx.upper, xi_0)
+    base_x, base_y, yaw = ctx.kinematics._base
+    if ctx.free[yaw]:
+        for i, reach in (
+            (base_x, o.max_base_travel),
+            (base_y, o.max_base_travel),
+            (yaw, o.max_base_yaw),
+        ):
+            lower[i] = max(lower[i], xi_0[i] - reach)
+            upper[i] = min(upper[i], xi_0[i] + reach)
+    return np.minimum(lower, xi_0), np.maximum(upper, xi_0)
+
+
+def _AddKnotConstraints(ctx: _Context, prog, q, label):
+    """Tool at x_f (within the tolerance) and collision-free, at knot q."""
+    plant, o = ctx.plant, ctx.options
+    x_f = np.asarray(ctx.problem.x_f, dtype=float)
+    tol = o.position_tolerance
+    prog.AddConstraint(
+        PositionConstraint(
+            plant,
+            plant.world_frame(),
+            x_f - tol,
+            x_f + tol,
+            plant.GetFrameByName(TOOL_FRAME),
+            np.zeros(3),
+            ctx.plant_context,
+        ),
+        q,
+    ).evaluator().set_description(f"tool at x_f, {label}")
+    prog.AddConstraint(
+        MinimumDistanceLowerBoundConstraint(
+            plant, o.min_distance, ctx.plant_context, None, 0.05
+        ),
+        q,
+    ).evaluator().set_description(f"collision-free, {label}")
+
+
+def _Solve(ctx: _Context, prog):
+    solver = _Solver(ctx.options.solver)
+    start = time.perf_counter()
+    result = solver.Solve(prog, None, _SolverOptions(solver, ctx.options))
+    return result, time.perf_counter() - start, solver.solver_id().name()
+
+
+# SNOPT's "current point cannot be improved" and "iteration limit": the
+# point may still satisfy every constraint (it often sits on a collision
+# boundary, where the distance constraint is not smooth).
+_SNOPT_ACCEPTABLE = (41, 32)
+
+
+def _Verified(ctx: _Context, q, lower, upper) -> bool:
+    """Whether knot q keeps the tool within tolerance of x_f (per axis, as
+    the PositionConstraint's box), stays within
+    bounds and keeps at least half the collision margin."""
+    o = ctx.options
+    x_f = np.asarray(ctx.problem.x_f, dtype=float)
+    p = ctx.kinematics.Points(q, q, ["ee"], jacobians=False)["ee"][0]
+    return bool(
+        np.all(q >= lower - 1e-9)
+        and np.all(q <= upper + 1e-9)
+        and np.max(np.abs(p - x_f)) <= o.position_tolerance + 1e-6
+        and _MinDistance(ctx, q) >= 0.5 * o.min_distance
+    )
+
+
+def _Accepted(ctx: _Context, result, knots, lower, upper):
+    """Returns the status to report, or None if the result is rejected."""
+    if result.is_success():
+        return result.get_solution_result().name
+    info = getattr(result.get_solver_details(), "info", None)
+    if info in _SNOPT_ACCEPTABLE and all(
+        _Verified(ctx, q, lower, upper) for q in knots
+    ):
+        return f"feasible (SNOPT info {info}, verified)"
+    return None
+
+
+def _Failure(prog, result, elapsed, stage):
+    names = result.GetInfeasibleConstraintNames(prog)
+    return dict(
+        success=False,
+        status=(
+            f"{stage}: {result.get_solution_result().name}: infeasible "
+            f"{', '.join(names[:4]) or 'none'}"
+        ),
+        time=elapsed,
+    )
+
+
+def _SolveFinalKnot(ctx: _Context, cost, xi_0, q_d, lower, upper):
+    """Stage 1: ξ_T alone. A straight line from ξ_0 to ξ_T in T equal steps
+    has smoothness ||ξ_T − ξ_0||²/(λT), so ξ_T minimizes c(ξ_T) plus that,
+    subject to the knot constraints."""
+    o = ctx.options
+    prog = MathematicalProgram()
+    q = prog.NewContinuousVariables(len(xi_0), "xi_T")
+    prog.AddBoundingBoxConstraint(lower, upper, q).evaluator().set_description(
+        "joint limits and fixed joints"
+    )
+    prog.AddQuadraticErrorCost(
+        np.eye(len(xi_0)) / (o.lam * o.num_steps), xi_0, q
+    ).evaluator().set_description("smoothness of a straight line")
+    prog.AddCost(cost, q).evaluator().set_description(
+        f"similarity c_{o.cost} with d_{o.distance}"
+    )
+    _AddKnotConstraints(ctx, prog, q, "final knot")
+    step = _InitialStep(ctx, cost, xi_0, q_d)
+    prog.SetInitialGuess(q, np.clip(xi_0 + step, lower, upper))
+    return prog, q, *_Solve(ctx, prog)
+
+
+def _SolveCandidate(ctx: _Context, xi_0, q_d):
+    """Optimizes ξ_1 … ξ_T for a fixed ξ_0. Returns a dict.
+
+    Stage 1 solves the final knot; stage 2 solves the whole trajectory from
+    the straight line ξ_0 → ξ_T (its intermediate knots are near the tool
+    constraint, so SNOPT starts almost feasible and near the optimum).
+    """
+    o, plant = ctx.options, ctx.plant
+    n, T = plant.num_positions(), o.num_steps
+    cost = _SimilarityCost(
+        ctx.kinematics, o, xi_0, q_d, ctx.problem.x_f, ctx.problem.x_d
+    )
+    lower, upper = _Bounds(ctx, xi_0)
+    prog1, q1, result1, time1, solver_name = _SolveFinalKnot(
+        ctx, cost, xi_0, q_d, lower, upper
+    )
+    xi_T = result1.GetSolution(q1)
+    if _Accepted(ctx, result1, [xi_T], lower, upper) is None:
+        return _Failure(prog1, result1, time1, "final knot")
+
+    prog = MathematicalProgram()
+    Q = prog.NewContinuousVariables(n, T, "xi")
+    prog.AddBoundingBoxConstraint(
+        np.tile(lower[:, None], (1, T)), np.tile(upper[:, None], (1, T)), Q
+    ).evaluator().set_description("joint limits and fixed joints")
+    x = np.concatenate([Q[:, t] for t in range(T)])
+    H, b, c = _SmoothnessCost(n, T, o.lam, xi_0)
+    prog.AddQuadraticCost(
+        H, b, c, x, is_convex=True
+    ).evaluator().set_description("smoothness (1/lambda) sum ||dxi||^2")
+    prog.AddCost(cost, Q[:, T - 1]).evaluator().set_description(
+        f"similarity c_{o.cost} with d_{o.distance}"
+    )
+    for t in range(T):
+        _AddKnotConstraints(ctx, prog, Q[:, t], f"knot {t + 1}")
+    guess = xi_0[:, None] + np.outer(xi_T - xi_0, np.arange(1, T + 1) / T)
+    prog.SetInitialGuess(Q, guess)
+    result, time2, _ = _Solve(ctx, prog)
+    knots = np.vstack([xi_0, result.GetSolution(Q).T])
+    status = _Accepted(ctx, result, knots[1:], lower, upper)
+    if status is None:
+        return _Failure(prog, result, time1 + time2, "trajectory")
+    similarity = cost.Eval(knots[-1])[0]
+    smoothness = float(np.sum(np.diff(knots, axis=0) ** 2)) / o.lam
+    return dict(
+        success=True,
+        status=status,
+        time=time1 + time2,
+        knots=knots,
+        terms=dict(similarity=similarity, alpha=o.alpha, smoothness=smoothness),
+        objective=similarity + o.alpha + smoothness,
+        solver=solver_name,
+    )
+
+
+def PlanAttempt(
+    problem: AttemptProblem, options: AttemptOptions | None = None
+) -> AttemptResult:
+    """Plans the expressive attempt (see the module docstring).
+
+    Raises ValueError for invalid input; any failure to plan (x_f
+    unreachable, every candidate infeasible) is a result with
+    ``success=False`` and the reason in ``status``.
+    """
+    options = options or AttemptOptions()
+    ValidateAttempt(problem, options)
+    start = time.perf_counter()
+    ctx = _MakeContext(problem, options)
+    best, best_source, best_q_d = None, "", None
+    tried = succeeded = 0
+    reasons = []
+    for source, xi_0 in _Candidates(ctx):
+        tried += 1
+        goal = _GoalConfiguration(ctx, xi_0)
+        if not goal.success:
+            reasons.append(f"{source}: x_d unreachable ({goal.status})")
+            continue
+        solved = _SolveCandidate(ctx, xi_0, goal.q)
+        if not solved["success"]:
+            reasons.append(f"{source}: {solved['status']}")
+            continue
+        succeeded += 1
+        if best is None or solved["objective"] < best["objective"]:
+            best, best_source, best_q_d = solved, source, goal.q
+    elapsed = time.perf_counter() - start
+    if best is None:
+        why = (
+            "x_f unreachable: no collision-free configuration puts the tool "
+            f"frame at {list(np.round(problem.x_f, 4))}"
+            if tried == 0
+            else "no candidate solved: " + "; ".join(reasons)
+        )
+        return AttemptResult(
+            success=False,
+            status=why,
+            knots=np.zeros((0, ctx.plant.num_positions())),
+            solver=options.solver,
+            solve_time_s=elapsed,
+            seeds_tried=tried,
+        )
+    knots = best["knots"]
+    points = ctx.kinematics
+    names = ["base", "shoulder", "elbow", "ee"]
+    p0 = points.Points(knots[0], knots[0], names, jacobians=False)
+    pT = points.Points(knots[-1], knots[-1], names, jacobians=False)
+    x_f = np.asarray(problem.x_f, dtype=float)
+    return AttemptResult(
+        success=True,
+        status="success",
+        knots=knots,
+        xi_0=knots[0],
+        q_d=best_q_d,
+        objective=best["objective"],
+        terms=best["terms"],
+        displacements={b: pT[b][0] - p0[b][0] for b in names},
+        max_ee_drift=max(_ToolDrift(ctx, q, x_f) for q in knots),
+        xi_0_source=best_source,
+        solver=best["solver"],
+        solver_status=best["status"],
+        solve_time_s=elapsed,
+        single_solve_time_s=best["time"],
+        seeds_tried=tried,
+        seeds_succeeded=succeeded,
+    )
