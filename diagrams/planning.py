@@ -1,0 +1,28 @@
+"""From a scenario to an attempt problem (the offline planning path)."""
+
+import numpy as np
+from pydrake.math import RollPitchYaw
+
+from incapability.diagrams.scene import (
+    MakePlanningScene,
+    SolveTaskConfigurations,
+)
+from incapability.models.scenario import Scenario
+from incapability.systems.attempt_optimization import AttemptProblem
+
+
+def MakeAttemptProblem(scenario: Scenario) -> AttemptProblem:
+    """The attempt problem of a task: x_f and x_d from the scenario, the
+    failure configuration q_f as reference and as a supplied ξ_0 candidate,
+    the gripper orientation of the scenario for the IK candidates."""
+    planning_scene = MakePlanningScene(scenario)
+    q_f = SolveTaskConfigurations(planning_scene, scenario).q_f
+    return AttemptProblem(
+        planning_scene=planning_scene,
+        x_f=np.asarray(scenario.x_f, dtype=float),
+        x_d=scenario.x_d,
+        q_reference=q_f,
+        base_free=scenario.base_free,
+        R_WT=RollPitchYaw(scenario.rpy_f).ToRotationMatrix(),
+        initial_configurations=[q_f],
+    )

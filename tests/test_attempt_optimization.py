@@ -1,0 +1,187 @@
+"""The attempt optimizer (paper Sec. 3–4) on the five tasks."""
+
+import dataclasses as dc
+
+import numpy as np
+import pytest
+
+import incapability.systems.attempt_optimization as mut
+from incapability.diagrams.planning import MakeAttemptProblem
+from incapability.models import TOOL_FRAME
+from incapability.models.scenario import BuiltinTaskNames, LoadScenario
+
+TASKS = BuiltinTaskNames()
+
+
+@pytest.fixture(scope="module")
+def problems():
+    return {task: MakeAttemptProblem(LoadScenario(task)) for task in TASKS}
+
+
+@pytest.fixture(scope="module")
+def results(problems):
+    return {task: mut.PlanAttempt(p) for task, p in problems.items()}
+
+
+def _ToolPositions(problem, configurations):
+    plant = problem.planning_scene.plant
+    context = plant.CreateDefaultContext()
+    tool = plant.GetFrameByName(TOOL_FRAME)
+    out = []
+    for q in configurations:
+        plant.SetPositions(context, q)
+        out.append(tool.CalcPoseInWorld(context).translation())
+    return np.array(out)
+
+
+def _MinDistance(problem, q):
+    ps = problem.planning_scene
+    context = ps.diagram.CreateDefaultContext()
+    plant_context = ps.plant.GetMyMutableContextFromRoot(context)
+    ps.plant.SetPositions(plant_context, q)
+    query = ps.plant.get_geometry_query_input_port().Eval(plant_context)
+    pairs = query.ComputeSignedDistancePairwiseClosestPoints(0.1)
+    return min((p.distance for p in pairs), default=np.inf)
+
+
+@pytest.mark.parametrize("task", TASKS)
+def test_attempt_keeps_the_end_effector_at_x_f(task, problems, results):
+    problem, dut = problems[task], results[task]
+    assert dut.success, dut.status
+    assert dut.knots.shape == (11, 13)
+    drift = np.linalg.norm(
+        _ToolPositions(problem, dut.knots) - problem.x_f, axis=1
+    )
+    assert np.max(drift) <= 1e-3
+    s = np.linspace(0, 1, 12)[1:-1]
+    between = [
+        (1 - a) * q0 + a * q1
+        for q0, q1 in zip(dut.knots[:-1], dut.knots[1:], strict=True)
+        for a in s
+    ]
+    drift = np.linalg.norm(
+        _ToolPositions(problem, between) - problem.x_f, axis=1
+    )
+    assert np.max(drift) <= 5e-3
+    plant = problem.planning_scene.plant
+    assert np.all(dut.knots >= plant.GetPositionLowerLimits() - 1e-9)
+    assert np.all(dut.knots <= plant.GetPositionUpperLimits() + 1e-9)
+    for q in dut.knots:
+        # Only the gripper–object pair is filtered (see MakePlanningScene).
+        assert _MinDistance(problem, q) >= 0.0
+
+
+@pytest.mark.parametrize("task", TASKS)
+def test_body_points_mimic_the_end_effector(task, problems, results):
+    problem, dut = problems[task], results[task]
+    direction = problem.x_d - problem.x_f
+    direction /= np.linalg.norm(direction)
+    moves = [dut.displacements[b] for b in ("base", "shoulder", "elbow")]
+    mean = np.mean(moves, axis=0)
+    assert mean @ direction / np.linalg.norm(mean) >= 0.7
+    assert max(np.linalg.norm(m) for m in moves) >= 0.05
+
+
+def test_each_task_moves_as_in_the_paper(results):
+    # Fig. 5: lift raises the elbow, push leans the body forward, pull moves
+    # it back, pull_down lowers the elbow, push_sideways moves it sideways.
+    d = {task: r.displacements for task, r in results.items()}
+    assert d["lift"]["elbow"][2] > 0.05
+    assert d["push"]["base"][0] > 0.05 and d["push"]["elbow"][0] > 0.05
+    assert d["pull"]["base"][0] < -0.05
+    assert d["pull_down"]["elbow"][2] < -0.05
+    assert d["push_sideways"]["base"][1] > 0.05
+    for task in ("lift", "pull_down"):
+        np.testing.assert_array_equal(d[task]["base"], 0)
+
+
+def test_goal_configuration_reaches_x_d(problems, results):
+    for task, dut in results.items():
+        (p_WT,) = _ToolPositions(problems[task], [dut.q_d])
+        assert np.linalg.norm(p_WT - problems[task].x_d) <= 1e-3
+
+
+def test_objective_terms_add_up(results):
+    for dut in results.values():
+        assert dut.objective == pytest.approx(sum(dut.terms.values()))
+        assert dut.terms["alpha"] == 0.3
+        smooth = np.sum(np.diff(dut.knots, axis=0) ** 2) / 20.0
+        assert dut.terms["smoothness"] == pytest.approx(smooth)
+        assert 1 <= dut.seeds_succeeded <= dut.seeds_tried
+
+
+def test_deterministic(problems, results):
+    again = mut.PlanAttempt(problems["push"])
+    np.testing.assert_array_equal(again.knots, results["push"].knots)
+    assert again.objective == results["push"].objective
+
+
+@pytest.mark.parametrize("cost", mut.COSTS)
+@pytest.mark.parametrize("fixed_base_fk", [False, True])
+def test_similarity_gradient_matches_finite_differences(
+    cost, fixed_base_fk, problems, results
+):
+    problem, result = problems["push"], results["push"]
+    options = mut.AttemptOptions(cost=cost, fixed_base_fk=fixed_base_fk)
+    ctx = mut._MakeContext(problem, options)
+    xi_0, q_d = result.xi_0, result.q_d
+    dut = mut._SimilarityCost(
+        ctx.kinematics, options, xi_0, q_d, problem.x_f, problem.x_d
+    )
+    q = result.knots[5]
+    _, grad = dut.Eval(q)
+    h = 1e-6
+    fd = np.array(
+        [
+            (dut.Eval(q + h * e)[0] - dut.Eval(q - h * e)[0]) / (2 * h)
+            for e in np.eye(len(q))
+        ]
+    )
+    np.testing.assert_allclose(grad, fd, atol=1e-6)
+    if fixed_base_fk and cost == "b":
+        # c_b has no base body point, and the others hold the base at ξ_0.
+        np.testing.assert_array_equal(grad[:3], 0)
+    if cost == "ee":
+        assert np.any(grad[:2] != 0)
+
+
+def test_fixed_base_fk_option_runs(problems):
+    dut = mut.PlanAttempt(
+        problems["push"], mut.AttemptOptions(fixed_base_fk=True)
+    )
+    assert dut.success, dut.status
+    assert dut.displacements["base"][0] > 0.05
+
+
+def test_ipopt_also_solves(problems):
+    dut = mut.PlanAttempt(problems["lift"], mut.AttemptOptions(solver="ipopt"))
+    assert dut.success, dut.status
+    assert dut.solver == "Ipopt"
+    assert dut.displacements["elbow"][2] > 0.05
+
+
+def test_invalid_input_is_named(problems):
+    problem = problems["lift"]
+    with pytest.raises(ValueError, match="x_f"):
+        mut.PlanAttempt(dc.replace(problem, x_f=np.array([0.6, np.nan, 0.7])))
+    with pytest.raises(ValueError, match="x_d: must differ"):
+        mut.PlanAttempt(dc.replace(problem, x_d=problem.x_f.copy()))
+    with pytest.raises(ValueError, match="ee, b, q"):
+        mut.PlanAttempt(problem, mut.AttemptOptions(cost="legibility"))
+    with pytest.raises(ValueError, match="proj, dot, l2"):
+        mut.PlanAttempt(problem, mut.AttemptOptions(distance="cos"))
+    with pytest.raises(ValueError, match="unknown body point 'wrist'"):
+        mut.PlanAttempt(problem, mut.AttemptOptions(body_points=("wrist",)))
+
+
+def test_unreachable_x_f_is_a_failed_status(problems):
+    problem = dc.replace(
+        problems["lift"],
+        x_f=np.array([2.5, 0.0, 0.8]),
+        x_d=np.array([2.5, 0.0, 1.0]),
+        initial_configurations=[],
+    )
+    dut = mut.PlanAttempt(problem)
+    assert not dut.success
+    assert "x_f unreachable" in dut.status
+    assert dut.knots.shape[0] == 0
