@@ -4,59 +4,233 @@ Dragan, HRI 2018), simulated in Drake."""
 import argparse
 import logging
 import sys
+from pathlib import Path
 
 from incapability.models.scenario import (
     BuiltinTaskNames,
     LoadScenario,
     ScenarioError,
 )
+from incapability.systems.attempt_optimization import (
+    COSTS,
+    SOLVERS,
+    AttemptOptions,
+)
+from incapability.systems.similarity import DISTANCES
 
 # Exit code for bad input (usage errors and malformed scenarios).
 EXIT_USAGE = 2
+# Exit code when the command ran but could not do its job (no plan found).
+EXIT_FAILED = 1
 
 
 def _Tasks(args) -> int:
+    from incapability.diagrams.scene import TaskStrength
+
     for name in BuiltinTaskNames():
         s = LoadScenario(name)
         base = "base moves" if s.base_free else "base fixed"
-        print(f"{name:14s} tries to {s.attempt}; fails: {s.reason}; {base}")
+        line = f"{name:14s} tries to {s.attempt}; fails: {s.reason}; {base}"
+        if args.strength:
+            line += f"; arm force toward x_d at x_f ≤ {TaskStrength(s):.0f} N"
+        print(line)
     return 0
 
 
 def _Show(args) -> int:
     from pydrake.geometry import Meshcat
 
-    from incapability.diagrams.io import WriteTextAtomically
+    from incapability.diagrams.io import WriteAtomically
     from incapability.diagrams.show import RecordTaskPoses
 
     scenario = LoadScenario(args.task)
     meshcat = Meshcat()
     RecordTaskPoses(scenario, meshcat)
-    path = WriteTextAtomically(args.html, meshcat.StaticHtml())
-    print(f"wrote {path}")
+    print(f"wrote {WriteAtomically(args.html, meshcat.StaticHtml())}")
     return 0
+
+
+def _Options(args) -> AttemptOptions:
+    if args.knots < 2:
+        raise ScenarioError("--knots: expected at least 2 (ξ_0 and ξ_T)")
+    return AttemptOptions(
+        cost=args.cost,
+        distance=args.distance,
+        k=args.k,
+        lam=args.lam,
+        alpha=args.alpha,
+        num_steps=args.knots - 1,
+        num_seeds=args.seeds,
+        fixed_base_fk=args.fixed_base_fk,
+        solver=args.solver,
+    )
+
+
+def _Plan(args) -> int:
+    from incapability.diagrams.io import WriteJson
+    from incapability.diagrams.planning import AttemptToJson, MakeAttemptProblem
+    from incapability.systems.attempt_optimization import PlanAttempt
+
+    scenario = LoadScenario(args.task)
+    options = _Options(args)
+    problem = MakeAttemptProblem(scenario)
+    result = PlanAttempt(problem, options)
+    if args.json:
+        path = WriteJson(
+            args.json, AttemptToJson(scenario, problem, options, result)
+        )
+        print(f"wrote {path}")
+    print(
+        f"{scenario.name}: {result.status}; objective {result.objective:.4f}; "
+        f"{result.seeds_succeeded}/{result.seeds_tried} candidates solved in "
+        f"{result.solve_time_s:.3f} s"
+    )
+    for b, d in result.displacements.items():
+        print(f"  {b:9s} moves {d[0]:+.3f} {d[1]:+.3f} {d[2]:+.3f} m")
+    return 0 if result.success else EXIT_FAILED
+
+
+def _Problems(names):
+    from incapability.diagrams.planning import MakeAttemptProblem
+
+    scenarios = {n: LoadScenario(n) for n in names}
+    return scenarios, {
+        s.name: MakeAttemptProblem(s) for s in scenarios.values()
+    }
+
+
+def _Compare(args) -> int:
+    from incapability.diagrams.comparison import (
+        RowsToCsv,
+        RowsToMarkdown,
+        RunComparison,
+    )
+    from incapability.diagrams.figures import AttemptGridPng
+    from incapability.diagrams.io import WriteAtomically
+
+    scenarios, problems = _Problems(args.tasks)
+    rows, results = RunComparison(problems, base=_Options(args))
+    out = Path(args.out)
+    WriteAtomically(out / "comparison.csv", RowsToCsv(rows))
+    WriteAtomically(out / "comparison.md", RowsToMarkdown(rows))
+    for task, problem in problems.items():
+        png = AttemptGridPng(
+            problem.planning_scene.plant,
+            results,
+            task,
+            problem.x_f,
+            problem.x_d,
+            COSTS,
+            DISTANCES,
+        )
+        WriteAtomically(out / f"{task}.png", png)
+    print(RowsToMarkdown(rows))
+    print(f"wrote {out.resolve()}/comparison.csv, comparison.md and PNGs")
+    return 0
+
+
+def _Sweep(args) -> int:
+    from incapability.diagrams.comparison import (
+        RowsToCsv,
+        RowsToMarkdown,
+        RunSweep,
+    )
+    from incapability.diagrams.io import WriteAtomically
+
+    scenarios, problems = _Problems([args.task])
+    ((task, problem),) = problems.items()
+    rows = RunSweep(task, problem, base=_Options(args))
+    out = Path(args.out)
+    stem = f"sweep_{task}_{args.cost}_{args.distance}"
+    WriteAtomically(out / f"{stem}.csv", RowsToCsv(rows))
+    WriteAtomically(out / f"{stem}.md", RowsToMarkdown(rows))
+    print(RowsToMarkdown(rows))
+    print(f"wrote {out.resolve()}/{stem}.csv and .md")
+    return 0
+
+
+def _AddPlanOptions(p):
+    defaults = AttemptOptions()
+    p.add_argument("--cost", choices=COSTS, default=defaults.cost)
+    p.add_argument("--distance", choices=DISTANCES, default=defaults.distance)
+    p.add_argument("--k", type=float, default=defaults.k, help="d_proj's k")
+    p.add_argument(
+        "--lam", type=float, default=defaults.lam, help="smoothness λ"
+    )
+    p.add_argument("--alpha", type=float, default=defaults.alpha, help="bias α")
+    p.add_argument(
+        "--knots",
+        type=int,
+        default=defaults.num_steps + 1,
+        help="number of knots T + 1",
+    )
+    p.add_argument(
+        "--seeds",
+        type=int,
+        default=defaults.num_seeds,
+        help="IK seeds for ξ_0 candidates",
+    )
+    p.add_argument(
+        "--fixed-base-fk",
+        action="store_true",
+        help="non-base body points with the base held at ξ_0 (paper fn. 3)",
+    )
+    p.add_argument("--solver", choices=SOLVERS, default=defaults.solver)
 
 
 def MakeParser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="incapability", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
+    task_help = "a built-in task name or a scenario YAML file"
+
     p = sub.add_parser("tasks", help="list the built-in tasks")
-    p.set_defaults(run=_Tasks)
-    p = sub.add_parser(
-        "show", help="write a Meshcat HTML of a task's scene and poses"
+    p.add_argument(
+        "--strength",
+        action="store_true",
+        help="also print the arm's static force toward x_d at x_f",
     )
-    p.add_argument("task", help="a built-in task name or a scenario YAML")
+    p.set_defaults(run=_Tasks)
+
+    p = sub.add_parser("show", help="write a Meshcat HTML of a task's poses")
+    p.add_argument("task", help=task_help)
     p.add_argument("--html", required=True, help="output HTML file")
     p.set_defaults(run=_Show)
+
+    p = sub.add_parser("plan", help="plan the expressive attempt of a task")
+    p.add_argument("task", help=task_help)
+    p.add_argument("--json", help="write the plan as JSON to this file")
+    _AddPlanOptions(p)
+    p.set_defaults(run=_Plan)
+
+    p = sub.add_parser(
+        "compare", help="every cost × distance on tasks (paper Sec. 4)"
+    )
+    p.add_argument(
+        "--tasks", nargs="+", default=BuiltinTaskNames(), help=task_help
+    )
+    p.add_argument("--out", required=True, help="output directory")
+    _AddPlanOptions(p)
+    p.set_defaults(run=_Compare)
+
+    p = sub.add_parser(
+        "sweep", help="the paper's λ × α grid for one cost and distance"
+    )
+    p.add_argument("--task", default="push", help=task_help)
+    p.add_argument("--out", required=True, help="output directory")
+    _AddPlanOptions(p)
+    p.set_defaults(run=_Sweep)
     return parser
 
 
 def main(argv=None) -> int:
-    logging.basicConfig(level=logging.INFO, format="%(levelname)s %(message)s")
-    args = MakeParser().parse_args(argv)
+    logging.basicConfig(
+        level=logging.WARNING, format="%(levelname)s %(message)s"
+    )
+    parser = MakeParser()
+    args = parser.parse_args(argv)
     try:
         return args.run(args)
-    except ScenarioError as e:
+    except (ScenarioError, ValueError) as e:
         print(f"incapability: error: {e}", file=sys.stderr)
         return EXIT_USAGE
 

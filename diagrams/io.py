@@ -1,12 +1,13 @@
 """Writing output files so that an interrupted run never leaves half a file."""
 
+import json
 import os
 import tempfile
 from pathlib import Path
 
 
-def WriteTextAtomically(path: str | os.PathLike, text: str) -> Path:
-    """Writes ``text`` to a temporary file beside ``path``, then renames it.
+def WriteAtomically(path: str | os.PathLike, data: str | bytes) -> Path:
+    """Writes ``data`` to a temporary file beside ``path``, then renames it.
 
     Missing parent directories are created. Returns the absolute path.
     """
@@ -14,10 +15,25 @@ def WriteTextAtomically(path: str | os.PathLike, text: str) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
     try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
+        mode, kwargs = (
+            ("wb", {})
+            if isinstance(data, bytes)
+            else (
+                "w",
+                {"encoding": "utf-8"},
+            )
+        )
+        with os.fdopen(fd, mode, **kwargs) as f:
+            f.write(data)
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
+
+
+def WriteJson(path: str | os.PathLike, value) -> Path:
+    """Writes ``value`` as indented JSON (NaN and inf are not allowed)."""
+    return WriteAtomically(
+        path, json.dumps(value, indent=2, allow_nan=False) + "\n"
+    )

@@ -7,8 +7,18 @@ from incapability.diagrams.scene import (
     MakePlanningScene,
     SolveTaskConfigurations,
 )
+from incapability.models import (
+    BODY_FRAMES,
+    TOOL_FRAME,
+    PackageXml,
+    RobotModelFile,
+)
 from incapability.models.scenario import Scenario
-from incapability.systems.attempt_optimization import AttemptProblem
+from incapability.systems.attempt_optimization import (
+    AttemptOptions,
+    AttemptProblem,
+    AttemptResult,
+)
 
 
 def MakeAttemptProblem(scenario: Scenario) -> AttemptProblem:
@@ -26,3 +36,61 @@ def MakeAttemptProblem(scenario: Scenario) -> AttemptProblem:
         R_WT=RollPitchYaw(scenario.rpy_f).ToRotationMatrix(),
         initial_configurations=[q_f],
     )
+
+
+# Version of the JSON written by `incapability plan`; see README.
+PLAN_SCHEMA_VERSION = 1
+
+
+def _Finite(x):
+    """JSON has no NaN or inf: they become null."""
+    x = float(x)
+    return x if np.isfinite(x) else None
+
+
+def AttemptToJson(
+    scenario: Scenario,
+    problem: AttemptProblem,
+    options: AttemptOptions,
+    result: AttemptResult,
+) -> dict:
+    """The plan as a JSON-ready dict (schema in the README)."""
+    plant = problem.planning_scene.plant
+    return {
+        "schema_version": PLAN_SCHEMA_VERSION,
+        "task": scenario.name,
+        "model_file": RobotModelFile(),
+        "package_xml": PackageXml(),
+        "position_names": list(plant.GetPositionNames()),
+        "knots": [[float(v) for v in q] for q in result.knots],
+        "xi_0": None
+        if result.xi_0 is None
+        else [float(v) for v in result.xi_0],
+        "q_d": None if result.q_d is None else [float(v) for v in result.q_d],
+        "ee_frame": TOOL_FRAME,
+        "body_frames": dict(BODY_FRAMES),
+        "x_f": [float(v) for v in problem.x_f],
+        "x_d": [float(v) for v in problem.x_d],
+        "base_free": problem.base_free,
+        "cost": options.cost,
+        "distance": options.distance,
+        "k": options.k,
+        "lambda": options.lam,
+        "alpha": options.alpha,
+        "fixed_base_fk": options.fixed_base_fk,
+        "objective": _Finite(result.objective),
+        "terms": {k: _Finite(v) for k, v in result.terms.items()},
+        "displacements": {
+            b: [float(v) for v in d] for b, d in result.displacements.items()
+        },
+        "max_ee_drift": _Finite(result.max_ee_drift),
+        "solver": result.solver,
+        "solver_status": result.solver_status,
+        "solve_time_s": result.solve_time_s,
+        "single_solve_time_s": result.single_solve_time_s,
+        "seeds_tried": result.seeds_tried,
+        "seeds_succeeded": result.seeds_succeeded,
+        "xi_0_source": result.xi_0_source,
+        "success": result.success,
+        "status": result.status,
+    }

@@ -37,7 +37,7 @@ from incapability.models import (
     RobotModelFile,
 )
 from incapability.models.scenario import ObjectVariant, Scenario, ScenarioError
-from incapability.systems.kinematics import IkProblem, SolveIk
+from incapability.systems.kinematics import IkProblem, MaxToolForce, SolveIk
 
 OBJECT_JOINT_NAME = "task_object_joint"
 
@@ -317,3 +317,18 @@ def _Seeds(plant, q_nominal, free, count, *, seed=0):
         q = q_nominal.copy()
         q[free] = rng.uniform(lower[free], upper[free])
         yield q
+
+
+def TaskStrength(scenario: Scenario) -> float:
+    """The arm's largest static force along x_d − x_f at q_f, N (see
+    MaxToolForce; base and torso are taken as strong enough)."""
+    planning_scene = MakePlanningScene(scenario)
+    q_f = SolveTaskConfigurations(planning_scene, scenario).q_f
+    plant = planning_scene.plant
+    return MaxToolForce(
+        plant,
+        plant.CreateDefaultContext(),
+        q_f,
+        scenario.displacement,
+        ARM_JOINTS,
+    )

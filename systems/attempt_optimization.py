@@ -16,8 +16,15 @@ with one of the similarity costs (φ'_b is the translation of body point b)
 
 and q_d = argmin ||q − ξ_0||² s.t. φ_ee(q) = x_d (Eq. 2). As in the paper
 (Sec. 4.1), ξ_0 is fixed per candidate (IK solutions at x_f, plus any
-configurations the caller supplies), ξ_1 … ξ_T are optimized for each, and
-the candidate with the lowest objective wins.
+configurations the caller supplies) and ξ_1 … ξ_T are optimized for it.
+
+Each candidate is solved in two stages: stage 1 optimizes the final knot
+ξ_T alone, with the smoothness of the straight line ξ_0 → ξ_T; stage 2
+optimizes the whole trajectory from that straight line. Candidates are
+ranked by their stage-1 objective, a lower bound of their full objective
+for that ξ_T, and the first one whose trajectory solves wins
+(``refine_all_candidates`` refines them all and keeps the lowest full
+objective, as the paper does).
 
 Choices beyond the paper, each an option:
 - The torso and the fingers do not move; the base moves only when the task
@@ -105,8 +112,14 @@ class AttemptOptions:
     solver: str = "snopt"
     # Major iteration limit of each solve.
     max_iterations: int = 300
+    # Standard deviation of the IK seeds around q_reference, rad.
+    seed_spread: float = 0.5
     # Seed of the random IK seeds (deterministic for a given seed).
     random_seed: int = 0
+    # Refine every candidate's trajectory and keep the lowest objective
+    # (the paper's selection); by default candidates are ranked by their
+    # stage-1 objective and the first one that refines wins.
+    refine_all_candidates: bool = False
 
 
 @dc.dataclass
@@ -155,6 +168,8 @@ class AttemptResult:
     # Wall time of the whole call, and of the winning candidate's solve, s.
     solve_time_s: float = 0.0
     single_solve_time_s: float = 0.0
+    # ξ_0 candidates planned from (distinct collision-free IK solutions at
+    # x_f and supplied configurations), and how many gave an attempt.
     seeds_tried: int = 0
     seeds_succeeded: int = 0
 
@@ -390,7 +405,7 @@ def _MinDistance(ctx: _Context, q) -> float:
 def _Candidates(ctx: _Context):
     """ξ_0 candidates: supplied configurations (projected onto x_f if they
     are off by more than the tolerance), then IK solutions at x_f from the
-    reference and from random seeds. Yields (source, ξ_0)."""
+    reference and from seeds drawn around it. Yields (source, ξ_0)."""
     problem, options = ctx.problem, ctx.options
     x_f = np.asarray(problem.x_f, dtype=float)
     # The base stays where the reference has it (the robot is there now).
@@ -427,13 +442,17 @@ def _Candidates(ctx: _Context):
     q_ref = np.clip(
         np.asarray(problem.q_reference, float), ctx.lower, ctx.upper
     )
-    lo = np.maximum(ctx.lower, -np.pi)
-    hi = np.minimum(ctx.upper, np.pi)
     for i in range(options.num_seeds):
         seed = q_ref.copy()
         if i > 0:
-            seed[arm_only] = rng.uniform(lo[arm_only], hi[arm_only])
-        result = Ik(q_ref, seed, problem.R_WT)
+            # Nearby arm postures: the robot is at x_f already, and a far
+            # ξ_0 would need a long transition before the attempt.
+            seed[arm_only] += rng.normal(
+                0.0, options.seed_spread, arm_only.sum()
+            )
+            seed = np.clip(seed, ctx.lower, ctx.upper)
+        # Nearest to its own seed, so that seeds find distinct postures.
+        result = Ik(seed, seed, problem.R_WT)
         if not result.success:
             continue
         if any(np.linalg.norm(result.q - q) < 1e-3 for q in found):
@@ -610,26 +629,53 @@ def _SolveFinalKnot(ctx: _Context, cost, xi_0, q_d, lower, upper):
     return prog, q, *_Solve(ctx, prog)
 
 
-def _SolveCandidate(ctx: _Context, xi_0, q_d):
-    """Optimizes ξ_1 … ξ_T for a fixed ξ_0. Returns a dict.
+@dc.dataclass
+class _Stage1:
+    """A candidate after stage 1 (its final knot alone)."""
 
-    Stage 1 solves the final knot; stage 2 solves the whole trajectory from
-    the straight line ξ_0 → ξ_T (its intermediate knots are near the tool
-    constraint, so SNOPT starts almost feasible and near the optimum).
-    """
-    o, plant = ctx.options, ctx.plant
-    n, T = plant.num_positions(), o.num_steps
+    source: str
+    xi_0: np.ndarray
+    q_d: np.ndarray
+    cost: _SimilarityCost
+    lower: np.ndarray
+    upper: np.ndarray
+    xi_T: np.ndarray
+    # c(ξ_T) + α + ||ξ_T − ξ_0||²/(λT): a lower bound of the full objective
+    # with this ξ_T (a straight line is the smoothest path between them).
+    objective: float
+    time: float
+
+
+def _SolveStage1(ctx: _Context, source, xi_0, q_d):
+    """Returns a _Stage1, or a failure dict."""
+    o = ctx.options
     cost = _SimilarityCost(
         ctx.kinematics, o, xi_0, q_d, ctx.problem.x_f, ctx.problem.x_d
     )
     lower, upper = _Bounds(ctx, xi_0)
-    prog1, q1, result1, time1, solver_name = _SolveFinalKnot(
+    prog, q, result, elapsed, _ = _SolveFinalKnot(
         ctx, cost, xi_0, q_d, lower, upper
     )
-    xi_T = result1.GetSolution(q1)
-    if _Accepted(ctx, result1, [xi_T], lower, upper) is None:
-        return _Failure(prog1, result1, time1, "final knot")
+    xi_T = result.GetSolution(q)
+    if _Accepted(ctx, result, [xi_T], lower, upper) is None:
+        return _Failure(prog, result, elapsed, "final knot")
+    objective = (
+        cost.Eval(xi_T)[0]
+        + o.alpha
+        + float(np.sum((xi_T - xi_0) ** 2)) / (o.lam * o.num_steps)
+    )
+    return _Stage1(
+        source, xi_0, q_d, cost, lower, upper, xi_T, objective, elapsed
+    )
 
+
+def _SolveStage2(ctx: _Context, s1: _Stage1):
+    """Optimizes ξ_1 … ξ_T for a fixed ξ_0 from the straight line ξ_0 → ξ_T
+    (its intermediate knots are near the tool constraint, so SNOPT starts
+    almost feasible and near the optimum). Returns a dict."""
+    o, plant = ctx.options, ctx.plant
+    n, T = plant.num_positions(), o.num_steps
+    xi_0, lower, upper = s1.xi_0, s1.lower, s1.upper
     prog = MathematicalProgram()
     Q = prog.NewContinuousVariables(n, T, "xi")
     prog.AddBoundingBoxConstraint(
@@ -640,24 +686,25 @@ def _SolveCandidate(ctx: _Context, xi_0, q_d):
     prog.AddQuadraticCost(
         H, b, c, x, is_convex=True
     ).evaluator().set_description("smoothness (1/lambda) sum ||dxi||^2")
-    prog.AddCost(cost, Q[:, T - 1]).evaluator().set_description(
+    prog.AddCost(s1.cost, Q[:, T - 1]).evaluator().set_description(
         f"similarity c_{o.cost} with d_{o.distance}"
     )
     for t in range(T):
         _AddKnotConstraints(ctx, prog, Q[:, t], f"knot {t + 1}")
-    guess = xi_0[:, None] + np.outer(xi_T - xi_0, np.arange(1, T + 1) / T)
+    guess = xi_0[:, None] + np.outer(s1.xi_T - xi_0, np.arange(1, T + 1) / T)
     prog.SetInitialGuess(Q, guess)
-    result, time2, _ = _Solve(ctx, prog)
+    result, elapsed, solver_name = _Solve(ctx, prog)
+    elapsed += s1.time
     knots = np.vstack([xi_0, result.GetSolution(Q).T])
     status = _Accepted(ctx, result, knots[1:], lower, upper)
     if status is None:
-        return _Failure(prog, result, time1 + time2, "trajectory")
-    similarity = cost.Eval(knots[-1])[0]
+        return _Failure(prog, result, elapsed, "trajectory")
+    similarity = s1.cost.Eval(knots[-1])[0]
     smoothness = float(np.sum(np.diff(knots, axis=0) ** 2)) / o.lam
     return dict(
         success=True,
         status=status,
-        time=time1 + time2,
+        time=elapsed,
         knots=knots,
         terms=dict(similarity=similarity, alpha=o.alpha, smoothness=smoothness),
         objective=similarity + o.alpha + smoothness,
@@ -678,22 +725,33 @@ def PlanAttempt(
     ValidateAttempt(problem, options)
     start = time.perf_counter()
     ctx = _MakeContext(problem, options)
-    best, best_source, best_q_d = None, "", None
-    tried = succeeded = 0
-    reasons = []
+    stage1, reasons = [], []
+    tried = 0
     for source, xi_0 in _Candidates(ctx):
         tried += 1
         goal = _GoalConfiguration(ctx, xi_0)
         if not goal.success:
             reasons.append(f"{source}: x_d unreachable ({goal.status})")
             continue
-        solved = _SolveCandidate(ctx, xi_0, goal.q)
-        if not solved["success"]:
+        solved = _SolveStage1(ctx, source, xi_0, goal.q)
+        if isinstance(solved, dict):
             reasons.append(f"{source}: {solved['status']}")
+            continue
+        stage1.append(solved)
+    # Refine in the order of the stage-1 bound; unless refining all, the
+    # first candidate whose trajectory solves wins.
+    stage1.sort(key=lambda s1: s1.objective)
+    best, best_s1, succeeded = None, None, 0
+    for s1 in stage1:
+        solved = _SolveStage2(ctx, s1)
+        if not solved["success"]:
+            reasons.append(f"{s1.source}: {solved['status']}")
             continue
         succeeded += 1
         if best is None or solved["objective"] < best["objective"]:
-            best, best_source, best_q_d = solved, source, goal.q
+            best, best_s1 = solved, s1
+        if not options.refine_all_candidates:
+            break
     elapsed = time.perf_counter() - start
     if best is None:
         why = (
@@ -721,12 +779,12 @@ def PlanAttempt(
         status="success",
         knots=knots,
         xi_0=knots[0],
-        q_d=best_q_d,
+        q_d=best_s1.q_d,
         objective=best["objective"],
         terms=best["terms"],
         displacements={b: pT[b][0] - p0[b][0] for b in names},
         max_ee_drift=max(_ToolDrift(ctx, q, x_f) for q in knots),
-        xi_0_source=best_source,
+        xi_0_source=best_s1.source,
         solver=best["solver"],
         solver_status=best["status"],
         solve_time_s=elapsed,

@@ -9,6 +9,7 @@ import dataclasses as dc
 import numpy as np
 from pydrake.math import RotationMatrix
 from pydrake.multibody.inverse_kinematics import InverseKinematics
+from pydrake.multibody.tree import JacobianWrtVariable
 from pydrake.solvers import SnoptSolver, Solve
 
 from incapability.models import TOOL_FRAME
@@ -100,3 +101,36 @@ def SolveIk(planning_scene, context, problem: IkProblem) -> IkResult:
             f"infeasible {', '.join(names) or 'unknown'}",
         )
     return IkResult(True, result.GetSolution(q), "success")
+
+
+def MaxToolForce(plant, context, q, direction, joints) -> float:
+    """The largest static force f the tool frame can exert along
+    ``direction`` at configuration q, holding the arm against gravity
+    within the effort limits of ``joints`` (joint names).
+
+    Holding and pushing needs τ = −τ_g(q) + J(q)ᵀ d f; for each joint i,
+    |τ_i| ≤ τ_max,i bounds f by (τ_max,i + sgn(a_i) τ_g,i) / |a_i| with
+    a = Jᵀ d. Joints not listed (base, torso) are taken as strong enough.
+    """
+    plant.SetPositions(context, q)
+    d = np.asarray(direction, dtype=float)
+    d = d / np.linalg.norm(d)
+    tau_g = plant.CalcGravityGeneralizedForces(context)
+    J = plant.CalcJacobianTranslationalVelocity(
+        context,
+        JacobianWrtVariable.kV,
+        plant.GetFrameByName(TOOL_FRAME),
+        np.zeros(3),
+        plant.world_frame(),
+        plant.world_frame(),
+    )
+    a = J.T @ d
+    f = np.inf
+    for name in joints:
+        joint = plant.GetJointByName(name)
+        i = joint.velocity_start()
+        if abs(a[i]) < 1e-12:
+            continue
+        effort = plant.GetJointActuatorByName(name).effort_limit()
+        f = min(f, (effort + np.sign(a[i]) * tau_g[i]) / abs(a[i]))
+    return float(f)

@@ -42,3 +42,70 @@ def test_unknown_task_is_a_usage_error(tmp_path):
     assert "unknown task 'lfit'" in result.stderr
     assert "Traceback" not in result.stderr
     assert not (tmp_path / "x.html").exists()
+
+
+def test_plan_writes_the_documented_json(tmp_path):
+    import json
+
+    from pydrake.multibody.parsing import Parser
+    from pydrake.multibody.plant import MultibodyPlant
+
+    out = tmp_path / "lift.json"
+    result = _Run("plan", "lift", "--json", str(out), "--knots", "6")
+    assert result.returncode == 0, result.stderr
+    plan = json.loads(out.read_text())
+    for key in (
+        "schema_version task model_file package_xml position_names knots "
+        "ee_frame body_frames x_f x_d cost distance k lambda alpha objective "
+        "solve_time_s seeds_tried success status"
+    ).split():
+        assert key in plan, key
+    assert plan["success"] and plan["task"] == "lift"
+    assert len(plan["knots"]) == 6
+    assert plan["body_frames"] == {
+        "base": "base",
+        "shoulder": "shoulder",
+        "elbow": "elbow",
+    }
+    # The model file loads in a bare pydrake Parser and matches the names.
+    plant = MultibodyPlant(0.0)
+    parser = Parser(plant)
+    parser.package_map().AddPackageXml(plan["package_xml"])
+    parser.AddModels(plan["model_file"])
+    plant.Finalize()
+    assert list(plant.GetPositionNames()) == plan["position_names"]
+
+
+def test_plan_rejects_bad_options(tmp_path):
+    result = _Run("plan", "lift", "--cost", "nope")
+    assert result.returncode == 2 and "invalid choice" in result.stderr
+    result = _Run("plan", "lift", "--lam", "-1")
+    assert result.returncode == 2 and "lam" in result.stderr
+    assert "Traceback" not in result.stderr
+
+
+def test_compare_writes_tables_and_figures(tmp_path):
+    result = _Run("compare", "--tasks", "lift", "--out", str(tmp_path))
+    assert result.returncode == 0, result.stderr
+    assert (tmp_path / "comparison.csv").read_text().count("\n") == 10
+    assert "| lift | ee | proj |" in (tmp_path / "comparison.md").read_text()
+    png = (tmp_path / "lift.png").read_bytes()
+    assert png.startswith(b"\x89PNG") and len(png) > 20_000
+
+
+def test_sweep_grid_and_alpha_has_no_effect(tmp_path):
+    result = _Run("sweep", "--task", "lift", "--out", str(tmp_path))
+    assert result.returncode == 0, result.stderr
+    lines = (tmp_path / "sweep_lift_ee_proj.csv").read_text().splitlines()
+    assert len(lines) == 1 + 5 * 5
+    header = lines[0].split(",")
+    rows = [
+        dict(zip(header, line.split(","), strict=True)) for line in lines[1:]
+    ]
+    # α is a constant of the objective: within one λ, the motion is the same
+    # and the objective shifts by α.
+    by_lam = {}
+    for row in rows:
+        by_lam.setdefault(row["lam"], []).append(row)
+    for same_lam in by_lam.values():
+        assert len({row["elbow_dz"] for row in same_lam}) == 1

@@ -54,3 +54,29 @@ def test_failure_is_physical(task, capable):
         assert moved > 0.05
     else:
         assert moved < 0.005
+
+
+def test_max_tool_force_by_hand():
+    from pydrake.multibody.plant import MultibodyPlant
+
+    from incapability.models import ARM_JOINTS
+    from incapability.systems.kinematics import MaxToolForce
+
+    plant = MultibodyPlant(0.0)
+    scene.AddRobot(plant)
+    plant.Finalize()
+    # All joints at zero, arm straight along x: a force along +y at the tool
+    # loads only the shoulder pan (vertical axis, 1.001 m lever, no gravity).
+    q = np.zeros(plant.num_positions())
+    f = MaxToolForce(
+        plant, plant.CreateDefaultContext(), q, [0, 1, 0], ARM_JOINTS
+    )
+    assert f == pytest.approx(30.0 / 1.001)
+
+
+def test_lift_is_beyond_the_arms_strength():
+    scenario = LoadScenario("lift")
+    strength = scene.TaskStrength(scenario)
+    assert (
+        scenario.capable.mass * 9.81 < strength < scenario.incapable.mass * 9.81
+    )
