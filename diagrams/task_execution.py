@@ -1,9 +1,9 @@
 """A diagram in which the robot tracks a commanded trajectory in physics.
 
-The plant is discrete (1 ms). The controller is inverse dynamics on a
-robot-only plant (it includes gravity compensation and knows nothing of the
-task object), saturated at each actuator's effort limit, so that what the
-robot can and cannot do is decided by physics.
+The plant is discrete (1 ms). The controller (diagrams/controller.py) is
+joint PD with gravity compensation from a robot-only plant, saturated at
+each actuator's effort limit, so that what the robot can and cannot do is
+decided by physics.
 """
 
 import dataclasses as dc
@@ -16,17 +16,15 @@ from pydrake.multibody.plant import (
     MultibodyPlantConfig,
 )
 from pydrake.systems.analysis import Simulator
-from pydrake.systems.controllers import InverseDynamicsController
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import (
-    MatrixGain,
-    Saturation,
-    TrajectorySource,
-)
+from pydrake.systems.primitives import TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
+from incapability.diagrams.controller import (
+    ControllerGains,
+    MakeRobotController,
+)
 from incapability.diagrams.scene import (
-    AddRobot,
     AddRobotAndScene,
     ApplyObjectVariant,
     FreePositions,
@@ -42,76 +40,25 @@ from incapability.systems.kinematics import IkProblem, SolveIk
 TIME_STEP = 1e-3
 
 
-@dc.dataclass
-class ControllerGains:
-    """Gains of the inverse dynamics controller, per joint group."""
-
-    # Position gain of the arm, base and torso joints, 1/s².
-    kp: float = 100.0
-    # Position gain of the fingers, 1/s² (high: they squeeze at the limit).
-    kp_fingers: float = 40000.0
-
-
-def MakeControllerPlant() -> MultibodyPlant:
-    """The robot alone, finalized: the controller's model of itself."""
-    plant = MultibodyPlant(0.0)
-    AddRobot(plant)
-    plant.Finalize()
-    return plant
-
-
 def AddRobotController(
     builder: DiagramBuilder,
     plant: MultibodyPlant,
     robot,
+    q_nominal: np.ndarray,
     *,
     gains: ControllerGains | None = None,
 ):
-    """Adds inverse dynamics control with effort saturation.
-
-    Returns the controller; its ``desired_state`` input is still to be
-    connected. The commanded generalized forces τ = M(q)(kp e + kd ė) + C(q,
-    v)v − τ_g(q) are mapped to actuators and clipped at each actuator's
-    effort limit (``<effort>`` in the SDFormat file).
-    """
-    gains = gains or ControllerGains()
-    control_plant = MakeControllerPlant()
-    n = control_plant.num_velocities()
-    kp = np.full(n, gains.kp)
-    for name in FINGER_JOINTS:
-        kp[control_plant.GetJointByName(name).velocity_start()] = (
-            gains.kp_fingers
-        )
-    kd = 2.0 * np.sqrt(kp)
-    controller = builder.AddNamedSystem(
-        "controller",
-        InverseDynamicsController(
-            control_plant, kp, np.zeros(n), kd, has_reference_acceleration=False
-        ),
-    )
-    # Generalized forces -> actuation (B is a permutation for this robot).
-    B = control_plant.MakeActuationMatrix()
-    to_actuation = builder.AddNamedSystem("to_actuation", MatrixGain(B.T))
-    effort = np.array(
-        [
-            control_plant.get_joint_actuator(i).effort_limit()
-            for i in control_plant.GetJointActuatorIndices()
-        ]
-    )
-    saturation = builder.AddNamedSystem(
-        "saturation", Saturation(-effort, effort)
-    )
-    builder.Connect(
-        controller.get_output_port_generalized_force(),
-        to_actuation.get_input_port(),
-    )
-    builder.Connect(to_actuation.get_output_port(), saturation.get_input_port())
-    builder.Connect(
-        saturation.get_output_port(), plant.get_actuation_input_port(robot)
-    )
+    """Adds the robot's controller (see diagrams/controller.py) between the
+    plant's robot state and actuation; returns it. Its ``desired_state``
+    input is still to be connected."""
+    controller = builder.AddSystem(MakeRobotController(q_nominal, gains=gains))
     builder.Connect(
         plant.get_state_output_port(robot),
-        controller.get_input_port_estimated_state(),
+        controller.GetInputPort("estimated_state"),
+    )
+    builder.Connect(
+        controller.GetOutputPort("actuation"),
+        plant.get_actuation_input_port(robot),
     )
     return controller
 
@@ -256,7 +203,7 @@ def SimulateNominalTask(
     builder = DiagramBuilder()
     task_plant = AddTaskPlant(builder, scenario, capable=capable, X_WO=X_WO)
     plant, handles = task_plant.plant, task_plant.handles
-    controller = AddRobotController(builder, plant, handles.robot)
+    controller = AddRobotController(builder, plant, handles.robot, q_f)
     fingers = [
         plant.GetJointByName(n, handles.robot).position_start()
         for n in FINGER_JOINTS
@@ -277,7 +224,7 @@ def SimulateNominalTask(
         ),
     )
     builder.Connect(
-        source.get_output_port(), controller.get_input_port_desired_state()
+        source.get_output_port(), controller.GetInputPort("desired_state")
     )
     diagram = builder.Build()
     simulator = Simulator(diagram)

@@ -6,10 +6,10 @@
 lift:
   name: lift
   attempt: lift the cup 0.2 m off the table
-  reason: the cup (10 kg) is too heavy for the arm's effort limits
+  reason: the cup (15 kg) is too heavy for the arm's effort limits
   scene: package://incapability/scenes/lift.sdf
   task_object: {body: cup, joint: free}
-  incapable: {mass: 10.0}
+  incapable: {mass: 15.0}
   capable: {mass: 0.25}
   start_positions:
     torso_lift: 0.05
