@@ -37,7 +37,12 @@ from incapability.models import (
     RobotModelFile,
 )
 from incapability.models.scenario import ObjectVariant, Scenario, ScenarioError
-from incapability.systems.kinematics import IkProblem, MaxToolForce, SolveIk
+from incapability.systems.kinematics import (
+    IkProblem,
+    MaxToolForce,
+    SolveIk,
+    SolveIkFromSeeds,
+)
 
 OBJECT_JOINT_NAME = "task_object_joint"
 
@@ -277,46 +282,24 @@ def SolveTaskConfigurations(
     for name in FINGER_JOINTS:
         index = plant.GetJointByName(name, robot).position_start()
         q_nominal[index] = scenario.gripper_open
-    R_WT = RollPitchYaw(scenario.rpy_f).ToRotationMatrix()
-    best, status = None, "no seed tried"
-    for seed in _Seeds(plant, q_nominal, free, num_seeds):
-        result = SolveIk(
-            planning_scene,
-            context,
-            IkProblem(
-                p_WT=np.asarray(scenario.x_f),
-                q_nominal=q_nominal,
-                q_seed=seed,
-                R_WT=R_WT,
-                free=free,
-            ),
-        )
-        status = result.status
-        if result.success and (
-            best is None
-            or np.linalg.norm(result.q - q_s) < np.linalg.norm(best - q_s)
-        ):
-            best = result.q
-    if best is None:
+    result = SolveIkFromSeeds(
+        planning_scene,
+        context,
+        IkProblem(
+            p_WT=np.asarray(scenario.x_f),
+            q_nominal=q_nominal,
+            R_WT=RollPitchYaw(scenario.rpy_f).ToRotationMatrix(),
+            free=free,
+        ),
+        num_seeds=num_seeds,
+    )
+    if not result.success:
         raise ScenarioError(
             f"scenario {scenario.name!r}: field 'x_f': the tool frame cannot "
             f"reach {list(scenario.x_f)} in orientation rpy_f "
-            f"{list(scenario.rpy_f)} without collision ({status})"
+            f"{list(scenario.rpy_f)} without collision ({result.status})"
         )
-    return TaskConfigurations(q_s=q_s, q_f=best)
-
-
-def _Seeds(plant, q_nominal, free, count, *, seed=0):
-    """q_nominal, then ``count - 1`` configurations with the free joints
-    drawn uniformly within their limits (±π where unbounded)."""
-    rng = np.random.default_rng(seed)
-    lower = np.maximum(plant.GetPositionLowerLimits(), -np.pi)
-    upper = np.minimum(plant.GetPositionUpperLimits(), np.pi)
-    yield q_nominal
-    for _ in range(count - 1):
-        q = q_nominal.copy()
-        q[free] = rng.uniform(lower[free], upper[free])
-        yield q
+    return TaskConfigurations(q_s=q_s, q_f=result.q)
 
 
 def TaskStrength(scenario: Scenario) -> float:

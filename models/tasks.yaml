@@ -17,8 +17,9 @@ lift:
     r_shoulder_lift: 0.0
     r_upper_arm_roll: -1.5
     r_elbow_flex: -1.8
-    r_forearm_roll: 0.0
+    r_forearm_roll: 3.0
     r_wrist_flex: -0.8
+    r_wrist_roll: -1.1
     r_gripper_l_finger: 0.045
     r_gripper_r_finger: 0.045
   x_f: [0.65, -0.20, 0.76]
@@ -27,8 +28,8 @@ lift:
   base_free: false
   gripper_open: 0.045
   gripper_command: 0.015
-  grasp: weld
-  approach_offset: [-0.12, 0.0, 0.0]
+  grasp: ball
+  approach_offset: [-0.08, 0.0, 0.0]
 
 push:
   name: push
@@ -50,8 +51,9 @@ push:
     r_shoulder_lift: 0.0
     r_upper_arm_roll: -1.5
     r_elbow_flex: -1.8
-    r_forearm_roll: 0.0
+    r_forearm_roll: -2.9
     r_wrist_flex: -0.8
+    r_wrist_roll: -1.2
   x_f: [0.78, -0.20, 0.95]
   rpy_f: [0.0, 0.0, 0.0]
   displacement: [0.2, 0.0, 0.0]
@@ -81,8 +83,9 @@ pull:
     r_shoulder_lift: 0.0
     r_upper_arm_roll: -1.5
     r_elbow_flex: -1.8
-    r_forearm_roll: 0.0
+    r_forearm_roll: 3.0
     r_wrist_flex: -0.8
+    r_wrist_roll: -1.0
     r_gripper_l_finger: 0.045
     r_gripper_r_finger: 0.045
   x_f: [0.73, -0.38, 0.90]
@@ -92,7 +95,7 @@ pull:
   gripper_open: 0.04
   gripper_command: -0.008
   grasp: ball
-  approach_offset: [-0.12, 0.0, 0.0]
+  approach_offset: [-0.08, 0.0, 0.0]
 
 pull_down:
   name: pull_down
@@ -114,9 +117,9 @@ pull_down:
     r_shoulder_lift: 0.0
     r_upper_arm_roll: -1.5
     r_elbow_flex: -1.8
-    r_forearm_roll: 0.0
+    r_forearm_roll: -2.9
     r_wrist_flex: -0.8
-    r_wrist_roll: 1.5708
+    r_wrist_roll: 0.3
     r_gripper_l_finger: 0.045
     r_gripper_r_finger: 0.045
   x_f: [0.74, -0.22, 0.95]
@@ -148,8 +151,9 @@ push_sideways:
     r_shoulder_lift: 0.0
     r_upper_arm_roll: -1.5
     r_elbow_flex: -1.8
-    r_forearm_roll: 0.0
+    r_forearm_roll: 0.5
     r_wrist_flex: -0.8
+    r_wrist_roll: 1.3
   x_f: [0.62, 0.02, 0.95]
   rpy_f: [0.0, 0.0, 1.5708]
   displacement: [0.0, 0.2, 0.0]

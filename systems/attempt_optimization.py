@@ -50,6 +50,7 @@ from pydrake.autodiffutils import AutoDiffXd, ExtractGradient, ExtractValue
 from pydrake.math import RotationMatrix
 from pydrake.multibody.inverse_kinematics import (
     MinimumDistanceLowerBoundConstraint,
+    OrientationConstraint,
     PositionConstraint,
 )
 from pydrake.multibody.tree import JacobianWrtVariable
@@ -100,6 +101,10 @@ class AttemptOptions:
     fixed_base_fk: bool = False
     # Tool position tolerance at every knot, m (≤ 1 mm).
     position_tolerance: float = 5e-4
+    # Largest rotation of the tool from its orientation at ξ_0, rad; None
+    # constrains the position only (the paper's Eq. 1 as the issue states
+    # it). A grasping robot needs it: a turning hand levers the object.
+    orientation_tolerance: float | None = None
     # Minimum signed distance between unfiltered geometries, m.
     min_distance: float = 0.005
     # How far the base may turn from ξ_0, rad.
@@ -140,6 +145,9 @@ class AttemptProblem:
     R_WT: RotationMatrix | None = None
     # Further ξ_0 candidates (e.g. the measured configuration).
     initial_configurations: list[np.ndarray] = dc.field(default_factory=list)
+    # Initial guess of ξ_T (e.g. the previous plan's), for every candidate;
+    # None starts from a step along the tool's null space.
+    xi_T_guess: np.ndarray | None = None
 
 
 @dc.dataclass
@@ -188,10 +196,13 @@ def ValidateAttempt(problem: AttemptProblem, options: AttemptOptions):
     if np.linalg.norm(np.subtract(problem.x_d, problem.x_f)) < 1e-6:
         raise ValueError("x_d: must differ from x_f")
     plant = problem.planning_scene.plant
-    for name, q in [("q_reference", problem.q_reference)] + [
+    configurations = [("q_reference", problem.q_reference)] + [
         (f"initial_configurations[{i}]", q)
         for i, q in enumerate(problem.initial_configurations)
-    ]:
+    ]
+    if problem.xi_T_guess is not None:
+        configurations.append(("xi_T_guess", problem.xi_T_guess))
+    for name, q in configurations:
         q = np.asarray(q, dtype=float)
         if q.shape != (plant.num_positions(),) or not np.all(np.isfinite(q)):
             raise ValueError(
@@ -530,11 +541,31 @@ def _Bounds(ctx: _Context, xi_0):
     return np.minimum(lower, xi_0), np.maximum(upper, xi_0)
 
 
-def _AddKnotConstraints(ctx: _Context, prog, q, label):
-    """Tool at x_f (within the tolerance) and collision-free, at knot q."""
+def _ToolRotation(ctx: _Context, q) -> RotationMatrix:
+    ctx.plant.SetPositions(ctx.kinematics._context, q)
+    frame = ctx.plant.GetFrameByName(TOOL_FRAME)
+    return frame.CalcPoseInWorld(ctx.kinematics._context).rotation()
+
+
+def _AddKnotConstraints(ctx: _Context, prog, q, label, R_WT0=None):
+    """Tool at x_f (within the tolerance) and collision-free, at knot q;
+    with R_WT0, the tool's orientation within orientation_tolerance of it."""
     plant, o = ctx.plant, ctx.options
     x_f = np.asarray(ctx.problem.x_f, dtype=float)
     tol = o.position_tolerance
+    if R_WT0 is not None and o.orientation_tolerance is not None:
+        prog.AddConstraint(
+            OrientationConstraint(
+                plant,
+                plant.world_frame(),
+                R_WT0,
+                plant.GetFrameByName(TOOL_FRAME),
+                RotationMatrix(),
+                o.orientation_tolerance,
+                ctx.plant_context,
+            ),
+            q,
+        ).evaluator().set_description(f"tool orientation, {label}")
     prog.AddConstraint(
         PositionConstraint(
             plant,
@@ -623,9 +654,12 @@ def _SolveFinalKnot(ctx: _Context, cost, xi_0, q_d, lower, upper):
     prog.AddCost(cost, q).evaluator().set_description(
         f"similarity c_{o.cost} with d_{o.distance}"
     )
-    _AddKnotConstraints(ctx, prog, q, "final knot")
-    step = _InitialStep(ctx, cost, xi_0, q_d)
-    prog.SetInitialGuess(q, np.clip(xi_0 + step, lower, upper))
+    _AddKnotConstraints(ctx, prog, q, "final knot", _ToolRotation(ctx, xi_0))
+    if ctx.problem.xi_T_guess is not None:
+        guess = np.asarray(ctx.problem.xi_T_guess, dtype=float)
+    else:
+        guess = xi_0 + _InitialStep(ctx, cost, xi_0, q_d)
+    prog.SetInitialGuess(q, np.clip(guess, lower, upper))
     return prog, q, *_Solve(ctx, prog)
 
 
@@ -689,8 +723,9 @@ def _SolveStage2(ctx: _Context, s1: _Stage1):
     prog.AddCost(s1.cost, Q[:, T - 1]).evaluator().set_description(
         f"similarity c_{o.cost} with d_{o.distance}"
     )
+    R_WT0 = _ToolRotation(ctx, xi_0)
     for t in range(T):
-        _AddKnotConstraints(ctx, prog, Q[:, t], f"knot {t + 1}")
+        _AddKnotConstraints(ctx, prog, Q[:, t], f"knot {t + 1}", R_WT0)
     guess = xi_0[:, None] + np.outer(s1.xi_T - xi_0, np.arange(1, T + 1) / T)
     prog.SetInitialGuess(Q, guess)
     result, elapsed, solver_name = _Solve(ctx, prog)

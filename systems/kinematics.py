@@ -134,3 +134,49 @@ def MaxToolForce(plant, context, q, direction, joints) -> float:
         effort = plant.GetJointActuatorByName(name).effort_limit()
         f = min(f, (effort + np.sign(a[i]) * tau_g[i]) / abs(a[i]))
     return float(f)
+
+
+def SolveIkFromSeeds(
+    planning_scene,
+    context,
+    problem: IkProblem,
+    *,
+    num_seeds: int = 8,
+    spread: float | None = None,
+    random_seed: int = 0,
+) -> IkResult:
+    """SolveIk from ``problem.q_seed`` (or q_nominal), then from further
+    seeds with the free joints drawn (with a fixed random seed) uniformly
+    within their limits, or normally around q_nominal with std ``spread``.
+    Returns the successful solution nearest to q_nominal, or the last
+    failure."""
+    plant = planning_scene.plant
+    rng = np.random.default_rng(random_seed)
+    lower = np.maximum(plant.GetPositionLowerLimits(), -np.pi)
+    upper = np.minimum(plant.GetPositionUpperLimits(), np.pi)
+    q_nominal = np.asarray(problem.q_nominal, dtype=float)
+    free = (
+        np.ones(len(q_nominal), dtype=bool)
+        if problem.free is None
+        else np.asarray(problem.free, dtype=bool)
+    )
+    best, last = None, None
+    for i in range(max(num_seeds, 1)):
+        seed = q_nominal.copy() if problem.q_seed is None else problem.q_seed
+        if i > 0:
+            seed = q_nominal.copy()
+            if spread is None:
+                seed[free] = rng.uniform(lower[free], upper[free])
+            else:
+                seed[free] += rng.normal(0.0, spread, free.sum())
+        result = SolveIk(
+            planning_scene, context, dc.replace(problem, q_seed=seed)
+        )
+        last = result
+        if result.success and (
+            best is None
+            or np.linalg.norm(result.q - q_nominal)
+            < np.linalg.norm(best.q - q_nominal)
+        ):
+            best = result
+    return best or last

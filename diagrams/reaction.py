@@ -1,0 +1,443 @@
+"""The reaction diagram: the robot tries the task in physics, notices that
+it is stuck, plans an expressive attempt and performs it (paper Fig. 2).
+
+    sequencer ──desired_state──► controller ──actuation──► plant
+        ▲  ▲                                                 │
+     plan  stuck ◄── detector ◄── contact_results, state ────┤
+        │              │ x_f                                 │
+     planner ◄─────────┴──────────── robot state ◄───────────┘
+
+Everything the robot decides is a System in this Diagram. What the
+environment does is applied by ``SimulateReaction`` between steps: the grasp
+constraint holds the object while the closed gripper is at x_f (see
+AddTaskPlant), and an optional ``give_way_time`` unlocks the object (or
+makes the cup light).
+"""
+
+import dataclasses as dc
+import logging
+
+import numpy as np
+from pydrake.geometry import MeshcatVisualizer, MeshcatVisualizerParams, Role
+from pydrake.math import RollPitchYaw
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import LogVectorOutput
+
+from incapability.diagrams.controller import MakeRobotController
+from incapability.diagrams.scene import (
+    ApplyObjectVariant,
+    FreePositions,
+    MakePlanningScene,
+    SolveTaskConfigurations,
+)
+from incapability.diagrams.task_execution import AddTaskPlant
+from incapability.models import FINGER_JOINTS, TOOL_FRAME
+from incapability.models.scenario import Scenario, ScenarioError
+from incapability.systems.attempt_optimization import AttemptOptions
+from incapability.systems.expressive_attempt_planner import (
+    ExpressiveAttemptPlanner,
+)
+from incapability.systems.kinematics import IkProblem, SolveIkFromSeeds
+from incapability.systems.stuck_detection import DetectorConfig
+from incapability.systems.stuck_object_detector import StuckObjectDetector
+from incapability.systems.task_sequencer import TaskSequencer
+from incapability.systems.task_sequencing import NominalTask, SequencerOptions
+
+log = logging.getLogger(__name__)
+
+
+@dc.dataclass
+class ReactionOptions:
+    """Everything that shapes a reaction run (defaults: the paper's)."""
+
+    # Timing, repetitions and baseline.
+    sequencer: SequencerOptions = dc.field(default_factory=SequencerOptions)
+    # Thresholds of the stuck-object detector.
+    detector: DetectorConfig = dc.field(default_factory=DetectorConfig)
+    # Hyperparameters of the attempt optimization. The robot holds the
+    # object, so the hand may turn by at most 0.1 rad (a turning hand
+    # levers a grasped cup across the table).
+    attempt: AttemptOptions = dc.field(
+        default_factory=lambda: AttemptOptions(orientation_tolerance=0.1)
+    )
+    # How far beyond x_f the attempt keeps pressing toward x_d, m.
+    press_distance: float = 0.015
+    # When the object gives way (unlocks, or the cup turns light), s.
+    give_way_time: float | None = None
+    # How long to simulate after the reaction (or the task) is done, s.
+    settle_time: float = 1.0
+    # Longest simulated time, s.
+    max_duration: float = 40.0
+    # Period of the logged signals, s (50 Hz).
+    log_period: float = 0.02
+
+
+@dc.dataclass
+class Reaction:
+    """The built diagram and the handles a driver needs."""
+
+    diagram: object
+    plant: object
+    scene_graph: object
+    task_plant: object
+    planning_scene: object
+    nominal: NominalTask
+    sequencer: TaskSequencer
+    detector: StuckObjectDetector
+    planner: ExpressiveAttemptPlanner
+    state_logger: object
+    command_logger: object
+    diagnostics_logger: object
+    visualizer: object | None
+    X_WO: object
+
+
+def MakeNominalTask(planning_scene, scenario: Scenario) -> NominalTask:
+    """q_s, q_pre (tool at x_f + approach_offset), q_f and q_goal (tool at
+    x_d nearest q_f, the base moving if the task allows)."""
+    plant = planning_scene.plant
+    robot = planning_scene.handles.robot
+    configurations = SolveTaskConfigurations(planning_scene, scenario)
+    q_f = configurations.q_f
+    context = planning_scene.diagram.CreateDefaultContext()
+    pre = SolveIkFromSeeds(
+        planning_scene,
+        context,
+        IkProblem(
+            p_WT=np.add(scenario.x_f, scenario.approach_offset),
+            q_nominal=q_f,
+            R_WT=RollPitchYaw(scenario.rpy_f).ToRotationMatrix(),
+            free=FreePositions(plant, robot, base=False),
+        ),
+        spread=0.3,
+    )
+    goal = SolveIkFromSeeds(
+        planning_scene,
+        context,
+        IkProblem(
+            p_WT=scenario.x_d,
+            q_nominal=q_f,
+            free=FreePositions(plant, robot, base=scenario.base_free),
+            min_distance=None,
+        ),
+        spread=0.3,
+    )
+    for name, result in (("approach_offset", pre), ("displacement", goal)):
+        if not result.success:
+            raise ScenarioError(
+                f"scenario {scenario.name!r}: field {name!r}: the tool cannot "
+                f"reach it ({result.status})"
+            )
+    fingers = [
+        plant.GetJointByName(n, robot).position_start() for n in FINGER_JOINTS
+    ]
+    return NominalTask(
+        q_s=configurations.q_s,
+        q_pre=pre.q,
+        q_f=q_f,
+        q_goal=goal.q,
+        fingers=fingers,
+        gripper_open=scenario.gripper_open,
+        gripper_command=scenario.gripper_command,
+    )
+
+
+def MakeReactionDiagram(
+    scenario: Scenario,
+    *,
+    capable: bool = False,
+    options: ReactionOptions | None = None,
+    baseline: str | None = None,
+    meshcat=None,
+    plan_function=None,
+) -> Reaction:
+    """Builds the reaction diagram for ``scenario``.
+
+    Args:
+        capable: simulate the capable variant (the task succeeds).
+        options: see ReactionOptions.
+        baseline: None or "repeated-failure" (overrides options).
+        meshcat: a Meshcat to visualize in (None in tests).
+        plan_function: replaces the planner's PlanReaction (fault tests).
+    """
+    options = options or ReactionOptions()
+    if baseline is not None:
+        options = dc.replace(
+            options, sequencer=dc.replace(options.sequencer, baseline=baseline)
+        )
+    planning_scene = MakePlanningScene(scenario)
+    nominal = MakeNominalTask(planning_scene, scenario)
+    planning_context = planning_scene.diagram.CreateDefaultContext()
+    X_WO = planning_scene.plant.GetBodyByName(
+        scenario.task_object.body
+    ).EvalPoseInWorld(
+        planning_scene.plant.GetMyContextFromRoot(planning_context)
+    )
+
+    builder = DiagramBuilder()
+    task_plant = AddTaskPlant(builder, scenario, capable=capable, X_WO=X_WO)
+    plant, handles = task_plant.plant, task_plant.handles
+    robot = handles.robot
+    controller = builder.AddSystem(MakeRobotController(nominal.q_s))
+    sequencer = builder.AddNamedSystem(
+        "sequencer",
+        TaskSequencer(
+            nominal=nominal,
+            velocity_limits=_RobotVelocityLimits(plant, robot),
+            options=options.sequencer,
+        ),
+    )
+    detector = builder.AddNamedSystem(
+        "detector",
+        StuckObjectDetector(
+            plant=plant,
+            robot=robot,
+            object_body=plant.GetBodyByName(
+                handles.object_body_name, handles.scene
+            ),
+            p_WO0=scenario.x_f,
+            x_f=scenario.x_f,
+            x_d=scenario.x_d,
+            config=options.detector,
+        ),
+    )
+    planner_kwargs = {}
+    if plan_function is not None:
+        planner_kwargs["plan_function"] = plan_function
+    planner = builder.AddNamedSystem(
+        "planner",
+        ExpressiveAttemptPlanner(
+            planning_scene=planning_scene,
+            x_d=scenario.x_d,
+            base_free=scenario.base_free,
+            options=options.attempt,
+            press_distance=options.press_distance,
+            R_WT=RollPitchYaw(scenario.rpy_f).ToRotationMatrix(),
+            **planner_kwargs,
+        ),
+    )
+    robot_state = plant.get_state_output_port(robot)
+    builder.Connect(robot_state, controller.GetInputPort("estimated_state"))
+    builder.Connect(
+        controller.GetOutputPort("actuation"),
+        plant.get_actuation_input_port(robot),
+    )
+    desired = sequencer.GetOutputPort("desired_state")
+    builder.Connect(desired, controller.GetInputPort("desired_state"))
+    builder.Connect(robot_state, sequencer.GetInputPort("robot_state"))
+    builder.Connect(robot_state, planner.GetInputPort("robot_state"))
+    builder.Connect(
+        plant.get_contact_results_output_port(),
+        detector.GetInputPort("contact_results"),
+    )
+    builder.Connect(
+        plant.get_state_output_port(), detector.GetInputPort("plant_state")
+    )
+    builder.Connect(desired, detector.GetInputPort("commanded_state"))
+    stuck = detector.GetOutputPort("stuck")
+    builder.Connect(stuck, planner.GetInputPort("stuck"))
+    builder.Connect(stuck, sequencer.GetInputPort("stuck"))
+    builder.Connect(detector.GetOutputPort("x_f"), planner.GetInputPort("x_f"))
+    builder.Connect(
+        sequencer.GetOutputPort("replan_request"),
+        planner.GetInputPort("replan_request"),
+    )
+    builder.Connect(
+        planner.GetOutputPort("plan"), sequencer.GetInputPort("plan")
+    )
+
+    builder.ExportOutput(robot_state, "robot.state")
+    builder.ExportOutput(plant.get_state_output_port(), "plant.state")
+    builder.ExportOutput(desired, "sequencer.desired_state")
+    builder.ExportOutput(sequencer.GetOutputPort("phase"), "sequencer.phase")
+    builder.ExportOutput(stuck, "detector.stuck")
+    builder.ExportOutput(detector.GetOutputPort("x_f"), "detector.x_f")
+    builder.ExportOutput(planner.GetOutputPort("plan"), "planner.plan")
+
+    period = options.log_period
+    state_logger = LogVectorOutput(
+        plant.get_state_output_port(), builder, period
+    )
+    command_logger = LogVectorOutput(desired, builder, period)
+    diagnostics_logger = LogVectorOutput(
+        detector.GetOutputPort("diagnostics"), builder, period
+    )
+    visualizer = None
+    if meshcat is not None:
+        visualizer = MeshcatVisualizer.AddToBuilder(
+            builder,
+            task_plant.scene_graph,
+            meshcat,
+            MeshcatVisualizerParams(role=Role.kIllustration),
+        )
+    diagram = builder.Build()
+    diagram.set_name(f"reaction_{scenario.name}")
+    return Reaction(
+        diagram=diagram,
+        plant=plant,
+        scene_graph=task_plant.scene_graph,
+        task_plant=task_plant,
+        planning_scene=planning_scene,
+        nominal=nominal,
+        sequencer=sequencer,
+        detector=detector,
+        planner=planner,
+        state_logger=state_logger,
+        command_logger=command_logger,
+        diagnostics_logger=diagnostics_logger,
+        visualizer=visualizer,
+        X_WO=X_WO,
+    )
+
+
+def _RobotVelocityLimits(plant, robot) -> np.ndarray:
+    limits = plant.GetVelocityUpperLimits()
+    mask = np.zeros(plant.num_velocities(), dtype=bool)
+    for index in plant.GetJointIndices(robot):
+        joint = plant.get_joint(index)
+        mask[
+            joint.velocity_start() : joint.velocity_start()
+            + joint.num_velocities()
+        ] = True
+    return limits[mask]
+
+
+# Version of the JSON written by `incapability simulate --log`; see README.
+LOG_SCHEMA_VERSION = 1
+# The grasp holds while the closed gripper's tool frame is this close to
+# the object's grasp point, m.
+_GRASP_RADIUS = 0.02
+
+
+class _Environment:
+    """What the world does between steps: the grasp constraint and the
+    object giving way."""
+
+    def __init__(self, reaction: Reaction, scenario, capable, options):
+        self._r = reaction
+        self._scenario = scenario
+        self._variant = scenario.variant(capable)
+        self._give_way_time = options.give_way_time
+        self._gave_way = False
+        self._grasp_active = False
+        plant = reaction.plant
+        handles = reaction.task_plant.handles
+        self._tool = plant.GetFrameByName(TOOL_FRAME, handles.robot)
+        self._object = plant.GetBodyByName(
+            handles.object_body_name, handles.scene
+        )
+        self._p_BG = reaction.X_WO.inverse() @ np.asarray(scenario.x_f)
+        self.grasp_changes: list[tuple[float, bool]] = []
+        self.give_way_at: float | None = None
+
+    def Start(self, context):
+        r = self._r
+        plant_context = r.plant.GetMyMutableContextFromRoot(context)
+        r.plant.SetPositions(
+            plant_context,
+            r.task_plant.handles.robot,
+            r.nominal.Opened(r.nominal.q_s),
+        )
+        ApplyObjectVariant(
+            r.plant, plant_context, r.task_plant.handles, self._variant
+        )
+        if r.task_plant.grasp_constraint is not None:
+            r.plant.SetConstraintActiveStatus(
+                plant_context, r.task_plant.grasp_constraint, False
+            )
+
+    def Step(self, context):
+        r = self._r
+        t = context.get_time()
+        plant_context = r.plant.GetMyMutableContextFromRoot(context)
+        if r.task_plant.grasp_constraint is not None:
+            phase = r.diagram.GetOutputPort("sequencer.phase").Eval(context)
+            q_cmd = r.diagram.GetOutputPort("sequencer.desired_state").Eval(
+                context
+            )
+            closed = np.all(
+                np.abs(q_cmd[r.nominal.fingers] - r.nominal.gripper_command)
+                < 1e-3
+            )
+            p_WT = self._tool.CalcPoseInWorld(plant_context).translation()
+            p_WG = self._object.EvalPoseInWorld(plant_context) @ self._p_BG
+            near = np.linalg.norm(p_WT - p_WG) < _GRASP_RADIUS
+            active = phase != "approach" and closed and near
+            if phase == "approach" and closed and near:
+                # The gripper has closed at x_f: the grasp holds from here.
+                active = t >= r.sequencer.initial_trajectory().end_time() - 1e-9
+            if active != self._grasp_active:
+                r.plant.SetConstraintActiveStatus(
+                    plant_context, r.task_plant.grasp_constraint, active
+                )
+                self._grasp_active = active
+                self.grasp_changes.append((t, active))
+        if (
+            self._give_way_time is not None
+            and not self._gave_way
+            and t >= self._give_way_time
+        ):
+            self._gave_way = True
+            self.give_way_at = t
+            handles = r.task_plant.handles
+            if handles.object_joint_name is not None:
+                r.plant.GetJointByName(handles.object_joint_name).Unlock(
+                    plant_context
+                )
+            if self._scenario.capable.mass is not None:
+                self._object.SetMass(plant_context, self._scenario.capable.mass)
+            log.info(
+                "t = %.3f s: the %s gives way", t, handles.object_body_name
+            )
+
+
+def SimulateReaction(
+    scenario: Scenario,
+    *,
+    capable: bool = False,
+    options: ReactionOptions | None = None,
+    baseline: str | None = None,
+    meshcat=None,
+    record: bool = False,
+    plan_function=None,
+    step: float = 0.01,
+):
+    """Builds and runs the reaction diagram until the reaction (or the task)
+    is done and ``settle_time`` has passed. Returns (reaction, context,
+    environment). With ``record``, a Meshcat recording is published."""
+    options = options or ReactionOptions()
+    reaction = MakeReactionDiagram(
+        scenario,
+        capable=capable,
+        options=options,
+        baseline=baseline,
+        meshcat=meshcat,
+        plan_function=plan_function,
+    )
+    simulator = Simulator(reaction.diagram)
+    context = simulator.get_mutable_context()
+    environment = _Environment(reaction, scenario, capable, options)
+    environment.Start(context)
+    if record and reaction.visualizer is not None:
+        reaction.visualizer.StartRecording()
+    simulator.Initialize()
+    sequencer_context = reaction.sequencer.GetMyContextFromRoot(context)
+    t = 0.0
+    while t < options.max_duration:
+        t = min(t + step, options.max_duration)
+        simulator.AdvanceTo(t)
+        environment.Step(context)
+        s = reaction.sequencer.sequencer_state(sequencer_context)
+        done_at = s.log[-1].start
+        if s.phase == "resumed":
+            done_at = s.trajectory.end_time()
+        if (
+            s.phase in ("hold", "resumed")
+            and t >= done_at + options.settle_time
+        ):
+            break
+    if record and reaction.visualizer is not None:
+        reaction.visualizer.StopRecording()
+        reaction.visualizer.PublishRecording()
+    return reaction, context, environment

@@ -1,0 +1,124 @@
+"""ExpressiveAttemptPlanner: plans the attempt when the task gets stuck."""
+
+import numpy as np
+from pydrake.common.value import Value
+from pydrake.systems.framework import LeafSystem
+
+from incapability.systems.attempt_optimization import AttemptOptions
+from incapability.systems.reaction_planning import AttemptPlan, PlanReaction
+
+
+class ExpressiveAttemptPlanner(LeafSystem):
+    """On the rising edge of ``stuck``, plans the expressive attempt from the
+    measured configuration (``PlanReaction``); when ``replan_request`` asks
+    for repetition k > 1, re-plans from the measured configuration, warm
+    started from the previous plan (receding horizon).
+
+    .. pydrake_system::
+
+        name: ExpressiveAttemptPlanner
+        input_ports:
+        - stuck
+        - x_f
+        - robot_state
+        - replan_request
+        output_ports:
+        - plan
+
+    ``plan`` is an AttemptPlan (plan_id 0 until the first plan). A planning
+    failure gives a plan with ``fallback=True`` and the reason; the
+    simulation goes on. Every plan made is kept (see ``plans``).
+
+    Args:
+        planning_scene: the robot and scene with the task object welded.
+        x_d: the task's goal, world frame.
+        base_free: whether the base may move.
+        options: the attempt's hyperparameters.
+        press_distance: how far beyond x_f the attempt presses, m.
+        R_WT: tool orientation for the IK candidates (None: free).
+        period: update period, s.
+        plan_function: replaces PlanReaction (for fault-injection tests).
+    """
+
+    def __init__(
+        self,
+        *,
+        planning_scene,
+        x_d,
+        base_free: bool,
+        options: AttemptOptions | None = None,
+        press_distance: float = 0.015,
+        R_WT=None,
+        period: float = 0.005,
+        plan_function=PlanReaction,
+    ):
+        LeafSystem.__init__(self)
+        self._scene = planning_scene
+        self._x_d = np.asarray(x_d, dtype=float)
+        self._base_free = base_free
+        self._options = options or AttemptOptions()
+        self._press = press_distance
+        self._R_WT = R_WT
+        self._plan_function = plan_function
+        n = planning_scene.plant.num_positions()
+        self._stuck_port = self.DeclareVectorInputPort("stuck", 1)
+        self._x_f_port = self.DeclareVectorInputPort("x_f", 3)
+        self._robot_state_port = self.DeclareVectorInputPort(
+            "robot_state", 2 * n
+        )
+        self._replan_port = self.DeclareVectorInputPort("replan_request", 1)
+        # All plans so far (the last is the current one).
+        self._plans_index = self.DeclareAbstractState(Value([AttemptPlan()]))
+        self.DeclarePeriodicUnrestrictedUpdateEvent(period, 0.0, self._Update)
+        self.DeclareAbstractOutputPort(
+            "plan",
+            lambda: Value(AttemptPlan()),
+            self._CalcPlan,
+            prerequisites_of_calc={
+                self.abstract_state_ticket(self._plans_index)
+            },
+        )
+
+    def plans(self, context) -> list[AttemptPlan]:
+        """Every plan made so far, in order (the first is an empty plan)."""
+        return context.get_abstract_state(self._plans_index).get_value()
+
+    def _Update(self, context, state):
+        plans = self.plans(context)
+        last = plans[-1]
+        stuck = self._stuck_port.Eval(context)[0] > 0.5
+        request = int(self._replan_port.Eval(context)[0])
+        first = stuck and last.plan_id == 0
+        replan = (
+            stuck
+            and last.plan_id > 0
+            and last.success
+            and request > last.repetition
+        )
+        if not (first or replan):
+            return
+        n = self._scene.plant.num_positions()
+        q = self._robot_state_port.Eval(context)[:n]
+        x_f = self._x_f_port.Eval(context)
+        if replan:
+            # Re-plan for the same failure point, from where the robot is.
+            x_f = last.x_f
+        plan = self._plan_function(
+            self._scene,
+            q_measured=q,
+            x_f=x_f,
+            x_d=self._x_d,
+            base_free=self._base_free,
+            options=self._options,
+            plan_id=last.plan_id + 1,
+            repetition=request if replan else 1,
+            press_distance=self._press,
+            R_WT=self._R_WT,
+            warm_start=last if replan else None,
+        )
+        state.get_mutable_abstract_state(self._plans_index).set_value(
+            plans + [plan]
+        )
+
+    def _CalcPlan(self, context, output):
+        output.set_value(self.plans(context)[-1])

@@ -1,0 +1,123 @@
+"""The decision rule of the stuck-object detector, as a pure function.
+
+The task is *stuck* (paper Sec. 3: the end-effector cannot make progress
+beyond the failure point x_f) when, for at least ``dwell_time``, all hold:
+
+1. the gripper touches the task object (contact force > ``min_contact_force``),
+2. the commanded end-effector leads the actual one toward x_d:
+   (p_WE_cmd − p_WE) · d > ``min_lead``, with d the unit vector of x_d − x_f,
+3. the object does not move: its speed < ``max_object_speed`` and it has
+   moved less than ``max_object_motion`` since the conditions began.
+
+Once stuck, the flag latches; it is *released* (the object gave way) when
+the object moves more than ``release_distance`` from where it was at the
+detection. x_f is the actual end-effector position at the detection.
+"""
+
+import dataclasses as dc
+import math
+
+import numpy as np
+
+
+@dc.dataclass
+class DetectorConfig:
+    """Thresholds of the stuck-object detector."""
+
+    # How long the conditions must hold, s.
+    dwell_time: float = 0.1
+    # Smallest commanded-minus-actual end-effector lead toward x_d, m.
+    min_lead: float = 0.01
+    # Smallest contact force between gripper and object, N.
+    min_contact_force: float = 1.0
+    # Largest object speed that counts as not moving, m/s.
+    max_object_speed: float = 0.01
+    # Largest object motion during the dwell that counts as not moving, m.
+    max_object_motion: float = 0.003
+    # Object motion since the detection that releases the flag, m.
+    release_distance: float = 0.008
+    # Update period of the detector, s.
+    period: float = 0.005
+
+
+@dc.dataclass
+class DetectorObservation:
+    """What the detector sees at one instant (world frame)."""
+
+    time: float
+    # Total force magnitude between gripper bodies and the object, N.
+    contact_force: float
+    # Actual and commanded end-effector positions, m.
+    p_WE: np.ndarray
+    p_WE_cmd: np.ndarray
+    # Unit direction of x_d − x_f.
+    direction: np.ndarray
+    # Position and speed of the tracked object point, m and m/s.
+    p_WO: np.ndarray
+    object_speed: float
+
+
+@dc.dataclass
+class DetectorMemory:
+    """The detector's state between updates."""
+
+    # When the conditions began to hold (NaN: they do not).
+    since: float = math.nan
+    # The object point when the conditions began.
+    p_WO_since: np.ndarray | None = None
+    stuck: bool = False
+    # x_f, the object point and the time at the (last) detection.
+    x_f: np.ndarray | None = None
+    p_WO_detected: np.ndarray | None = None
+    detection_time: float = math.nan
+    # When the object gave way after a detection (NaN: it has not).
+    release_time: float = math.nan
+    # Diagnostics of the last update: contact force, lead, object speed,
+    # object motion (since the conditions began or since the detection).
+    contact_force: float = 0.0
+    lead: float = 0.0
+    object_speed: float = 0.0
+    object_motion: float = 0.0
+
+
+def Lead(obs: DetectorObservation) -> float:
+    """How far the commanded end-effector is ahead of the actual one
+    toward x_d, m."""
+    return float((obs.p_WE_cmd - obs.p_WE) @ obs.direction)
+
+
+def UpdateDetector(
+    memory: DetectorMemory, obs: DetectorObservation, config: DetectorConfig
+) -> DetectorMemory:
+    """Returns the detector's next memory (see the module docstring)."""
+    m = dc.replace(memory)
+    m.contact_force = float(obs.contact_force)
+    m.lead = Lead(obs)
+    m.object_speed = float(obs.object_speed)
+    if m.stuck:
+        m.object_motion = float(np.linalg.norm(obs.p_WO - m.p_WO_detected))
+        if m.object_motion > config.release_distance:
+            m.stuck = False
+            m.release_time = obs.time
+            m.since, m.p_WO_since = math.nan, None
+        return m
+    conditions = (
+        m.contact_force > config.min_contact_force
+        and m.lead > config.min_lead
+        and m.object_speed < config.max_object_speed
+    )
+    if conditions and m.p_WO_since is not None:
+        m.object_motion = float(np.linalg.norm(obs.p_WO - m.p_WO_since))
+        conditions = m.object_motion < config.max_object_motion
+    if not conditions:
+        m.since, m.p_WO_since = math.nan, None
+        return m
+    if m.p_WO_since is None:
+        m.since, m.p_WO_since = obs.time, np.array(obs.p_WO, dtype=float)
+        m.object_motion = 0.0
+    if obs.time - m.since >= config.dwell_time - 1e-9:
+        m.stuck = True
+        m.x_f = np.array(obs.p_WE, dtype=float)
+        m.p_WO_detected = np.array(obs.p_WO, dtype=float)
+        m.detection_time = obs.time
+    return m

@@ -1,0 +1,188 @@
+"""StuckObjectDetector: notices that the task object will not move."""
+
+import numpy as np
+from pydrake.common.value import Value
+from pydrake.multibody.plant import ContactResults
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from incapability.models import GRIPPER_BODIES, TOOL_FRAME
+from incapability.systems.stuck_detection import (
+    DetectorConfig,
+    DetectorMemory,
+    DetectorObservation,
+    UpdateDetector,
+)
+
+# Order of the ``diagnostics`` output.
+DIAGNOSTICS = ("contact_force", "lead", "object_speed", "object_motion")
+
+
+class StuckObjectDetector(LeafSystem):
+    """Declares the task stuck from contact, tracking lead and object motion
+    (rule: ``incapability.systems.stuck_detection``).
+
+    .. pydrake_system::
+
+        name: StuckObjectDetector
+        input_ports:
+        - contact_results
+        - plant_state
+        - commanded_state
+        output_ports:
+        - stuck
+        - x_f
+        - detection_time
+        - diagnostics
+
+    ``plant_state`` is the whole plant's state, ``commanded_state`` the
+    robot's desired [q; v]. ``stuck`` is 1 while the task is stuck (latched
+    until the object gives way); ``x_f`` the actual end-effector position at
+    the detection (NaN before); ``detection_time`` NaN until detected;
+    ``diagnostics`` holds DIAGNOSTICS. Point and hydroelastic contacts count.
+
+    Args:
+        plant: the simulated plant (finalized).
+        robot: the robot's model instance.
+        object_body: the task object's body.
+        p_WO0: the object point to track, at the plant's default pose (e.g.
+            x_f), world frame.
+        x_f, x_d: the task's failure point and goal (for the direction).
+        config: thresholds.
+    """
+
+    def __init__(
+        self,
+        *,
+        plant,
+        robot,
+        object_body,
+        p_WO0,
+        x_f,
+        x_d,
+        config: DetectorConfig | None = None,
+    ):
+        LeafSystem.__init__(self)
+        self._config = config or DetectorConfig()
+        self._plant = plant
+        self._robot = robot
+        self._context = plant.CreateDefaultContext()
+        self._tool = plant.GetFrameByName(TOOL_FRAME, robot)
+        self._object = object_body
+        X_WB0 = object_body.EvalPoseInWorld(self._context)
+        self._p_BO = X_WB0.inverse() @ np.asarray(p_WO0, dtype=float)
+        d = np.asarray(x_d, dtype=float) - np.asarray(x_f, dtype=float)
+        self._direction = d / np.linalg.norm(d)
+        self._gripper = {
+            plant.GetBodyByName(name, robot).index() for name in GRIPPER_BODIES
+        }
+        self._geometry_body = {}
+        for index in list(self._gripper) + [object_body.index()]:
+            for g in plant.GetCollisionGeometriesForBody(plant.get_body(index)):
+                self._geometry_body[g] = index
+        n_robot = plant.num_multibody_states(robot)
+
+        self._contact_results_port = self.DeclareAbstractInputPort(
+            "contact_results", Value(ContactResults())
+        )
+        self._plant_state_port = self.DeclareVectorInputPort(
+            "plant_state", plant.num_multibody_states()
+        )
+        self._commanded_state_port = self.DeclareVectorInputPort(
+            "commanded_state", n_robot
+        )
+        self._memory_index = self.DeclareAbstractState(Value(DetectorMemory()))
+        self.DeclarePeriodicUnrestrictedUpdateEvent(
+            self._config.period, 0.0, self._Update
+        )
+        memory = {self.abstract_state_ticket(self._memory_index)}
+        self.DeclareVectorOutputPort(
+            "stuck", 1, self._CalcStuck, prerequisites_of_calc=memory
+        )
+        self.DeclareVectorOutputPort(
+            "x_f", 3, self._CalcXf, prerequisites_of_calc=memory
+        )
+        self.DeclareVectorOutputPort(
+            "detection_time",
+            1,
+            self._CalcDetectionTime,
+            prerequisites_of_calc=memory,
+        )
+        self.DeclareVectorOutputPort(
+            "diagnostics",
+            len(DIAGNOSTICS),
+            self._CalcDiagnostics,
+            prerequisites_of_calc=memory,
+        )
+
+    def config(self) -> DetectorConfig:
+        return self._config
+
+    def memory(self, context) -> DetectorMemory:
+        """The detector's memory in ``context`` (read-only use)."""
+        return context.get_abstract_state(self._memory_index).get_value()
+
+    def _ContactForce(self, contact_results: ContactResults) -> float:
+        total = 0.0
+        obj = self._object.index()
+        for i in range(contact_results.num_point_pair_contacts()):
+            info = contact_results.point_pair_contact_info(i)
+            pair = {info.bodyA_index(), info.bodyB_index()}
+            if obj in pair and pair & self._gripper:
+                total += np.linalg.norm(info.contact_force())
+        for i in range(contact_results.num_hydroelastic_contacts()):
+            info = contact_results.hydroelastic_contact_info(i)
+            surface = info.contact_surface()
+            pair = {
+                self._geometry_body.get(surface.id_M()),
+                self._geometry_body.get(surface.id_N()),
+            }
+            if obj in pair and pair & self._gripper:
+                total += np.linalg.norm(info.F_Ac_W().translational())
+        return float(total)
+
+    def Observe(self, context) -> DetectorObservation:
+        """What the detector sees in ``context`` (inputs must be connected)."""
+        plant, ctx = self._plant, self._context
+        x = self._plant_state_port.Eval(context)
+        plant.SetPositionsAndVelocities(ctx, x)
+        p_WE = self._tool.CalcPoseInWorld(ctx).translation()
+        X_WB = self._object.EvalPoseInWorld(ctx)
+        p_WO = X_WB @ self._p_BO
+        V_WB = self._object.EvalSpatialVelocityInWorld(ctx)
+        p_BO_W = X_WB.rotation() @ self._p_BO
+        v_WO = V_WB.translational() + np.cross(V_WB.rotational(), p_BO_W)
+        n_q = plant.num_positions(self._robot)
+        q_cmd = self._commanded_state_port.Eval(context)[:n_q]
+        plant.SetPositions(ctx, self._robot, q_cmd)
+        p_WE_cmd = self._tool.CalcPoseInWorld(ctx).translation()
+        return DetectorObservation(
+            time=context.get_time(),
+            contact_force=self._ContactForce(
+                self._contact_results_port.Eval(context)
+            ),
+            p_WE=p_WE,
+            p_WE_cmd=p_WE_cmd,
+            direction=self._direction,
+            p_WO=p_WO,
+            object_speed=float(np.linalg.norm(v_WO)),
+        )
+
+    def _Update(self, context, state):
+        memory = self.memory(context)
+        state.get_mutable_abstract_state(self._memory_index).set_value(
+            UpdateDetector(memory, self.Observe(context), self._config)
+        )
+
+    def _CalcStuck(self, context, output: BasicVector):
+        output.SetAtIndex(0, float(self.memory(context).stuck))
+
+    def _CalcXf(self, context, output: BasicVector):
+        x_f = self.memory(context).x_f
+        output.SetFromVector(np.full(3, np.nan) if x_f is None else x_f)
+
+    def _CalcDetectionTime(self, context, output: BasicVector):
+        output.SetAtIndex(0, self.memory(context).detection_time)
+
+    def _CalcDiagnostics(self, context, output: BasicVector):
+        m = self.memory(context)
+        output.SetFromVector([getattr(m, name) for name in DIAGNOSTICS])
