@@ -1,6 +1,7 @@
-"""The robot's joint controller: PD plus gravity compensation, saturated.
+"""The robot's joint controller: PD plus inverse-dynamics feedforward.
 
-    τ = K (q_d − q) + D (v_d − v) − τ_g(q),   u = clip(Bᵀ τ, ±effort)
+    τ = M(q) a_d + C(q, v) v − τ_g(q) + K (q_d − q) + D (v_d − v),
+    u = clip(Bᵀ τ, ±effort)
 
 K is a joint stiffness (N·m/rad, N/m) per joint group and D gives each
 joint critical damping for its own inertia at the start configuration. The
@@ -8,9 +9,12 @@ gravity model is a robot-only plant: the controller knows nothing of the
 task object, so whether the robot can do the task is decided by physics and
 by the effort limits (``<effort>`` in the SDFormat file).
 
-An inverse dynamics controller (τ = M(q)(kp e + kd ė) + …) was tried first:
-its stiffness M(q)·kp is tiny at the wrist (a 0.25 kg cup bent it by
-0.3 rad at kp = 100 s⁻²) and large at the shoulder.
+The feedforward (Drake's InverseDynamics of the robot-only plant, with the
+desired acceleration a_d of the commanded trajectory) lets the robot track
+fast attempts; the feedback is a joint stiffness. An inverse dynamics
+controller whose feedback is M(q)(kp e + kd ė) was tried first: its
+stiffness M(q)·kp is tiny at the wrist (a 0.25 kg cup bent it by 0.3 rad at
+kp = 100 s⁻²) and large at the shoulder.
 """
 
 import dataclasses as dc
@@ -76,8 +80,9 @@ def _Stiffness(plant, gains: ControllerGains) -> np.ndarray:
 
 
 class RobotController(Diagram):
-    """A Diagram with inputs ``estimated_state`` and ``desired_state`` (the
-    robot's [q; v]) and output ``actuation`` (the robot's actuators).
+    """A Diagram with inputs ``estimated_state``, ``desired_state`` (the
+    robot's [q; v]) and ``desired_acceleration``, and output ``actuation``
+    (the robot's actuators).
 
     It owns its robot-only plant (the gravity model), which must live as
     long as the diagram.
@@ -109,10 +114,10 @@ def MakeRobotController(
 
     builder = DiagramBuilder()
     pid = builder.AddNamedSystem("pd", PidController(K, np.zeros(n), D))
-    gravity = builder.AddNamedSystem(
-        "gravity_compensation",
+    feedforward = builder.AddNamedSystem(
+        "inverse_dynamics",
         InverseDynamics(
-            plant, InverseDynamics.InverseDynamicsMode.kGravityCompensation
+            plant, InverseDynamics.InverseDynamicsMode.kInverseDynamics
         ),
     )
     total = builder.AddNamedSystem("sum", Adder(2, n))
@@ -129,13 +134,18 @@ def MakeRobotController(
     )
     builder.Connect(pid.get_output_port_control(), total.get_input_port(0))
     builder.Connect(
-        gravity.get_output_port_generalized_force(), total.get_input_port(1)
+        feedforward.get_output_port_generalized_force(),
+        total.get_input_port(1),
     )
     builder.Connect(total.get_output_port(), to_actuation.get_input_port())
     builder.Connect(to_actuation.get_output_port(), saturation.get_input_port())
     builder.ExportInput(pid.get_input_port_estimated_state(), "estimated_state")
     builder.ConnectInput(
-        "estimated_state", gravity.get_input_port_estimated_state()
+        "estimated_state", feedforward.get_input_port_estimated_state()
+    )
+    builder.ExportInput(
+        feedforward.get_input_port_desired_acceleration(),
+        "desired_acceleration",
     )
     builder.ExportInput(pid.get_input_port_desired_state(), "desired_state")
     builder.ExportOutput(saturation.get_output_port(), "actuation")

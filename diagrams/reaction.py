@@ -27,18 +27,15 @@ from pydrake.systems.primitives import LogVectorOutput
 from incapability.diagrams.controller import MakeRobotController
 from incapability.diagrams.scene import (
     ApplyObjectVariant,
-    FreePositions,
     MakePlanningScene,
-    SolveTaskConfigurations,
 )
-from incapability.diagrams.task_execution import AddTaskPlant
-from incapability.models import FINGER_JOINTS, TOOL_FRAME
-from incapability.models.scenario import Scenario, ScenarioError
+from incapability.diagrams.task_execution import AddTaskPlant, MakeNominalTask
+from incapability.models import TOOL_FRAME
+from incapability.models.scenario import Scenario
 from incapability.systems.attempt_optimization import AttemptOptions
 from incapability.systems.expressive_attempt_planner import (
     ExpressiveAttemptPlanner,
 )
-from incapability.systems.kinematics import IkProblem, SolveIkFromSeeds
 from incapability.systems.stuck_detection import DetectorConfig
 from incapability.systems.stuck_object_detector import StuckObjectDetector
 from incapability.systems.task_sequencer import TaskSequencer
@@ -91,56 +88,6 @@ class Reaction:
     diagnostics_logger: object
     visualizer: object | None
     X_WO: object
-
-
-def MakeNominalTask(planning_scene, scenario: Scenario) -> NominalTask:
-    """q_s, q_pre (tool at x_f + approach_offset), q_f and q_goal (tool at
-    x_d nearest q_f, the base moving if the task allows)."""
-    plant = planning_scene.plant
-    robot = planning_scene.handles.robot
-    configurations = SolveTaskConfigurations(planning_scene, scenario)
-    q_f = configurations.q_f
-    context = planning_scene.diagram.CreateDefaultContext()
-    pre = SolveIkFromSeeds(
-        planning_scene,
-        context,
-        IkProblem(
-            p_WT=np.add(scenario.x_f, scenario.approach_offset),
-            q_nominal=q_f,
-            R_WT=RollPitchYaw(scenario.rpy_f).ToRotationMatrix(),
-            free=FreePositions(plant, robot, base=False),
-        ),
-        spread=0.3,
-    )
-    goal = SolveIkFromSeeds(
-        planning_scene,
-        context,
-        IkProblem(
-            p_WT=scenario.x_d,
-            q_nominal=q_f,
-            free=FreePositions(plant, robot, base=scenario.base_free),
-            min_distance=None,
-        ),
-        spread=0.3,
-    )
-    for name, result in (("approach_offset", pre), ("displacement", goal)):
-        if not result.success:
-            raise ScenarioError(
-                f"scenario {scenario.name!r}: field {name!r}: the tool cannot "
-                f"reach it ({result.status})"
-            )
-    fingers = [
-        plant.GetJointByName(n, robot).position_start() for n in FINGER_JOINTS
-    ]
-    return NominalTask(
-        q_s=configurations.q_s,
-        q_pre=pre.q,
-        q_f=q_f,
-        q_goal=goal.q,
-        fingers=fingers,
-        gripper_open=scenario.gripper_open,
-        gripper_command=scenario.gripper_command,
-    )
 
 
 def MakeReactionDiagram(
@@ -225,6 +172,10 @@ def MakeReactionDiagram(
     )
     desired = sequencer.GetOutputPort("desired_state")
     builder.Connect(desired, controller.GetInputPort("desired_state"))
+    builder.Connect(
+        sequencer.GetOutputPort("desired_acceleration"),
+        controller.GetInputPort("desired_acceleration"),
+    )
     builder.Connect(robot_state, sequencer.GetInputPort("robot_state"))
     builder.Connect(robot_state, planner.GetInputPort("robot_state"))
     builder.Connect(
@@ -441,3 +392,131 @@ def SimulateReaction(
         reaction.visualizer.StopRecording()
         reaction.visualizer.PublishRecording()
     return reaction, context, environment
+
+
+def _Finite(x):
+    x = float(x)
+    return x if np.isfinite(x) else None
+
+
+def ReactionLog(
+    scenario: Scenario,
+    reaction: Reaction,
+    context,
+    environment: _Environment,
+    *,
+    capable: bool,
+    options: ReactionOptions,
+) -> dict:
+    """The documented JSON of a reaction run (schema in the README)."""
+    from incapability.models import BODY_FRAMES, PackageXml, RobotModelFile
+
+    plant = reaction.plant
+    handles = reaction.task_plant.handles
+    robot = handles.robot
+    states = reaction.state_logger.FindLog(context)
+    commands = reaction.command_logger.FindLog(context)
+    diagnostics = reaction.diagnostics_logger.FindLog(context)
+    times = states.sample_times()
+    scratch = plant.CreateDefaultContext()
+    body = plant.GetBodyByName(handles.object_body_name, handles.scene)
+    tool = plant.GetFrameByName(TOOL_FRAME, robot)
+    plant.SetPositionsAndVelocities(scratch, states.data()[:, 0])
+    p_BG = body.EvalPoseInWorld(scratch).inverse() @ np.asarray(scenario.x_f)
+    positions, object_positions, tool_positions = [], [], []
+    for i in range(len(times)):
+        plant.SetPositionsAndVelocities(scratch, states.data()[:, i])
+        positions.append(plant.GetPositions(scratch, robot))
+        object_positions.append(body.EvalPoseInWorld(scratch) @ p_BG)
+        tool_positions.append(tool.CalcPoseInWorld(scratch).translation())
+    object_positions = np.array(object_positions)
+    tool_positions = np.array(tool_positions)
+    sequencer = reaction.sequencer.sequencer_state(
+        reaction.sequencer.GetMyContextFromRoot(context)
+    )
+    memory = reaction.detector.memory(
+        reaction.detector.GetMyContextFromRoot(context)
+    )
+    plans = reaction.planner.plans(
+        reaction.planner.GetMyContextFromRoot(context)
+    )[1:]
+    end = context.get_time()
+    phases = [
+        {
+            "name": p.name,
+            "start": p.start,
+            "end": end if p.end is None else p.end,
+        }
+        for p in sequencer.log
+    ]
+    reacting = np.zeros(len(times), dtype=bool)
+    for p in phases:
+        if p["name"].startswith(("attempt", "rewind")):
+            reacting |= (times >= p["start"]) & (times <= p["end"])
+    x_f = memory.x_f
+    drift = None
+    if x_f is not None and reacting.any():
+        drift = float(
+            np.max(np.linalg.norm(tool_positions[reacting] - x_f, axis=1))
+        )
+    return {
+        "schema_version": LOG_SCHEMA_VERSION,
+        "task": scenario.name,
+        "variant": "capable" if capable else "incapable",
+        "baseline": options.sequencer.baseline,
+        "model_file": RobotModelFile(),
+        "package_xml": PackageXml(),
+        "position_names": list(
+            reaction.planning_scene.plant.GetPositionNames()
+        ),
+        "ee_frame": TOOL_FRAME,
+        "body_frames": dict(BODY_FRAMES),
+        "object_body": handles.object_body_name,
+        "times": [float(t) for t in times],
+        "positions": [[float(v) for v in q] for q in positions],
+        "commanded_positions": [
+            [float(v) for v in x[: plant.num_positions(robot)]]
+            for x in commands.data().T
+        ],
+        "object_positions": [[float(v) for v in p] for p in object_positions],
+        "ee_positions": [[float(v) for v in p] for p in tool_positions],
+        "detector": {
+            "names": ["contact_force", "lead", "object_speed", "object_motion"],
+            "values": [[float(v) for v in d] for d in diagnostics.data().T],
+        },
+        "detection_time": _Finite(memory.detection_time),
+        "release_time": _Finite(memory.release_time),
+        "x_f": None if x_f is None else [float(v) for v in x_f],
+        "x_f_scenario": [float(v) for v in scenario.x_f],
+        "x_d": [float(v) for v in scenario.x_d],
+        "plans": [
+            {
+                "plan_id": p.plan_id,
+                "repetition": p.repetition,
+                "success": p.success,
+                "fallback": p.fallback,
+                "status": p.status,
+                "xi_0_source": p.xi_0_source,
+                "planning_time_s": p.planning_time_s,
+                "knots": [[float(v) for v in q] for q in p.knots],
+            }
+            for p in plans
+        ],
+        "phases": phases,
+        "give_way_time": _Finite(
+            np.nan
+            if environment.give_way_at is None
+            else environment.give_way_at
+        ),
+        "grasp_changes": [[t, bool(a)] for t, a in environment.grasp_changes],
+        "max_ee_drift_attempt": drift,
+        "max_object_displacement": float(
+            np.max(
+                np.linalg.norm(object_positions - object_positions[0], axis=1)
+            )
+        ),
+        "final_ee_error": float(
+            np.linalg.norm(tool_positions[-1] - scenario.x_d)
+        ),
+        "sim_time": end,
+    }

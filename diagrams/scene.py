@@ -21,7 +21,9 @@ from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, MultibodyPlant
 from pydrake.multibody.tree import (
     ModelInstanceIndex,
     PrismaticJoint,
+    PrismaticSpring,
     RevoluteJoint,
+    RevoluteSpring,
     WeldJoint,
 )
 from pydrake.systems.framework import DiagramBuilder
@@ -40,7 +42,6 @@ from incapability.models.scenario import ObjectVariant, Scenario, ScenarioError
 from incapability.systems.kinematics import (
     IkProblem,
     MaxToolForce,
-    SolveIk,
     SolveIkFromSeeds,
 )
 
@@ -93,8 +94,8 @@ def AddRobotAndScene(
     Args:
         plant: an unfinalized plant registered with a SceneGraph.
         scenario: the task.
-        variant: the object's variant; its damping is set here (locking and
-            mass are context values, see ApplyObjectVariant).
+        variant: the object's variant; its damping and spring are set here
+            (locking and mass are context values, see ApplyObjectVariant).
         weld_object: weld the object where the scene puts it (planning).
     """
     robot = AddRobot(plant)
@@ -124,8 +125,9 @@ def AddRobotAndScene(
             axis /= np.linalg.norm(axis)
             lower, upper = obj.limits or [-np.inf, np.inf]
             damping = variant.damping if variant else 0.0
-            cls = PrismaticJoint if obj.joint == "prismatic" else RevoluteJoint
-            plant.AddJoint(
+            prismatic = obj.joint == "prismatic"
+            cls = PrismaticJoint if prismatic else RevoluteJoint
+            joint = plant.AddJoint(
                 cls(
                     OBJECT_JOINT_NAME,
                     parent,
@@ -136,6 +138,9 @@ def AddRobotAndScene(
                     damping,
                 )
             )
+            if variant is not None and variant.stiffness > 0:
+                spring = PrismaticSpring if prismatic else RevoluteSpring
+                plant.AddForceElement(spring(joint, 0.0, variant.stiffness))
             joint_name = OBJECT_JOINT_NAME
     return TaskHandles(robot, scene, obj.body, joint_name)
 

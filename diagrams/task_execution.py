@@ -17,7 +17,7 @@ from pydrake.multibody.plant import (
 )
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import TrajectorySource
+from pydrake.systems.primitives import ConstantVectorSource, TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
 from incapability.diagrams.controller import (
@@ -34,7 +34,8 @@ from incapability.diagrams.scene import (
 )
 from incapability.models import FINGER_JOINTS, TOOL_FRAME
 from incapability.models.scenario import Scenario, ScenarioError
-from incapability.systems.kinematics import IkProblem, SolveIk
+from incapability.systems.kinematics import IkProblem, SolveIkFromSeeds
+from incapability.systems.task_sequencing import NominalTask
 
 # Time step of the simulated plant, s.
 TIME_STEP = 1e-3
@@ -145,34 +146,62 @@ class NominalTaskResult:
     object_displacement: np.ndarray
     # Final tool frame position minus x_f, m.
     tool_displacement: np.ndarray
-    # The tool target the command went to (x_f + scale · displacement).
+    # The tool target the command went to (x_d).
     target: np.ndarray
 
 
-def NominalTaskCommand(planning_scene, scenario, q_f):
-    """Joint-space command of the nominal task: q at x_f + s (x_d − x_f).
-
-    The arm alone moves (base and torso stay), with s the largest of 1,
-    0.75, 0.5 that the arm reaches. Returns (q_goal, target).
-    """
+def MakeNominalTask(planning_scene, scenario: Scenario) -> NominalTask:
+    """q_s, q_pre (tool at x_f + approach_offset), q_f and q_goal (tool at
+    x_d nearest q_f, the base moving if the task allows)."""
     plant = planning_scene.plant
     robot = planning_scene.handles.robot
+    configurations = SolveTaskConfigurations(planning_scene, scenario)
+    q_f = configurations.q_f
     context = planning_scene.diagram.CreateDefaultContext()
-    free = FreePositions(plant, robot, base=False)
-    for scale in (1.0, 0.75, 0.5):
-        target = np.asarray(scenario.x_f) + scale * np.asarray(
-            scenario.displacement
-        )
-        result = SolveIk(
-            planning_scene,
-            context,
-            IkProblem(p_WT=target, q_nominal=q_f, free=free, min_distance=None),
-        )
-        if result.success:
-            return result.q, target
-    raise ScenarioError(
-        f"scenario {scenario.name!r}: the arm cannot move the tool from x_f "
-        f"toward x_d (not even half of 'displacement')"
+    pre = SolveIkFromSeeds(
+        planning_scene,
+        context,
+        IkProblem(
+            p_WT=np.add(scenario.x_f, scenario.approach_offset),
+            q_nominal=q_f,
+            R_WT=RollPitchYaw(scenario.rpy_f).ToRotationMatrix(),
+            free=FreePositions(plant, robot, base=False),
+        ),
+        spread=0.3,
+    )
+    goal = SolveIkFromSeeds(
+        planning_scene,
+        context,
+        IkProblem(
+            p_WT=scenario.x_d,
+            q_nominal=q_f,
+            R_WT=(
+                RollPitchYaw(scenario.rpy_d).ToRotationMatrix()
+                if scenario.rpy_d
+                else None
+            ),
+            free=FreePositions(plant, robot, base=scenario.base_free),
+            min_distance=None,
+        ),
+        spread=0.3,
+    )
+    for name, result in (("approach_offset", pre), ("displacement", goal)):
+        if not result.success:
+            raise ScenarioError(
+                f"scenario {scenario.name!r}: field {name!r}: the tool cannot "
+                f"reach it ({result.status})"
+            )
+    fingers = [
+        plant.GetJointByName(n, robot).position_start() for n in FINGER_JOINTS
+    ]
+    return NominalTask(
+        q_s=configurations.q_s,
+        q_pre=pre.q,
+        q_f=q_f,
+        q_goal=goal.q,
+        fingers=fingers,
+        gripper_open=scenario.gripper_open,
+        gripper_command=scenario.gripper_command,
     )
 
 
@@ -191,8 +220,8 @@ def SimulateNominalTask(
     object must stay put, the capable variant's must follow.
     """
     planning_scene = MakePlanningScene(scenario)
-    q_f = SolveTaskConfigurations(planning_scene, scenario).q_f
-    q_goal, target = NominalTaskCommand(planning_scene, scenario, q_f)
+    nominal = MakeNominalTask(planning_scene, scenario)
+    q_f, q_goal, target = nominal.q_f, nominal.q_goal, scenario.x_d
     planning_context = planning_scene.diagram.CreateDefaultContext()
     X_WO = planning_scene.plant.GetBodyByName(
         scenario.task_object.body
@@ -225,6 +254,13 @@ def SimulateNominalTask(
     )
     builder.Connect(
         source.get_output_port(), controller.GetInputPort("desired_state")
+    )
+    # The command is piecewise linear: no acceleration feedforward.
+    zero = builder.AddNamedSystem(
+        "zero_acceleration", ConstantVectorSource(np.zeros(len(q_f)))
+    )
+    builder.Connect(
+        zero.get_output_port(), controller.GetInputPort("desired_acceleration")
     )
     diagram = builder.Build()
     simulator = Simulator(diagram)

@@ -34,6 +34,9 @@ class ObjectVariant:
     locked: bool = False
     # Viscous damping of the object's joint, N·s/m or N·m·s/rad.
     damping: float = 0.0
+    # A spring pulling the joint back to 0 (a lever's return spring),
+    # N/m or N·m/rad; 0 for none.
+    stiffness: float = 0.0
 
 
 @dc.dataclass
@@ -84,6 +87,9 @@ class Scenario:
     displacement: list[float] = dc.field(
         default_factory=lambda: [0.0, 0.0, 0.2]
     )
+    # Gripper orientation at x_d had the task succeeded, roll-pitch-yaw of
+    # R_WTool, rad (a lever turns the hand with it); empty leaves it free.
+    rpy_d: list[float] = dc.field(default_factory=list)
     # Whether the base may move (base_x, base_y, base_yaw).
     base_free: bool = False
     # Finger joint position on arrival at x_f, m (0 is closed).
@@ -130,6 +136,8 @@ def ValidateScenario(scenario: Scenario, where: str = "<scenario>"):
     _CheckVector(scenario.x_f, 3, where, "x_f")
     _CheckVector(scenario.rpy_f, 3, where, "rpy_f")
     _CheckVector(scenario.displacement, 3, where, "displacement")
+    if scenario.rpy_d:
+        _CheckVector(scenario.rpy_d, 3, where, "rpy_d")
     _CheckVector(scenario.approach_offset, 3, where, "approach_offset")
     _Check(
         np.linalg.norm(scenario.displacement) > 1e-3,
@@ -178,12 +186,13 @@ def ValidateScenario(scenario: Scenario, where: str = "<scenario>"):
                 f"{name}.mass",
                 f"a positive mass in kg, got {v.mass!r}",
             )
-        _Check(
-            math.isfinite(v.damping) and v.damping >= 0,
-            where,
-            f"{name}.damping",
-            "a damping >= 0",
-        )
+        for field in ("damping", "stiffness"):
+            _Check(
+                math.isfinite(getattr(v, field)) and getattr(v, field) >= 0,
+                where,
+                f"{name}.{field}",
+                f"a finite {field} >= 0",
+            )
     for joint, value in scenario.start_positions.items():
         _Check(
             math.isfinite(value),

@@ -14,9 +14,9 @@ lift:
   start_positions:
     torso_lift: 0.05
     r_shoulder_pan: -0.6
-    r_shoulder_lift: 0.0
+    r_shoulder_lift: -0.3
     r_upper_arm_roll: -1.5
-    r_elbow_flex: -1.8
+    r_elbow_flex: -2.1
     r_forearm_roll: 3.0
     r_wrist_flex: -0.8
     r_wrist_roll: -1.1
@@ -48,9 +48,9 @@ push:
   start_positions:
     torso_lift: 0.1
     r_shoulder_pan: -0.6
-    r_shoulder_lift: 0.0
+    r_shoulder_lift: -0.3
     r_upper_arm_roll: -1.5
-    r_elbow_flex: -1.8
+    r_elbow_flex: -2.1
     r_forearm_roll: -2.9
     r_wrist_flex: -0.8
     r_wrist_roll: -1.2
@@ -80,9 +80,9 @@ pull:
   start_positions:
     torso_lift: 0.05
     r_shoulder_pan: -0.6
-    r_shoulder_lift: 0.0
+    r_shoulder_lift: -0.3
     r_upper_arm_roll: -1.5
-    r_elbow_flex: -1.8
+    r_elbow_flex: -2.1
     r_forearm_roll: 3.0
     r_wrist_flex: -0.8
     r_wrist_roll: -1.0
@@ -90,7 +90,8 @@ pull:
     r_gripper_r_finger: 0.045
   x_f: [0.73, -0.38, 0.90]
   rpy_f: [0.0, 0.0, 0.0]
-  displacement: [-0.2, 0.0, 0.0]
+  # 0.2 m toward the robot along the handle's arc about the hinge.
+  displacement: [-0.2, 0.064, 0.0]
   base_free: true
   gripper_open: 0.04
   gripper_command: -0.008
@@ -110,13 +111,13 @@ pull_down:
     axis: [1.0, 0.0, 0.0]
     limits: [0.0, 1.2]
   incapable: {locked: true}
-  capable: {damping: 0.2}
+  capable: {damping: 0.2, stiffness: 3.0}
   start_positions:
     torso_lift: 0.1
     r_shoulder_pan: -0.6
-    r_shoulder_lift: 0.0
+    r_shoulder_lift: -0.3
     r_upper_arm_roll: -1.5
-    r_elbow_flex: -1.8
+    r_elbow_flex: -2.1
     r_forearm_roll: -2.9
     r_wrist_flex: -0.8
     r_wrist_roll: 0.3
@@ -124,7 +125,10 @@ pull_down:
     r_gripper_r_finger: 0.045
   x_f: [0.74, -0.22, 0.95]
   rpy_f: [1.5708, 0.0, 0.0]
-  displacement: [0.0, 0.0, -0.1]
+  # 0.1 m down along the lever tip's arc about the pivot: the lever turns
+  # by asin(0.1 / 0.12) = 0.985 rad about x, and the hand with it.
+  displacement: [0.0, 0.054, -0.1]
+  rpy_d: [2.556, 0.0, 0.0]
   base_free: false
   gripper_open: 0.04
   gripper_command: -0.009
@@ -148,9 +152,9 @@ push_sideways:
   start_positions:
     torso_lift: 0.1
     r_shoulder_pan: -0.6
-    r_shoulder_lift: 0.0
+    r_shoulder_lift: -0.3
     r_upper_arm_roll: -1.5
-    r_elbow_flex: -1.8
+    r_elbow_flex: -2.1
     r_forearm_roll: 0.5
     r_wrist_flex: -0.8
     r_wrist_roll: 1.3

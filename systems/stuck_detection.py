@@ -7,7 +7,9 @@ beyond the failure point x_f) when, for at least ``dwell_time``, all hold:
 2. the commanded end-effector leads the actual one toward x_d:
    (p_WE_cmd − p_WE) · d > ``min_lead``, with d the unit vector of x_d − x_f,
 3. the object does not move: its speed < ``max_object_speed`` and it has
-   moved less than ``max_object_motion`` since the conditions began.
+   moved less than ``max_object_motion`` since the conditions began,
+4. the end-effector is farther than ``goal_tolerance`` from x_d (a robot
+   that is there has done the task, even if it still pushes).
 
 Once stuck, the flag latches; it is *released* (the object gave way) when
 the object moves more than ``release_distance`` from where it was at the
@@ -34,6 +36,8 @@ class DetectorConfig:
     max_object_speed: float = 0.01
     # Largest object motion during the dwell that counts as not moving, m.
     max_object_motion: float = 0.003
+    # Closer than this to x_d, the task counts as done, m.
+    goal_tolerance: float = 0.03
     # Object motion since the detection that releases the flag, m.
     release_distance: float = 0.008
     # Update period of the detector, s.
@@ -52,6 +56,8 @@ class DetectorObservation:
     p_WE_cmd: np.ndarray
     # Unit direction of x_d − x_f.
     direction: np.ndarray
+    # The goal x_d, m.
+    x_d: np.ndarray
     # Position and speed of the tracked object point, m and m/s.
     p_WO: np.ndarray
     object_speed: float
@@ -105,6 +111,7 @@ def UpdateDetector(
         m.contact_force > config.min_contact_force
         and m.lead > config.min_lead
         and m.object_speed < config.max_object_speed
+        and np.linalg.norm(obs.p_WE - obs.x_d) > config.goal_tolerance
     )
     if conditions and m.p_WO_since is not None:
         m.object_motion = float(np.linalg.norm(obs.p_WO - m.p_WO_since))

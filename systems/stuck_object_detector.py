@@ -72,6 +72,7 @@ class StuckObjectDetector(LeafSystem):
         self._p_BO = X_WB0.inverse() @ np.asarray(p_WO0, dtype=float)
         d = np.asarray(x_d, dtype=float) - np.asarray(x_f, dtype=float)
         self._direction = d / np.linalg.norm(d)
+        self._x_d = np.asarray(x_d, dtype=float)
         self._gripper = {
             plant.GetBodyByName(name, robot).index() for name in GRIPPER_BODIES
         }
@@ -163,6 +164,7 @@ class StuckObjectDetector(LeafSystem):
             p_WE=p_WE,
             p_WE_cmd=p_WE_cmd,
             direction=self._direction,
+            x_d=self._x_d,
             p_WO=p_WO,
             object_speed=float(np.linalg.norm(v_WO)),
         )

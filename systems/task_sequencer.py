@@ -53,6 +53,7 @@ class TaskSequencer(LeafSystem):
         - robot_state
         output_ports:
         - desired_state
+        - desired_acceleration
         - replan_request
         - phase
 
@@ -100,6 +101,12 @@ class TaskSequencer(LeafSystem):
             "desired_state",
             2 * n,
             self._CalcDesiredState,
+            prerequisites_of_calc=prerequisites | {self.time_ticket()},
+        )
+        self.DeclareVectorOutputPort(
+            "desired_acceleration",
+            n,
+            self._CalcDesiredAcceleration,
             prerequisites_of_calc=prerequisites | {self.time_ticket()},
         )
         self.DeclareVectorOutputPort(
@@ -161,6 +168,14 @@ class TaskSequencer(LeafSystem):
         if context.get_time() >= traj.end_time():
             v = np.zeros_like(v)
         output.SetFromVector(np.concatenate([q, v]))
+
+    def _CalcDesiredAcceleration(self, context, output: BasicVector):
+        traj = self.sequencer_state(context).trajectory
+        t = context.get_time()
+        if t < traj.start_time() or t >= traj.end_time():
+            output.SetFromVector(np.zeros(self._n))
+        else:
+            output.SetFromVector(traj.EvalDerivative(t, 2).ravel())
 
     def _CalcReplanRequest(self, context, output: BasicVector):
         output.SetAtIndex(0, self.sequencer_state(context).replan_request)
