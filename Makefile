@@ -15,8 +15,9 @@ $(VENV)/.installed: $(BIN)/python pyproject.toml
 	touch $@
 
 demo: $(VENV)/.installed
-	$(BIN)/incapability show lift --html $(OUT)/lift_scene.html
-	@echo "Open $(OUT)/lift_scene.html in a browser (works offline)."
+	$(BIN)/incapability simulate lift --record $(OUT)/lift.html --log $(OUT)/lift.json
+	@echo "Open $(OUT)/lift.html in a browser (works offline): the robot"
+	@echo "grasps the cup, cannot lift it, and lifts its elbow three times."
 
 test: $(VENV)/.installed
 	$(BIN)/python -m pytest -q
@@ -27,6 +28,7 @@ lint: $(VENV)/.installed
 
 benchmark: $(VENV)/.installed
 	$(BIN)/python benchmarks/plan_speed.py
+	$(BIN)/python benchmarks/simulate_speed.py
 
 clean:
 	rm -rf $(VENV) $(OUT) build *.egg-info

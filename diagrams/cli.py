@@ -17,6 +17,8 @@ from incapability.systems.attempt_optimization import (
     AttemptOptions,
 )
 from incapability.systems.similarity import DISTANCES
+from incapability.systems.task_sequencing import BASELINES
+from incapability.systems.timing import SPEED_NAMES
 
 # Exit code for bad input (usage errors and malformed scenarios).
 EXIT_USAGE = 2
@@ -149,6 +151,97 @@ def _Sweep(args) -> int:
     return 0
 
 
+def _Simulate(args) -> int:
+    import dataclasses as dc
+
+    from incapability.diagrams.io import WriteAtomically, WriteJson
+    from incapability.diagrams.reaction import (
+        ReactionLog,
+        ReactionOptions,
+        SimulateReaction,
+    )
+
+    scenario = LoadScenario(args.task)
+    defaults = ReactionOptions()
+    if args.repetitions < 1:
+        raise ScenarioError("--repetitions: expected at least 1")
+    options = dc.replace(
+        defaults,
+        sequencer=dc.replace(
+            defaults.sequencer,
+            repetitions=args.repetitions,
+            baseline=args.baseline,
+            attempt_speed=args.attempt_speed,
+            rewind_speed=args.rewind_speed,
+        ),
+        give_way_time=args.give_way,
+    )
+    meshcat = None
+    if args.record or args.meshcat:
+        meshcat = _StartMeshcat(args.port if args.meshcat else None)
+    reaction, context, environment = SimulateReaction(
+        scenario,
+        capable=args.capable,
+        options=options,
+        meshcat=meshcat,
+        record=bool(args.record),
+        realtime_rate=1.0 if args.meshcat else 0.0,
+    )
+    log = ReactionLog(scenario, reaction, context, environment)
+    phases = ", ".join(p["name"] for p in log["phases"])
+    detected = log["detection_time"]
+    stuck = f"stuck at t = {detected:.3f} s" if detected else "not stuck"
+    print(
+        f"{scenario.name} ({log['variant']}): simulated "
+        f"{log['sim_time']:.2f} s; {stuck}; phases: {phases}"
+    )
+    for plan in log["plans"]:
+        print(
+            f"  plan {plan['plan_id']} (repetition {plan['repetition']}): "
+            f"{plan['status']} in {plan['planning_time_s']:.3f} s"
+        )
+    if log["max_ee_drift_attempt"] is not None:
+        print(
+            f"  end-effector drift during the attempts: "
+            f"{1000 * log['max_ee_drift_attempt']:.1f} mm"
+        )
+    print(
+        f"  object moved at most {1000 * log['max_object_displacement']:.1f} mm"
+    )
+    if args.log:
+        print(f"wrote {WriteJson(args.log, log)}")
+    if args.record:
+        print(f"wrote {WriteAtomically(args.record, meshcat.StaticHtml())}")
+    if args.meshcat:
+        _ServeUntilInterrupted(meshcat)
+    return 0
+
+
+def _StartMeshcat(port):
+    """A Meshcat on localhost; a busy port is not an error (the next free
+    one is used)."""
+    from pydrake.geometry import Meshcat, MeshcatParams
+
+    params = MeshcatParams(host="localhost")
+    if port is not None:
+        params.port = port
+    meshcat = Meshcat(params)
+    if port is not None:
+        print(f"Meshcat is at {meshcat.web_url()}", flush=True)
+    return meshcat
+
+
+def _ServeUntilInterrupted(meshcat):
+    import time
+
+    print(f"serving {meshcat.web_url()}; press Ctrl-C to stop", flush=True)
+    try:
+        while True:
+            time.sleep(1.0)
+    except KeyboardInterrupt:
+        print("stopped")
+
+
 def _AddPlanOptions(p):
     defaults = AttemptOptions()
     p.add_argument("--cost", choices=COSTS, default=defaults.cost)
@@ -211,6 +304,41 @@ def MakeParser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True, help="output directory")
     _AddPlanOptions(p)
     p.set_defaults(run=_Compare)
+
+    p = sub.add_parser(
+        "simulate", help="simulate a task and the robot's reaction"
+    )
+    p.add_argument("task", help=task_help)
+    p.add_argument("--capable", action="store_true", help="the capable variant")
+    p.add_argument(
+        "--baseline",
+        choices=BASELINES,
+        default=None,
+        help="play the repeated-failure baseline instead of the attempt",
+    )
+    p.add_argument(
+        "--repetitions", type=int, default=3, help="attempt repetitions N"
+    )
+    p.add_argument("--attempt-speed", choices=SPEED_NAMES, default="fast")
+    p.add_argument("--rewind-speed", choices=SPEED_NAMES, default="moderate")
+    p.add_argument(
+        "--give-way",
+        type=float,
+        default=None,
+        metavar="T",
+        help="the object gives way at simulated time T (s)",
+    )
+    p.add_argument("--record", help="write a Meshcat HTML recording")
+    p.add_argument("--log", help="write the run as JSON")
+    p.add_argument(
+        "--meshcat",
+        action="store_true",
+        help="serve a live Meshcat on localhost until Ctrl-C",
+    )
+    p.add_argument(
+        "--port", type=int, default=7000, help="first port to try (--meshcat)"
+    )
+    p.set_defaults(run=_Simulate)
 
     p = sub.add_parser(
         "sweep", help="the paper's λ × α grid for one cost and distance"

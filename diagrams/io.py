@@ -25,6 +25,10 @@ def WriteAtomically(path: str | os.PathLike, data: str | bytes) -> Path:
         )
         with os.fdopen(fd, mode, **kwargs) as f:
             f.write(data)
+        # mkstemp makes the file private; give it the usual permissions.
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

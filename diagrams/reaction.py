@@ -88,6 +88,9 @@ class Reaction:
     diagnostics_logger: object
     visualizer: object | None
     X_WO: object
+    # The options the diagram was built with, and the variant.
+    options: ReactionOptions
+    capable: bool
 
 
 def MakeReactionDiagram(
@@ -239,6 +242,8 @@ def MakeReactionDiagram(
         diagnostics_logger=diagnostics_logger,
         visualizer=visualizer,
         X_WO=X_WO,
+        options=options,
+        capable=capable,
     )
 
 
@@ -353,10 +358,13 @@ def SimulateReaction(
     record: bool = False,
     plan_function=None,
     step: float = 0.01,
+    realtime_rate: float = 0.0,
 ):
     """Builds and runs the reaction diagram until the reaction (or the task)
     is done and ``settle_time`` has passed. Returns (reaction, context,
-    environment). With ``record``, a Meshcat recording is published."""
+    environment). With ``record``, a Meshcat recording is published;
+    ``realtime_rate`` paces the simulation for live viewing (0: as fast as
+    possible)."""
     options = options or ReactionOptions()
     reaction = MakeReactionDiagram(
         scenario,
@@ -367,8 +375,9 @@ def SimulateReaction(
         plan_function=plan_function,
     )
     simulator = Simulator(reaction.diagram)
+    simulator.set_target_realtime_rate(realtime_rate)
     context = simulator.get_mutable_context()
-    environment = _Environment(reaction, scenario, capable, options)
+    environment = _Environment(reaction, scenario, capable, reaction.options)
     environment.Start(context)
     if record and reaction.visualizer is not None:
         reaction.visualizer.StartRecording()
@@ -400,13 +409,7 @@ def _Finite(x):
 
 
 def ReactionLog(
-    scenario: Scenario,
-    reaction: Reaction,
-    context,
-    environment: _Environment,
-    *,
-    capable: bool,
-    options: ReactionOptions,
+    scenario: Scenario, reaction: Reaction, context, environment: _Environment
 ) -> dict:
     """The documented JSON of a reaction run (schema in the README)."""
     from incapability.models import BODY_FRAMES, PackageXml, RobotModelFile
@@ -462,8 +465,8 @@ def ReactionLog(
     return {
         "schema_version": LOG_SCHEMA_VERSION,
         "task": scenario.name,
-        "variant": "capable" if capable else "incapable",
-        "baseline": options.sequencer.baseline,
+        "variant": "capable" if reaction.capable else "incapable",
+        "baseline": reaction.options.sequencer.baseline,
         "model_file": RobotModelFile(),
         "package_xml": PackageXml(),
         "position_names": list(

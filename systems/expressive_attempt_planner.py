@@ -1,11 +1,16 @@
 """ExpressiveAttemptPlanner: plans the attempt when the task gets stuck."""
 
+import logging
+import time
+
 import numpy as np
 from pydrake.common.value import Value
 from pydrake.systems.framework import LeafSystem
 
 from incapability.systems.attempt_optimization import AttemptOptions
 from incapability.systems.reaction_planning import AttemptPlan, PlanReaction
+
+log = logging.getLogger(__name__)
 
 
 class ExpressiveAttemptPlanner(LeafSystem):
@@ -103,19 +108,32 @@ class ExpressiveAttemptPlanner(LeafSystem):
         if replan:
             # Re-plan for the same failure point, from where the robot is.
             x_f = last.x_f
-        plan = self._plan_function(
-            self._scene,
-            q_measured=q,
-            x_f=x_f,
-            x_d=self._x_d,
-            base_free=self._base_free,
-            options=self._options,
-            plan_id=last.plan_id + 1,
-            repetition=request if replan else 1,
-            press_distance=self._press,
-            R_WT=self._R_WT,
-            warm_start=last if replan else None,
-        )
+        plan_id, repetition = last.plan_id + 1, request if replan else 1
+        start = time.perf_counter()
+        try:
+            plan = self._plan_function(
+                self._scene,
+                q_measured=q,
+                x_f=x_f,
+                x_d=self._x_d,
+                base_free=self._base_free,
+                options=self._options,
+                plan_id=plan_id,
+                repetition=repetition,
+                press_distance=self._press,
+                R_WT=self._R_WT,
+                warm_start=last if replan else None,
+            )
+        except Exception as e:  # The robot must not stop for a planner bug.
+            log.exception("the attempt planner raised")
+            plan = AttemptPlan(
+                plan_id=plan_id,
+                repetition=repetition,
+                fallback=True,
+                status=f"planner raised {type(e).__name__}: {e}",
+                x_f=np.asarray(x_f, dtype=float),
+                planning_time_s=time.perf_counter() - start,
+            )
         state.get_mutable_abstract_state(self._plans_index).set_value(
             plans + [plan]
         )

@@ -270,23 +270,23 @@ class TaskSequencer(LeafSystem):
                 s.knots = self._Knots(
                     np.array([q]) if plan.fallback else plan.knots
                 )
-                if s.baseline:
-                    self._StartRewind(s, 1, t)
-                else:
-                    # Move to ξ_0 (through the plan's transition, if any)
-                    # within the plan phase; attempt_1 is then the attempt.
-                    knots = np.vstack(
-                        [
-                            self._Commanded(s, t)[None, :],
-                            self._Knots(plan.transition.reshape(-1, self._n)),
-                            s.knots[:1],
-                        ]
-                    )
-                    s.trajectory = self._Path(knots, "moderate", t)
-                    s.next_phase = "attempt_1"
+                # Move to ξ_0 (through the plan's transition, if any) within
+                # the plan phase; the first attempt (or, for the baseline,
+                # the first rewind) then starts exactly at ξ_0.
+                transition = (
+                    np.zeros((0, self._n))
+                    if s.baseline
+                    else self._Knots(plan.transition.reshape(-1, self._n))
+                )
+                knots = np.vstack(
+                    [self._Commanded(s, t)[None, :], transition, s.knots[:1]]
+                )
+                s.trajectory = self._Path(knots, "moderate", t)
+                s.next_phase = "rewind_1" if s.baseline else "attempt_1"
         elif s.phase == "plan" and ended:
+            start = self._StartRewind if s.baseline else self._StartAttempt
             s.next_phase = None
-            self._StartAttempt(s, 1, t)
+            start(s, 1, t)
         elif s.phase.startswith("attempt") and ended:
             if not s.baseline:
                 self._StartRewind(s, s.repetition, t)

@@ -1,0 +1,194 @@
+"""The reaction diagram, simulated end to end (paper Fig. 2)."""
+
+import logging
+
+import numpy as np
+import pytest
+
+import incapability.diagrams.reaction as mut
+from incapability.diagrams.scene import MakePlanningScene
+from incapability.models import BODY_FRAMES
+from incapability.models.scenario import BuiltinTaskNames, LoadScenario
+from incapability.systems.attempt_optimization import AttemptOptions
+
+TASKS = BuiltinTaskNames()
+EXPECTED_PHASES = [
+    "approach", "task", "plan",
+    "attempt_1", "rewind_1", "attempt_2", "rewind_2", "attempt_3", "rewind_3",
+    "hold",
+]  # fmt: skip
+
+_RUNS = {}
+
+
+def Run(task, capable=False, **kwargs):
+    """Simulates once per (task, capable, kwargs) and keeps the log."""
+    key = (task, capable, repr(sorted(kwargs.items())))
+    if key not in _RUNS:
+        scenario = LoadScenario(task)
+        options = kwargs.pop("options", None) or mut.ReactionOptions()
+        reaction, context, environment = mut.SimulateReaction(
+            scenario, capable=capable, options=options, **kwargs
+        )
+        _RUNS[key] = mut.ReactionLog(scenario, reaction, context, environment)
+    return _RUNS[key]
+
+
+def _Phase(log, name):
+    return next(p for p in log["phases"] if p["name"] == name)
+
+
+def _Samples(log, start, end):
+    t = np.array(log["times"])
+    return (t >= start) & (t <= end)
+
+
+def test_smoke_diagram_builds_with_dotted_ports():
+    reaction = mut.MakeReactionDiagram(LoadScenario("lift"))
+    names = [
+        reaction.diagram.get_output_port(i).get_name()
+        for i in range(reaction.diagram.num_output_ports())
+    ]
+    for name in ("robot.state", "detector.stuck", "planner.plan"):
+        assert name in names
+    assert reaction.diagram.get_name() == "reaction_lift"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("task", TASKS)
+def test_incapable_task_expresses_incapability(task):
+    log = Run(task)
+    assert [p["name"] for p in log["phases"]] == EXPECTED_PHASES
+    # The object stops the end-effector once the robot tries to move it: the
+    # commanded end-effector is 5 mm ahead of the actual one toward x_d.
+    t = np.array(log["times"])
+    lead = np.array(log["detector"]["values"])[:, 1]
+    task_start = _Phase(log, "task")["start"]
+    stopped = t[np.argmax((t >= task_start) & (lead > 0.005))]
+    assert 0 < log["detection_time"] - stopped <= 0.3
+    assert np.linalg.norm(np.subtract(log["x_f"], log["x_f_scenario"])) < 0.01
+    assert log["max_ee_drift_attempt"] <= 0.01
+    assert log["max_object_displacement"] < 0.005
+    assert all(p["success"] for p in log["plans"])
+    assert [p["repetition"] for p in log["plans"]] == [1, 2, 3]
+    for k in (1, 2, 3):
+        attempt = _Phase(log, f"attempt_{k}")
+        rewind = _Phase(log, f"rewind_{k}")
+        ratio = (rewind["end"] - rewind["start"]) / (
+            attempt["end"] - attempt["start"]
+        )
+        # Moderate rewinds take fast / moderate = 2 × the attempt's time.
+        assert ratio == pytest.approx(2.0, rel=0.15)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("task", TASKS)
+def test_body_points_move_along_the_desired_motion(task):
+    """In simulation, from the start to the end of attempt_1."""
+    log = Run(task)
+    scenario = LoadScenario(task)
+    plant = MakePlanningScene(scenario).plant
+    context = plant.CreateDefaultContext()
+    t = np.array(log["times"])
+    attempt = _Phase(log, "attempt_1")
+    moves = []
+    for frame in BODY_FRAMES.values():
+        p = []
+        for time in (attempt["start"], attempt["end"]):
+            q = np.array(log["positions"])[np.argmin(np.abs(t - time))]
+            plant.SetPositions(context, q)
+            p.append(
+                plant.GetFrameByName(frame)
+                .CalcPoseInWorld(context)
+                .translation()
+            )
+        moves.append(p[1] - p[0])
+    direction = scenario.x_d - np.asarray(scenario.x_f)
+    mean = np.mean(moves, axis=0)
+    assert (
+        mean @ direction / (np.linalg.norm(mean) * np.linalg.norm(direction))
+        >= 0.7
+    )
+    assert max(np.linalg.norm(m) for m in moves) >= 0.05
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("task", TASKS)
+def test_capable_task_succeeds_without_detection(task):
+    log = Run(task, capable=True)
+    assert log["detection_time"] is None
+    assert [p["name"] for p in log["phases"]] == ["approach", "task", "hold"]
+    assert log["final_ee_error"] <= 0.02
+    assert log["max_object_displacement"] > 0.05
+    assert log["plans"] == []
+
+
+@pytest.mark.slow
+def test_object_giving_way_resumes_the_task():
+    options = mut.ReactionOptions(give_way_time=6.0)
+    log = Run("pull", options=options)
+    names = [p["name"] for p in log["phases"]]
+    assert names[:4] == ["approach", "task", "plan", "attempt_1"]
+    assert names[-1] == "resumed"
+    assert log["release_time"] is not None and log["release_time"] > 6.0
+    # The door opens: the handle reaches x_d.
+    assert log["final_ee_error"] <= 0.02
+    assert log["max_object_displacement"] > 0.1
+
+
+@pytest.mark.slow
+def test_repeated_failure_baseline_has_the_same_timing_and_repetitions():
+    log = Run("push", baseline="repeated-failure")
+    assert log["baseline"] == "repeated-failure"
+    names = [p["name"] for p in log["phases"]]
+    assert names == [
+        "approach", "task", "plan",
+        "rewind_1", "attempt_1", "rewind_2", "attempt_2",
+        "rewind_3", "attempt_3", "hold",
+    ]  # fmt: skip
+    for k in (1, 2, 3):
+        attempt = _Phase(log, f"attempt_{k}")
+        rewind = _Phase(log, f"rewind_{k}")
+        ratio = (rewind["end"] - rewind["start"]) / (
+            attempt["end"] - attempt["start"]
+        )
+        assert ratio == pytest.approx(2.0, rel=0.15)
+    # It backs off along the approach: the hand leaves x_f by ~12 cm.
+    ee = np.array(log["ee_positions"])
+    rewind = _Samples(
+        log, *(_Phase(log, "rewind_1")[k] for k in ("start", "end"))
+    )
+    assert np.max(np.linalg.norm(ee[rewind] - log["x_f"], axis=1)) > 0.08
+    assert log["max_object_displacement"] < 0.005
+
+
+def _RaisingPlanner(*args, **kwargs):
+    raise RuntimeError("injected solver crash")
+
+
+@pytest.mark.slow
+def test_planner_crash_falls_back_to_repeated_failure(caplog):
+    with caplog.at_level(logging.WARNING):
+        log = Run("lift", plan_function=_RaisingPlanner)
+    (plan,) = log["plans"]
+    assert plan["fallback"] and "injected solver crash" in plan["status"]
+    assert "the attempt planner raised" in caplog.text
+    names = [p["name"] for p in log["phases"]]
+    assert names[3:] == [
+        "rewind_1", "attempt_1", "rewind_2", "attempt_2",
+        "rewind_3", "attempt_3", "hold",
+    ]  # fmt: skip
+
+
+@pytest.mark.slow
+def test_infeasible_attempt_falls_back_to_repeated_failure():
+    # A 1 m collision margin cannot be met: every candidate fails.
+    options = mut.ReactionOptions(
+        attempt=AttemptOptions(orientation_tolerance=0.1, min_distance=1.0)
+    )
+    log = Run("pull_down", options=options)
+    (plan,) = log["plans"]
+    assert plan["fallback"] and not plan["success"]
+    assert plan["status"] != "success"
+    assert [p["name"] for p in log["phases"]][-1] == "hold"
+    assert log["max_object_displacement"] < 0.005

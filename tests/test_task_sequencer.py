@@ -1,0 +1,179 @@
+"""TaskSequencer's phases and timing, with fixed inputs."""
+
+import numpy as np
+import pytest
+from pydrake.systems.analysis import Simulator
+
+import incapability.systems.task_sequencer as mut
+from incapability.systems.reaction_planning import AttemptPlan
+from incapability.systems.task_sequencing import NominalTask, SequencerOptions
+
+N = 4  # A toy robot: two arm joints and two fingers.
+LIMITS = np.ones(N)
+
+
+def _Nominal():
+    return NominalTask(
+        q_s=np.array([0.0, 0.0, 0.04, 0.04]),
+        q_pre=np.array([0.5, 0.0, 0.04, 0.04]),
+        q_f=np.array([0.6, 0.0, 0.04, 0.04]),
+        q_goal=np.array([0.8, 0.0, 0.0, 0.0]),
+        fingers=[2, 3],
+        gripper_open=0.04,
+        gripper_command=0.0,
+    )
+
+
+def _Plan(plan_id=1, repetition=1, fallback=False):
+    knots = np.array([[0.6, 0.0, 0, 0], [0.6, 0.1, 0, 0], [0.6, 0.3, 0, 0]])
+    return AttemptPlan(
+        plan_id=plan_id,
+        repetition=repetition,
+        success=not fallback,
+        fallback=fallback,
+        status="success" if not fallback else "injected failure",
+        transition=np.zeros((0, N)),
+        knots=knots if not fallback else np.zeros((0, N)),
+    )
+
+
+class _Harness:
+    def __init__(self, options):
+        self.dut = mut.TaskSequencer(
+            nominal=_Nominal(), velocity_limits=LIMITS, options=options
+        )
+        self.context = self.dut.CreateDefaultContext()
+        self.simulator = Simulator(self.dut, self.context)
+        self.Set(stuck=False, plan=AttemptPlan(), q=_Nominal().q_s)
+
+    def Set(self, *, stuck, plan, q):
+        dut, context = self.dut, self.context
+        dut.GetInputPort("stuck").FixValue(context, [float(stuck)])
+        dut.GetInputPort("plan").FixValue(context, plan)
+        dut.GetInputPort("robot_state").FixValue(context, np.r_[q, np.zeros(N)])
+
+    def Phase(self):
+        return self.dut.GetOutputPort("phase").Eval(self.context)
+
+    def Run(self, until):
+        self.simulator.AdvanceTo(until)
+
+    def Log(self):
+        return self.dut.sequencer_state(self.context).log
+
+
+def test_starts_at_q_s_with_the_gripper_open():
+    h = _Harness(SequencerOptions())
+    x = h.dut.GetOutputPort("desired_state").Eval(h.context)
+    np.testing.assert_allclose(
+        x, np.r_[_Nominal().q_s, np.zeros(N)], atol=1e-12
+    )
+    assert h.Phase() == "approach"
+
+
+def test_capable_task_ends_in_hold_at_q_goal():
+    h = _Harness(SequencerOptions())
+    h.Run(20.0)
+    assert [p.name for p in h.Log()] == ["approach", "task", "hold"]
+    x = h.dut.GetOutputPort("desired_state").Eval(h.context)
+    np.testing.assert_allclose(x[:N], _Nominal().q_goal, atol=1e-12)
+
+
+@pytest.mark.parametrize("replan", [False, True])
+def test_stuck_attempt_rewind_three_times_then_hold(replan):
+    h = _Harness(SequencerOptions(replan=replan))
+    approach_end = h.dut.initial_trajectory().end_time()
+    h.Run(approach_end + 0.1)
+    assert h.Phase() == "task"
+    q_stuck = np.array([0.6, 0.0, 0.01, 0.01])
+    h.Set(stuck=True, plan=AttemptPlan(), q=q_stuck)
+    h.Run(approach_end + 0.2)
+    assert h.Phase() == "plan"
+    # Holding where it is, with the gripper still commanded closed.
+    x = h.dut.GetOutputPort("desired_state").Eval(h.context)
+    np.testing.assert_allclose(x[:N], [0.6, 0.0, 0.0, 0.0])
+    plan = _Plan()
+    h.Set(stuck=True, plan=plan, q=q_stuck)
+    for k in (2, 3):
+        # Serve each re-plan request as the planner would.
+        while h.dut.GetOutputPort("replan_request").Eval(h.context)[0] < k:
+            h.Run(h.context.get_time() + 0.05)
+            if h.Phase() == "hold":
+                break
+        if replan:
+            plan = _Plan(plan_id=k, repetition=k)
+            h.Set(stuck=True, plan=plan, q=q_stuck)
+    h.Run(h.context.get_time() + 20.0)
+    names = [p.name for p in h.Log()]
+    assert names == [
+        "approach", "task", "plan",
+        "attempt_1", "rewind_1", "attempt_2", "rewind_2",
+        "attempt_3", "rewind_3", "hold",
+    ]  # fmt: skip
+    log = {p.name: p for p in h.Log()}
+    for k in (1, 2, 3):
+        attempt = log[f"attempt_{k}"].end - log[f"attempt_{k}"].start
+        rewind = log[f"rewind_{k}"].end - log[f"rewind_{k}"].start
+        # Fast = 0.3 and moderate = 0.15 of the limits: twice as long.
+        assert rewind / attempt == pytest.approx(2.0, rel=0.05)
+    assert h.dut.GetOutputPort("replan_request").Eval(h.context)[0] == (
+        3 if replan else 0
+    )
+
+
+def test_fallback_plays_the_repeated_failure_motion():
+    h = _Harness(SequencerOptions())
+    approach_end = h.dut.initial_trajectory().end_time()
+    h.Run(approach_end + 0.1)
+    q_stuck = np.array([0.6, 0.0, 0.0, 0.0])
+    h.Set(stuck=True, plan=_Plan(fallback=True), q=q_stuck)
+    h.Run(approach_end + 30.0)
+    names = [p.name for p in h.Log()]
+    assert names[3:] == [
+        "rewind_1", "attempt_1", "rewind_2", "attempt_2",
+        "rewind_3", "attempt_3", "hold",
+    ]  # fmt: skip
+    assert h.dut.sequencer_state(h.context).baseline
+    # It holds at ξ_0 (here the measured configuration), gripper closed.
+    x = h.dut.GetOutputPort("desired_state").Eval(h.context)
+    np.testing.assert_allclose(x[:N], q_stuck, atol=1e-12)
+
+
+def test_baseline_rewind_goes_back_along_the_approach():
+    from incapability.systems.task_sequencing import BaselineRewindKnots
+
+    nominal = _Nominal()
+    knots = BaselineRewindKnots(nominal, [0.6, 0.0, 0.01, 0.01])
+    np.testing.assert_allclose(knots[0], [0.6, 0, 0, 0])
+    np.testing.assert_allclose(knots[1], [0.6, 0, 0.04, 0.04])
+    np.testing.assert_allclose(knots[-1], nominal.q_pre)
+
+
+def test_object_giving_way_resumes_the_task():
+    h = _Harness(SequencerOptions())
+    approach_end = h.dut.initial_trajectory().end_time()
+    h.Run(approach_end + 0.1)
+    q_stuck = np.array([0.6, 0.0, 0.0, 0.0])
+    h.Set(stuck=True, plan=_Plan(), q=q_stuck)
+    h.Run(approach_end + 1.0)
+    assert h.Phase().startswith(("plan", "attempt", "rewind"))
+    h.Set(stuck=False, plan=_Plan(), q=q_stuck)
+    h.Run(h.context.get_time() + 10.0)
+    assert h.Phase() == "resumed"
+    x = h.dut.GetOutputPort("desired_state").Eval(h.context)
+    np.testing.assert_allclose(x[:N], _Nominal().q_goal, atol=1e-12)
+
+
+def test_bad_options_are_named():
+    with pytest.raises(ValueError, match="repetitions"):
+        mut.TaskSequencer(
+            nominal=_Nominal(),
+            velocity_limits=LIMITS,
+            options=SequencerOptions(repetitions=0),
+        )
+    with pytest.raises(ValueError, match="repeated-failure"):
+        mut.TaskSequencer(
+            nominal=_Nominal(),
+            velocity_limits=LIMITS,
+            options=SequencerOptions(baseline="shrug"),
+        )
