@@ -176,18 +176,40 @@ def _Simulate(args) -> int:
         ),
         give_way_time=args.give_way,
     )
-    meshcat = None
     if args.record or args.meshcat:
-        meshcat = _StartMeshcat(args.port if args.meshcat else None)
-    reaction, context, environment = SimulateReaction(
-        scenario,
-        capable=args.capable,
-        options=options,
-        meshcat=meshcat,
-        record=bool(args.record),
-        realtime_rate=1.0 if args.meshcat else 0.0,
-    )
-    log = ReactionLog(scenario, reaction, context, environment)
+        from incapability.diagrams.recording import (
+            MakeMeshcat,
+            RecordReaction,
+            VisualAids,
+        )
+
+        meshcat = MakeMeshcat(args.port)
+        if args.meshcat:
+            print(f"Meshcat is at {meshcat.web_url()}", flush=True)
+        aids = VisualAids(
+            goal=not args.no_goal,
+            body_arrows=not args.no_arrows,
+            ghost=not args.no_ghost,
+        )
+        logs = RecordReaction(
+            scenario,
+            meshcat,
+            capable=args.capable,
+            options=options,
+            aids=aids,
+            compare_baseline=args.compare_baseline,
+            live=args.meshcat,
+        )
+        log = logs[0]
+    else:
+        if args.compare_baseline:
+            raise ScenarioError(
+                "--compare-baseline needs --record or --meshcat"
+            )
+        reaction, context, environment = SimulateReaction(
+            scenario, capable=args.capable, options=options
+        )
+        log = ReactionLog(scenario, reaction, context, environment)
     phases = ", ".join(p["name"] for p in log["phases"])
     detected = log["detection_time"]
     stuck = f"stuck at t = {detected:.3f} s" if detected else "not stuck"
@@ -212,23 +234,15 @@ def _Simulate(args) -> int:
         print(f"wrote {WriteJson(args.log, log)}")
     if args.record:
         print(f"wrote {WriteAtomically(args.record, meshcat.StaticHtml())}")
+    if args.compare_baseline:
+        baseline = logs[1]
+        print(
+            f"  baseline beside it: phases "
+            f"{', '.join(p['name'] for p in baseline['phases'])}"
+        )
     if args.meshcat:
         _ServeUntilInterrupted(meshcat)
     return 0
-
-
-def _StartMeshcat(port):
-    """A Meshcat on localhost; a busy port is not an error (the next free
-    one is used)."""
-    from pydrake.geometry import Meshcat, MeshcatParams
-
-    params = MeshcatParams(host="localhost")
-    if port is not None:
-        params.port = port
-    meshcat = Meshcat(params)
-    if port is not None:
-        print(f"Meshcat is at {meshcat.web_url()}", flush=True)
-    return meshcat
 
 
 def _ServeUntilInterrupted(meshcat):
@@ -336,8 +350,21 @@ def MakeParser() -> argparse.ArgumentParser:
         help="serve a live Meshcat on localhost until Ctrl-C",
     )
     p.add_argument(
-        "--port", type=int, default=7000, help="first port to try (--meshcat)"
+        "--port",
+        type=int,
+        default=None,
+        help="Meshcat's port (default: the first free one from 7000)",
     )
+    p.add_argument(
+        "--compare-baseline",
+        action="store_true",
+        help="record the repeated-failure baseline beside the attempt",
+    )
+    p.add_argument("--no-goal", action="store_true", help="no x_f, x_d marks")
+    p.add_argument(
+        "--no-arrows", action="store_true", help="no body-point arrows"
+    )
+    p.add_argument("--no-ghost", action="store_true", help="no ghost at ξ_0")
     p.set_defaults(run=_Simulate)
 
     p = sub.add_parser(

@@ -100,6 +100,7 @@ def MakeReactionDiagram(
     options: ReactionOptions | None = None,
     baseline: str | None = None,
     meshcat=None,
+    visualizer_prefix: str = "visualizer",
     plan_function=None,
 ) -> Reaction:
     """Builds the reaction diagram for ``scenario``.
@@ -223,7 +224,9 @@ def MakeReactionDiagram(
             builder,
             task_plant.scene_graph,
             meshcat,
-            MeshcatVisualizerParams(role=Role.kIllustration),
+            MeshcatVisualizerParams(
+                role=Role.kIllustration, prefix=visualizer_prefix
+            ),
         )
     diagram = builder.Build()
     diagram.set_name(f"reaction_{scenario.name}")
@@ -263,7 +266,7 @@ def _RobotVelocityLimits(plant, robot) -> np.ndarray:
 LOG_SCHEMA_VERSION = 1
 # The grasp holds while the closed gripper's tool frame is this close to
 # the object's grasp point, m.
-_GRASP_RADIUS = 0.02
+_GRASP_RADIUS = 0.008
 
 
 class _Environment:
@@ -355,16 +358,16 @@ def SimulateReaction(
     options: ReactionOptions | None = None,
     baseline: str | None = None,
     meshcat=None,
-    record: bool = False,
+    visualizer_prefix: str = "visualizer",
     plan_function=None,
     step: float = 0.01,
     realtime_rate: float = 0.0,
 ):
     """Builds and runs the reaction diagram until the reaction (or the task)
     is done and ``settle_time`` has passed. Returns (reaction, context,
-    environment). With ``record``, a Meshcat recording is published;
-    ``realtime_rate`` paces the simulation for live viewing (0: as fast as
-    possible)."""
+    environment). With ``meshcat``, the run is shown there (and recorded if
+    the Meshcat is recording, see diagrams/recording.py); ``realtime_rate``
+    paces the simulation for live viewing (0: as fast as possible)."""
     options = options or ReactionOptions()
     reaction = MakeReactionDiagram(
         scenario,
@@ -372,6 +375,7 @@ def SimulateReaction(
         options=options,
         baseline=baseline,
         meshcat=meshcat,
+        visualizer_prefix=visualizer_prefix,
         plan_function=plan_function,
     )
     simulator = Simulator(reaction.diagram)
@@ -379,8 +383,6 @@ def SimulateReaction(
     context = simulator.get_mutable_context()
     environment = _Environment(reaction, scenario, capable, reaction.options)
     environment.Start(context)
-    if record and reaction.visualizer is not None:
-        reaction.visualizer.StartRecording()
     simulator.Initialize()
     sequencer_context = reaction.sequencer.GetMyContextFromRoot(context)
     t = 0.0
@@ -397,9 +399,6 @@ def SimulateReaction(
             and t >= done_at + options.settle_time
         ):
             break
-    if record and reaction.visualizer is not None:
-        reaction.visualizer.StopRecording()
-        reaction.visualizer.PublishRecording()
     return reaction, context, environment
 
 

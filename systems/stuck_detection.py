@@ -12,8 +12,9 @@ beyond the failure point x_f) when, for at least ``dwell_time``, all hold:
    that is there has done the task, even if it still pushes).
 
 Once stuck, the flag latches; it is *released* (the object gave way) when
-the object moves more than ``release_distance`` from where it was at the
-detection. x_f is the actual end-effector position at the detection.
+the object has moved more than ``release_distance`` toward x_d (along d)
+from where it was at the detection; a knock sideways is not giving way.
+x_f is the actual end-effector position at the detection.
 """
 
 import dataclasses as dc
@@ -38,7 +39,7 @@ class DetectorConfig:
     max_object_motion: float = 0.003
     # Closer than this to x_d, the task counts as done, m.
     goal_tolerance: float = 0.03
-    # Object motion since the detection that releases the flag, m.
+    # Object motion toward x_d since the detection that releases the flag, m.
     release_distance: float = 0.008
     # Update period of the detector, s.
     period: float = 0.005
@@ -101,8 +102,9 @@ def UpdateDetector(
     m.lead = Lead(obs)
     m.object_speed = float(obs.object_speed)
     if m.stuck:
-        m.object_motion = float(np.linalg.norm(obs.p_WO - m.p_WO_detected))
-        if m.object_motion > config.release_distance:
+        moved = obs.p_WO - m.p_WO_detected
+        m.object_motion = float(np.linalg.norm(moved))
+        if moved @ obs.direction > config.release_distance:
             m.stuck = False
             m.release_time = obs.time
             m.since, m.p_WO_since = math.nan, None

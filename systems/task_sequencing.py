@@ -75,10 +75,17 @@ class PhaseRecord:
 
 
 def BaselineRewindKnots(nominal: NominalTask, xi_0) -> np.ndarray:
-    """Back along the approach: open the gripper at ξ_0, back to q_pre."""
+    """Back along the approach: open the gripper at ξ_0, then retrace the
+    approach's last segment (q_f → q_pre) backwards."""
     q = np.asarray(xi_0, dtype=float)
-    pre = nominal.Opened(nominal.q_pre)
-    return np.array([nominal.Closed(q), nominal.Opened(q), pre])
+    return np.array(
+        [
+            nominal.Closed(q),
+            nominal.Opened(q),
+            nominal.Opened(nominal.q_f),
+            nominal.Opened(nominal.q_pre),
+        ]
+    )
 
 
 def ValidateSequencerOptions(options: SequencerOptions):

@@ -102,6 +102,15 @@ def test_release_when_the_object_gives_way():
     assert history[-1].release_time == 0.3 + _Times(0.2)[first]
 
 
+def test_a_knock_sideways_is_not_giving_way():
+    stuck = _Run([_Obs(t) for t in _Times(0.3)])[-1]
+    knocked = [
+        _Obs(0.3 + t, p_WO=(0.6 + 0.1 * t, 0, 0.8), speed=0.1)
+        for t in _Times(0.5)
+    ]
+    assert all(m.stuck for m in _Run(knocked, memory=stuck))
+
+
 def test_sensor_noise_does_not_change_the_decision():
     rng = np.random.default_rng(3)
 

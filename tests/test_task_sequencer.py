@@ -146,6 +146,7 @@ def test_baseline_rewind_goes_back_along_the_approach():
     knots = BaselineRewindKnots(nominal, [0.6, 0.0, 0.01, 0.01])
     np.testing.assert_allclose(knots[0], [0.6, 0, 0, 0])
     np.testing.assert_allclose(knots[1], [0.6, 0, 0.04, 0.04])
+    np.testing.assert_allclose(knots[2], nominal.q_f)
     np.testing.assert_allclose(knots[-1], nominal.q_pre)
 
 
