@@ -256,6 +256,20 @@ def _ServeUntilInterrupted(meshcat):
         print("stopped")
 
 
+def _Plot(args) -> int:
+    from incapability.diagrams.io import WriteAtomically
+    from incapability.diagrams.plots import BodyPathsPng, LoadLog, TimelinePng
+
+    log = LoadLog(args.log)
+    out = Path(args.out)
+    for name, png in (
+        ("timeline.png", TimelinePng(log)),
+        ("body_paths.png", BodyPathsPng(log)),
+    ):
+        print(f"wrote {WriteAtomically(out / name, png)}")
+    return 0
+
+
 def _AddPlanOptions(p):
     defaults = AttemptOptions()
     p.add_argument("--cost", choices=COSTS, default=defaults.cost)
@@ -367,6 +381,11 @@ def MakeParser() -> argparse.ArgumentParser:
     p.add_argument("--no-ghost", action="store_true", help="no ghost at ξ_0")
     p.set_defaults(run=_Simulate)
 
+    p = sub.add_parser("plot", help="figures of a simulate log")
+    p.add_argument("log", help="a JSON log from simulate --log")
+    p.add_argument("--out", required=True, help="output directory")
+    p.set_defaults(run=_Plot)
+
     p = sub.add_parser(
         "sweep", help="the paper's λ × α grid for one cost and distance"
     )
@@ -385,7 +404,7 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     try:
         return args.run(args)
-    except (ScenarioError, ValueError) as e:
+    except (ScenarioError, ValueError, OSError) as e:
         print(f"incapability: error: {e}", file=sys.stderr)
         return EXIT_USAGE
 

@@ -4,6 +4,8 @@ import re
 import subprocess
 import sys
 
+import numpy as np
+
 from incapability.models.scenario import BuiltinTaskNames
 
 
@@ -109,3 +111,32 @@ def test_sweep_grid_and_alpha_has_no_effect(tmp_path):
         by_lam.setdefault(row["lam"], []).append(row)
     for same_lam in by_lam.values():
         assert len({row["elbow_dz"] for row in same_lam}) == 1
+
+
+def test_simulate_log_and_plot(tmp_path):
+    import json
+
+    log_path = tmp_path / "lift.json"
+    result = _Run("simulate", "lift", "--capable", "--log", str(log_path))
+    assert result.returncode == 0, result.stderr
+    assert "not stuck" in result.stdout
+    log = json.loads(log_path.read_text())
+    for key in (
+        "schema_version task variant baseline model_file package_xml "
+        "position_names ee_frame body_frames times positions "
+        "object_positions detection_time x_f x_d plans phases "
+        "max_ee_drift_attempt max_object_displacement"
+    ).split():
+        assert key in log, key
+    assert log["variant"] == "capable" and log["detection_time"] is None
+    assert np.diff(log["times"]).max() <= 0.02 + 1e-9
+    assert len(log["positions"]) == len(log["times"])
+    assert len(log["positions"][0]) == len(log["position_names"])
+    result = _Run("plot", str(log_path), "--out", str(tmp_path / "plots"))
+    assert result.returncode == 0, result.stderr
+    for name in ("timeline.png", "body_paths.png"):
+        assert (tmp_path / "plots" / name).read_bytes().startswith(b"\x89PNG")
+    result = _Run(
+        "plot", str(tmp_path / "missing.json"), "--out", str(tmp_path)
+    )
+    assert result.returncode == 2 and "Traceback" not in result.stderr

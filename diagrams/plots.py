@@ -1,0 +1,161 @@
+"""Figures of a simulate log: the timeline and the body points' paths."""
+
+import io
+import json
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from pydrake.multibody.plant import MultibodyPlant  # noqa: E402
+
+from incapability.diagrams.figures import ViewAxes  # noqa: E402
+from incapability.diagrams.scene import AddRobot  # noqa: E402
+from incapability.models import BODY_FRAMES, TOOL_FRAME  # noqa: E402
+
+LOG_KEYS = ("times", "phases", "detector", "object_positions", "positions")
+_PHASE_COLOURS = {
+    "approach": "0.92",
+    "task": "#dbe9f6",
+    "plan": "#fde2c4",
+    "attempt": "#f7c6c6",
+    "rewind": "#d9f0d3",
+    "hold": "0.85",
+    "resumed": "#e5d8f0",
+}
+
+
+def LoadLog(path) -> dict:
+    """Reads a simulate log, checking the keys the plots need."""
+    log = json.loads(Path(path).read_text())
+    missing = [k for k in LOG_KEYS if k not in log]
+    if missing:
+        raise ValueError(
+            f"{path}: not a simulate log (missing {', '.join(missing)})"
+        )
+    return log
+
+
+def _Png(fig) -> bytes:
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=90)
+    plt.close(fig)
+    return buffer.getvalue()
+
+
+def _ShadePhases(ax, phases, label=False):
+    for p in phases:
+        kind = p["name"].split("_")[0]
+        ax.axvspan(p["start"], p["end"], color=_PHASE_COLOURS.get(kind, "w"))
+        if label:
+            ax.text(
+                0.5 * (p["start"] + p["end"]),
+                1.02,
+                p["name"].replace("attempt_", "a").replace("rewind_", "r"),
+                transform=ax.get_xaxis_transform(),
+                ha="center",
+                fontsize=7,
+            )
+
+
+def TimelinePng(log: dict) -> bytes:
+    """Contact force, object displacement, tracking lead and the stuck flag
+    over time, with the phases shaded."""
+    t = np.asarray(log["times"])
+    names = log["detector"]["names"]
+    values = np.asarray(log["detector"]["values"])
+    column = {name: values[:, i] for i, name in enumerate(names)}
+    objects = np.asarray(log["object_positions"])
+    displacement = np.linalg.norm(objects - objects[0], axis=1)
+    stuck = np.zeros_like(t)
+    if log.get("detection_time") is not None:
+        end = log.get("release_time") or t[-1] + 1
+        stuck[(t >= log["detection_time"]) & (t < end)] = 1
+    rows = [
+        ("contact force (N)", column["contact_force"]),
+        ("object moved (mm)", 1000 * displacement),
+        ("command ahead toward x_d (mm)", 1000 * column["lead"]),
+        ("stuck", stuck),
+    ]
+    fig, axes = plt.subplots(len(rows), 1, figsize=(10, 7), sharex=True)
+    for i, (ax, (label, y)) in enumerate(zip(axes, rows, strict=True)):
+        _ShadePhases(ax, log["phases"], label=i == 0)
+        ax.plot(t, y, "k-", lw=1.2)
+        ax.set_ylabel(label, fontsize=8)
+        ax.grid(alpha=0.3)
+    axes[-1].set_xlabel("simulated time (s)")
+    axes[-1].set_yticks([0, 1])
+    baseline = f", baseline {log['baseline']}" if log.get("baseline") else ""
+    fig.suptitle(f"{log['task']} ({log['variant']}{baseline})")
+    fig.tight_layout()
+    return _Png(fig)
+
+
+def _BodyPaths(positions):
+    plant = MultibodyPlant(0.0)
+    AddRobot(plant)
+    plant.Finalize()
+    context = plant.CreateDefaultContext()
+    frames = {**BODY_FRAMES, "ee": TOOL_FRAME}
+    paths = {b: [] for b in frames}
+    for q in positions:
+        plant.SetPositions(context, q)
+        for b, frame in frames.items():
+            paths[b].append(
+                plant.GetFrameByName(frame)
+                .CalcPoseInWorld(context)
+                .translation()
+            )
+    return {b: np.array(p) for b, p in paths.items()}
+
+
+def BodyPathsPng(log: dict) -> bytes:
+    """The paths of base, shoulder, elbow and end-effector during the
+    attempt and rewind phases, in the view that shows x_d − x_f, with x_f
+    and x_d marked."""
+    t = np.asarray(log["times"])
+    mask = np.zeros(len(t), dtype=bool)
+    for p in log["phases"]:
+        if p["name"].startswith(("attempt", "rewind")):
+            mask |= (t >= p["start"]) & (t <= p["end"])
+    fig, ax = plt.subplots(figsize=(7, 6))
+    x_f = np.asarray(log["x_f"] or log["x_f_scenario"])
+    x_d = np.asarray(log["x_d"])
+    i, j = ViewAxes(x_d - x_f)
+    if mask.any():
+        paths = _BodyPaths(np.asarray(log["positions"])[mask])
+        colours = {
+            "base": "tab:green",
+            "shoulder": "tab:orange",
+            "elbow": "tab:red",
+            "ee": "k",
+        }
+        for b, p in paths.items():
+            ax.plot(p[:, i], p[:, j], "-", color=colours[b], lw=2, label=b)
+            ax.plot(p[0, i], p[0, j], "o", color=colours[b], ms=4)
+    else:
+        ax.text(
+            0.5,
+            0.5,
+            "no attempt in this run",
+            transform=ax.transAxes,
+            ha="center",
+        )
+    ax.plot(x_f[i], x_f[j], "rs", ms=8, label="x_f")
+    ax.plot(x_d[i], x_d[j], "g*", ms=12, label="x_d")
+    ax.annotate(
+        "",
+        xy=x_d[[i, j]],
+        xytext=x_f[[i, j]],
+        arrowprops=dict(arrowstyle="->", color="g", ls="--"),
+    )
+    ax.set_aspect("equal")
+    ax.set_xlabel("xyz"[i] + " (m)")
+    ax.set_ylabel("xyz"[j] + " (m)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title(f"{log['task']}: body points during attempts and rewinds")
+    fig.tight_layout()
+    return _Png(fig)
