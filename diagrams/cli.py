@@ -24,6 +24,8 @@ from incapability.systems.timing import SPEED_NAMES
 EXIT_USAGE = 2
 # Exit code when the command ran but could not do its job (no plan found).
 EXIT_FAILED = 1
+# Exit code after Ctrl-C (128 + SIGINT).
+EXIT_INTERRUPTED = 130
 
 
 def _Tasks(args) -> int:
@@ -405,8 +407,22 @@ def main(argv=None) -> int:
     try:
         return args.run(args)
     except (ScenarioError, ValueError, OSError) as e:
-        print(f"incapability: error: {e}", file=sys.stderr)
+        message = str(e)
+        task = getattr(args, "task", None)
+        if (
+            task
+            and Path(task.partition(":")[0]).is_file()
+            and task not in message
+        ):
+            message = f"{task}: {message}"
+        print(f"incapability: error: {message}", file=sys.stderr)
         return EXIT_USAGE
+    except KeyboardInterrupt:
+        # Output files are written atomically: nothing half-written remains.
+        print(
+            "incapability: interrupted; no output was written", file=sys.stderr
+        )
+        return EXIT_INTERRUPTED
 
 
 if __name__ == "__main__":

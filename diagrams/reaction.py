@@ -36,7 +36,7 @@ from incapability.systems.attempt_optimization import AttemptOptions
 from incapability.systems.expressive_attempt_planner import (
     ExpressiveAttemptPlanner,
 )
-from incapability.systems.stuck_detection import DetectorConfig
+from incapability.systems.stuck_detection import DetectorConfig, SensorNoise
 from incapability.systems.stuck_object_detector import StuckObjectDetector
 from incapability.systems.task_sequencer import TaskSequencer
 from incapability.systems.task_sequencing import NominalTask, SequencerOptions
@@ -52,6 +52,9 @@ class ReactionOptions:
     sequencer: SequencerOptions = dc.field(default_factory=SequencerOptions)
     # Thresholds of the stuck-object detector.
     detector: DetectorConfig = dc.field(default_factory=DetectorConfig)
+    # Gaussian noise on what the detector measures (positions, object
+    # velocity, contact force).
+    noise: SensorNoise = dc.field(default_factory=SensorNoise)
     # Hyperparameters of the attempt optimization. The robot holds the
     # object, so the hand may turn by at most 0.1 rad (a turning hand
     # levers a grasped cup across the table).
@@ -151,6 +154,7 @@ def MakeReactionDiagram(
             x_f=scenario.x_f,
             x_d=scenario.x_d,
             config=options.detector,
+            noise=options.noise,
         ),
     )
     planner_kwargs = {}

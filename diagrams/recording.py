@@ -88,9 +88,9 @@ def CameraPose(scenario: Scenario, offset=(0.0, 0.0, 0.0), *, wide=False):
     target = target + np.asarray(offset)
     d = np.abs(np.asarray(scenario.displacement))
     eye = (
-        np.array([-2.2, -1.2, 1.0])
+        np.array([-1.7, -1.0, 0.8])
         if d[1] > max(d[0], d[2])
-        else np.array([0.2, -2.6, 0.9])
+        else np.array([0.3, -1.9, 0.6])
     )
     if wide:
         eye = 1.8 * eye

@@ -12,7 +12,7 @@ import math
 from pathlib import Path
 
 import numpy as np
-from pydrake.common.yaml import yaml_load_file, yaml_load_typed
+from pydrake.common.yaml import yaml_dump, yaml_load_file, yaml_load_typed
 
 from incapability.models import ResolveUrl, TasksFile
 
@@ -204,6 +204,28 @@ def ValidateScenario(scenario: Scenario, where: str = "<scenario>"):
     _Check(Path(scene).is_file(), where, "scene", f"an existing file: {scene}")
 
 
+def _NameTheField(filename: str, child: str) -> str | None:
+    """Finds the top-level field of a scenario file that does not load, and
+    says what it expected (yaml_load_typed's own messages may not name it)."""
+    raw = yaml_load_file(filename)
+    if child:
+        raw = raw.get(child) if isinstance(raw, dict) else None
+    if not isinstance(raw, dict):
+        return "expected a mapping of Scenario fields"
+    fields = {f.name: f for f in dc.fields(Scenario)}
+    for key, value in raw.items():
+        if key not in fields:
+            return f"unknown field {key!r}; valid: {', '.join(sorted(fields))}"
+        try:
+            yaml_load_typed(schema=Scenario, data=yaml_dump({key: value}))
+        except (RuntimeError, ValueError, TypeError) as e:
+            expected = getattr(fields[key].type, "__name__", None) or str(
+                fields[key].type
+            )
+            return f"field {key!r}: expected {expected}, got {value!r} ({e})"
+    return None
+
+
 def BuiltinTaskNames() -> list[str]:
     """The names of the built-in tasks, in the order of tasks.yaml."""
     return list(yaml_load_file(TasksFile()).keys())
@@ -228,7 +250,9 @@ def LoadScenario(task: str) -> Scenario:
         scenario = yaml_load_typed(
             schema=Scenario, filename=filename, child_name=child or None
         )
-    except RuntimeError as e:
-        raise ScenarioError(f"{filename}: {e}") from None
+    except (RuntimeError, ValueError, TypeError) as e:
+        raise ScenarioError(
+            f"{filename}: {_NameTheField(filename, child) or e}"
+        ) from None
     ValidateScenario(scenario, where=filename)
     return scenario

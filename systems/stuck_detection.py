@@ -1,7 +1,9 @@
 """The decision rule of the stuck-object detector, as a pure function.
 
 The task is *stuck* (paper Sec. 3: the end-effector cannot make progress
-beyond the failure point x_f) when, for at least ``dwell_time``, all hold:
+beyond the failure point x_f) when, for at least ``dwell_time``, all hold
+(on low-pass filtered measurements, time constant
+``filter_time_constant``):
 
 1. the gripper touches the task object (contact force > ``min_contact_force``),
 2. the commanded end-effector leads the actual one toward x_d:
@@ -43,6 +45,25 @@ class DetectorConfig:
     release_distance: float = 0.008
     # Update period of the detector, s.
     period: float = 0.005
+    # Time constant of the first-order low-pass filter on the measured
+    # positions and speed, s; 0 for none. It keeps sensor noise from
+    # breaking the "not moving" test.
+    filter_time_constant: float = 0.03
+
+
+@dc.dataclass
+class SensorNoise:
+    """Gaussian noise on what the detector measures (0: none)."""
+
+    # On the measured end-effector and object positions, m.
+    position_std: float = 0.0
+    # On each component of the object point's velocity, m/s.
+    velocity_std: float = 0.0
+    # On the measured gripper–object contact force, N.
+    force_std: float = 0.0
+    # Seed of the noise; the noise at an update depends only on the seed
+    # and the update's index, so runs are repeatable.
+    seed: int = 0
 
 
 @dc.dataclass
@@ -59,9 +80,10 @@ class DetectorObservation:
     direction: np.ndarray
     # The goal x_d, m.
     x_d: np.ndarray
-    # Position and speed of the tracked object point, m and m/s.
+    # Position, speed and velocity of the tracked object point, m and m/s.
     p_WO: np.ndarray
     object_speed: float
+    v_WO: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
 
 
 @dc.dataclass
@@ -79,6 +101,8 @@ class DetectorMemory:
     detection_time: float = math.nan
     # When the object gave way after a detection (NaN: it has not).
     release_time: float = math.nan
+    # The low-pass filtered observation (None before the first update).
+    filtered: DetectorObservation | None = None
     # Diagnostics of the last update: contact force, lead, object speed,
     # object motion (since the conditions began or since the detection).
     contact_force: float = 0.0
@@ -87,17 +111,63 @@ class DetectorMemory:
     object_motion: float = 0.0
 
 
+def AddNoise(obs: DetectorObservation, noise: SensorNoise, index: int):
+    """``obs`` as a noisy sensor would report it at update ``index``."""
+    if not (noise.position_std or noise.velocity_std or noise.force_std):
+        return obs
+    rng = np.random.default_rng([noise.seed, index])
+    p_std, v_std = noise.position_std, noise.velocity_std
+    return dc.replace(
+        obs,
+        contact_force=max(
+            0.0, obs.contact_force + rng.normal(0.0, noise.force_std)
+        ),
+        p_WE=obs.p_WE + rng.normal(0.0, p_std, 3),
+        p_WO=obs.p_WO + rng.normal(0.0, p_std, 3),
+        object_speed=float(
+            np.linalg.norm(obs.v_WO + rng.normal(0.0, v_std, 3))
+        ),
+    )
+
+
 def Lead(obs: DetectorObservation) -> float:
     """How far the commanded end-effector is ahead of the actual one
     toward x_d, m."""
     return float((obs.p_WE_cmd - obs.p_WE) @ obs.direction)
 
 
+def Filter(
+    previous: DetectorObservation | None,
+    obs: DetectorObservation,
+    config: DetectorConfig,
+) -> DetectorObservation:
+    """First-order low-pass: y ← y + a (x − y), a = h / (τ + h)."""
+    if previous is None or config.filter_time_constant <= 0:
+        return obs
+    a = config.period / (config.filter_time_constant + config.period)
+
+    def Mix(old, new):
+        return old + a * (np.asarray(new) - old)
+
+    # The contact force is not filtered: a filtered force outlasts a
+    # transient contact, and noise alone cannot hold it above the threshold
+    # for a whole dwell time.
+    return dc.replace(
+        obs,
+        p_WE=Mix(previous.p_WE, obs.p_WE),
+        p_WO=Mix(previous.p_WO, obs.p_WO),
+        object_speed=float(Mix(previous.object_speed, obs.object_speed)),
+        v_WO=Mix(previous.v_WO, obs.v_WO),
+    )
+
+
 def UpdateDetector(
     memory: DetectorMemory, obs: DetectorObservation, config: DetectorConfig
 ) -> DetectorMemory:
-    """Returns the detector's next memory (see the module docstring)."""
+    """Returns the detector's next memory (see the module docstring); the
+    rule sees the low-pass filtered observation."""
     m = dc.replace(memory)
+    obs = m.filtered = Filter(memory.filtered, obs, config)
     m.contact_force = float(obs.contact_force)
     m.lead = Lead(obs)
     m.object_speed = float(obs.object_speed)

@@ -7,9 +7,11 @@ from pydrake.systems.framework import BasicVector, LeafSystem
 
 from incapability.models import GRIPPER_BODIES, TOOL_FRAME
 from incapability.systems.stuck_detection import (
+    AddNoise,
     DetectorConfig,
     DetectorMemory,
     DetectorObservation,
+    SensorNoise,
     UpdateDetector,
 )
 
@@ -48,6 +50,7 @@ class StuckObjectDetector(LeafSystem):
             x_f), world frame.
         x_f, x_d: the task's failure point and goal (for the direction).
         config: thresholds.
+        noise: noise on what the detector measures (None: none).
     """
 
     def __init__(
@@ -60,9 +63,11 @@ class StuckObjectDetector(LeafSystem):
         x_f,
         x_d,
         config: DetectorConfig | None = None,
+        noise: SensorNoise | None = None,
     ):
         LeafSystem.__init__(self)
         self._config = config or DetectorConfig()
+        self._noise = noise or SensorNoise()
         self._plant = plant
         self._robot = robot
         self._context = plant.CreateDefaultContext()
@@ -167,12 +172,15 @@ class StuckObjectDetector(LeafSystem):
             x_d=self._x_d,
             p_WO=p_WO,
             object_speed=float(np.linalg.norm(v_WO)),
+            v_WO=v_WO,
         )
 
     def _Update(self, context, state):
         memory = self.memory(context)
+        index = int(round(context.get_time() / self._config.period))
+        obs = AddNoise(self.Observe(context), self._noise, index)
         state.get_mutable_abstract_state(self._memory_index).set_value(
-            UpdateDetector(memory, self.Observe(context), self._config)
+            UpdateDetector(memory, obs, self._config)
         )
 
     def _CalcStuck(self, context, output: BasicVector):

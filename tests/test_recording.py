@@ -48,7 +48,8 @@ def test_recording_renders_and_plays_in_a_browser(recording, tmp_path):
         # The robot's blue joints are in the middle of the default view.
         h, w = image.shape[:2]
         centre = _BluePixels(image[h // 6 : 5 * h // 6, w // 6 : 5 * w // 6])
-        assert centre.sum() > 200
-    # The animation plays: the robot moved between the two times.
-    assert np.abs(early - late).mean() > 0.002
-    assert (_BluePixels(early) != _BluePixels(late)).sum() > 100
+        assert centre.sum() > 400
+    # The animation plays: the robot moved between the two times (about
+    # 700 blue pixels change in this view; a still image changes none).
+    assert np.abs(early - late).mean() > 0.001
+    assert (_BluePixels(early) != _BluePixels(late)).sum() > 200

@@ -97,8 +97,9 @@ def test_release_when_the_object_gives_way():
     history = _Run(moving, memory=stuck)
     released = [not m.stuck for m in history]
     first = released.index(True)
-    # 8 mm at 10 cm/s: released after 0.08–0.09 s.
-    assert 0.08 <= _Times(0.2)[first] <= 0.09 + 1e-9
+    # 8 mm at 10 cm/s: 0.08 s, plus the low-pass filter's lag (≤ 2 τ).
+    lag = 2 * CONFIG.filter_time_constant
+    assert 0.08 <= _Times(0.2)[first] <= 0.09 + lag
     assert history[-1].release_time == 0.3 + _Times(0.2)[first]
 
 

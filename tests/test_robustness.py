@@ -1,0 +1,314 @@
+"""Bad input, faults and long runs (the reliability suite).
+
+Each bad input gets one error that names the file, the field and what is
+expected, exit code 2 and no traceback; faults during a run fall back to a
+safe behaviour; output files are never half-written; runs are repeatable.
+"""
+
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import incapability.diagrams.io as io
+from incapability.diagrams.scene import MakePlanningScene
+from incapability.models import TOOL_FRAME
+from incapability.models.scenario import LoadScenario
+from incapability.systems.attempt_optimization import (
+    AttemptOptions,
+    AttemptProblem,
+    PlanAttempt,
+)
+
+LIFT = open(
+    os.path.join(os.path.dirname(__file__), "..", "models", "tasks.yaml")
+).read()
+
+
+def _Cli(*args, timeout=300, **kwargs):
+    return subprocess.run(
+        [sys.executable, "-m", "incapability.diagrams.cli", *args],
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        **kwargs,
+    )
+
+
+def _LiftYaml(tmp_path, replace=None, append=""):
+    """The built-in lift scenario as a file, with edits."""
+    block = LIFT.split("\n\npush:")[0].split("lift:\n", 1)[1]
+    text = "\n".join(line[2:] for line in block.splitlines())
+    for old, new in (replace or {}).items():
+        assert old in text, old
+        text = text.replace(old, new)
+    path = tmp_path / "mine.yaml"
+    path.write_text(text + append)
+    return path
+
+
+@pytest.mark.parametrize(
+    "replace, append, expected",
+    [
+        ({}, "\nx_ff: [0, 0, 0]\n", "x_ff"),
+        ({"x_f: [0.65, -0.20, 0.76]": "x_f: hello"}, "", "x_f"),
+        ({"x_f: [0.65, -0.20, 0.76]": "x_f: [.nan, -0.2, 0.76]"}, "", "'x_f'"),
+        ({"x_f: [0.65, -0.20, 0.76]": "x_f: [.inf, -0.2, 0.76]"}, "", "'x_f'"),
+        (
+            {"x_f: [0.65, -0.20, 0.76]": "x_f: [2.5, -0.2, 0.76]"},
+            "",
+            "field 'x_f': the tool frame cannot reach",
+        ),
+        (
+            {"displacement: [0.0, 0.0, 0.2]": "displacement: [0, 0, 0]"},
+            "",
+            "x_d must differ from x_f",
+        ),
+        (
+            {"task_object: {body: cup, joint: free}": "task_object: {body: a}"},
+            "",
+            "'task_object.body': no body 'a'",
+        ),
+        (
+            {
+                "task_object: {body: cup, joint: free}": (
+                    "task_object: {body: cup, joint: revolute, "
+                    "parent_frame: nope, child_frame: nope}"
+                )
+            },
+            "",
+            "frame 'nope' does not exist",
+        ),
+        (
+            {
+                "scene: package://incapability/scenes/lift.sdf": (
+                    "scene: /no/such/scene.sdf"
+                )
+            },
+            "",
+            "field 'scene': expected an existing file",
+        ),
+        (
+            {"grasp: ball": "grasp: glue"},
+            "",
+            "'grasp': expected one of none, ball, weld",
+        ),
+        (
+            {"r_elbow_flex: -2.1": "r_elbow_fleks: -2.1"},
+            "",
+            "unknown joint(s) r_elbow_fleks; valid:",
+        ),
+    ],
+    ids=[
+        "unknown_key",
+        "wrong_type",
+        "nan",
+        "inf",
+        "out_of_reach",
+        "x_d_equals_x_f",
+        "unknown_body",
+        "unknown_frame",
+        "missing_scene",
+        "unknown_grasp",
+        "unknown_joint",
+    ],  # fmt: skip
+)
+def test_bad_scenario_is_one_clear_error(tmp_path, replace, append, expected):
+    path = _LiftYaml(tmp_path, replace, append)
+    result = _Cli("plan", str(path), "--json", str(tmp_path / "out.json"))
+    assert result.returncode == 2, result.stdout + result.stderr
+    assert "Traceback" not in result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and expected in lines[0], lines
+    assert str(path) in lines[0]
+    assert not (tmp_path / "out.json").exists()
+
+
+def test_unknown_names_list_the_choices():
+    result = _Cli("plan", "lfit")
+    assert result.returncode == 2 and "lift, push, pull" in result.stderr
+    for flag, value, choices in (
+        ("--cost", "cq", "'ee', 'b', 'q'"),
+        ("--distance", "cos", "'proj', 'dot', 'l2'"),
+    ):
+        result = _Cli("plan", "lift", flag, value)
+        assert result.returncode == 2 and choices in result.stderr
+
+
+# Random reachable failure points: x_f = φ_ee(q) for random arm postures q
+# of the built-in robot, and random desired motions x_d − x_f.
+_SCENE = {}
+
+
+def _Scene():
+    if not _SCENE:
+        scenario = LoadScenario("lift")
+        _SCENE["scene"] = MakePlanningScene(scenario)
+        _SCENE["q_s"] = _SCENE["scene"].plant.GetPositionLowerLimits() * 0
+    return _SCENE["scene"]
+
+
+@settings(
+    max_examples=25,
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow],
+    derandomize=True,
+)
+@given(
+    arm=st.lists(st.floats(0.05, 0.95), min_size=7, max_size=7),
+    direction=st.lists(st.floats(-1, 1), min_size=3, max_size=3),
+    length=st.floats(0.05, 0.3),
+)
+def test_plan_attempt_succeeds_or_says_why(arm, direction, length):
+    scene = _Scene()
+    plant = scene.plant
+    lower, upper = (
+        plant.GetPositionLowerLimits(),
+        plant.GetPositionUpperLimits(),
+    )
+    q = np.zeros(plant.num_positions())
+    q[3] = 0.05
+    arm_lo = np.maximum(lower[4:11], -np.pi)
+    arm_hi = np.minimum(upper[4:11], np.pi)
+    q[4:11] = arm_lo + np.asarray(arm) * (arm_hi - arm_lo)
+    q[11:] = 0.04
+    context = plant.CreateDefaultContext()
+    plant.SetPositions(context, q)
+    x_f = (
+        plant.GetFrameByName(TOOL_FRAME).CalcPoseInWorld(context).translation()
+    )
+    d = np.asarray(direction)
+    if np.linalg.norm(d) < 1e-3:
+        d = np.array([0.0, 0.0, 1.0])
+    x_d = x_f + length * d / np.linalg.norm(d)
+    problem = AttemptProblem(
+        planning_scene=scene, x_f=x_f, x_d=x_d, q_reference=q,
+        initial_configurations=[q],
+    )  # fmt: skip
+    start = time.perf_counter()
+    result = PlanAttempt(problem, AttemptOptions(num_seeds=2))
+    # Bounded: 300 major iterations per solve, a few candidates.
+    assert time.perf_counter() - start < 30
+    if result.success:
+        assert np.all(np.isfinite(result.knots))
+        assert result.max_ee_drift <= 1e-3
+        assert np.all(result.knots >= lower - 1e-9)
+        assert np.all(result.knots <= upper + 1e-9)
+        assert np.isfinite(result.objective)
+    else:
+        assert result.status and result.status != "success"
+        assert len(result.knots) == 0
+
+
+def test_busy_port_is_not_an_error():
+    from incapability.diagrams.recording import MakeMeshcat
+
+    blocker = socket.socket()
+    try:
+        blocker.bind(("localhost", 7000))
+        blocker.listen()
+    except OSError:
+        pass  # Already taken by someone else: just as good.
+    try:
+        meshcat = MakeMeshcat()
+        assert meshcat.port() != 7000
+    finally:
+        blocker.close()
+
+
+def test_record_into_a_missing_directory(tmp_path):
+    out = tmp_path / "new" / "dir" / "lift.html"
+    result = _Cli("simulate", "lift", "--capable", "--record", str(out))
+    assert result.returncode == 0, result.stderr
+    assert out.stat().st_size > 100_000
+    assert [p.name for p in out.parent.iterdir()] == ["lift.html"]
+
+
+def test_interrupted_write_leaves_no_file(tmp_path, monkeypatch):
+    target = tmp_path / "out.json"
+
+    def Crash(src, dst):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(io.os, "replace", Crash)
+    with pytest.raises(KeyboardInterrupt):
+        io.WriteJson(target, {"a": 1})
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_ctrl_c_during_simulate_exits_cleanly(tmp_path):
+    out = tmp_path / "push.html"
+    process = subprocess.Popen(
+        [
+            sys.executable, "-m", "incapability.diagrams.cli",
+            "simulate", "push", "--record", str(out),
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )  # fmt: skip
+    time.sleep(5.0)
+    process.send_signal(signal.SIGINT)
+    _, stderr = process.communicate(timeout=60)
+    assert process.returncode == 130, stderr
+    assert "interrupted" in stderr and "Traceback" not in stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+def _Timeless(value):
+    """The log without wall-clock durations (keys ending in time_s or
+    _wall_s)."""
+    if isinstance(value, dict):
+        return {
+            k: _Timeless(v)
+            for k, v in value.items()
+            if not (k.endswith("time_s") or k.endswith("_wall_s"))
+        }
+    if isinstance(value, list):
+        return [_Timeless(v) for v in value]
+    return value
+
+
+@pytest.mark.slow
+def test_same_command_same_log(tmp_path):
+    logs = []
+    for i in range(2):
+        path = tmp_path / f"run{i}.json"
+        result = _Cli("simulate", "pull_down", "--log", str(path))
+        assert result.returncode == 0, result.stderr
+        logs.append(_Timeless(json.loads(path.read_text())))
+    assert logs[0] == logs[1]
+
+
+@pytest.mark.slow
+def test_sixty_seconds_with_ten_repetitions():
+    from incapability.diagrams.reaction import (
+        ReactionLog,
+        ReactionOptions,
+        SimulateReaction,
+    )
+    from incapability.systems.task_sequencing import SequencerOptions
+
+    scenario = LoadScenario("lift")
+    # Ten repetitions, then hold until 60 s of simulated time.
+    options = ReactionOptions(
+        sequencer=SequencerOptions(repetitions=10),
+        settle_time=60.0,
+        max_duration=60.0,
+    )
+    log = ReactionLog(scenario, *SimulateReaction(scenario, options=options))
+    names = [p["name"] for p in log["phases"]]
+    assert names[-3:] == ["attempt_10", "rewind_10", "hold"]
+    assert log["sim_time"] == pytest.approx(60.0)
+    assert log["max_ee_drift_attempt"] <= 0.01
+    assert log["max_object_displacement"] < 0.005
+    assert [p["repetition"] for p in log["plans"]] == list(range(1, 11))
+    assert all(p["success"] for p in log["plans"])
