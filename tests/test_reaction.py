@@ -192,3 +192,25 @@ def test_infeasible_attempt_falls_back_to_repeated_failure():
     assert plan["status"] != "success"
     assert [p["name"] for p in log["phases"]][-1] == "hold"
     assert log["max_object_displacement"] < 0.005
+
+
+# The sensor noise of the robustness suite: on the measured positions (m),
+# the object's velocity (m/s) and the contact force (N).
+NOISE = dict(position_std=0.002, velocity_std=0.003, force_std=5.0, seed=7)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("task", TASKS)
+@pytest.mark.parametrize("capable", [False, True], ids=["incapable", "capable"])
+def test_detection_under_sensor_noise(task, capable):
+    from incapability.systems.stuck_detection import SensorNoise
+
+    options = mut.ReactionOptions(noise=SensorNoise(**NOISE))
+    log = Run(task, capable=capable, options=options)
+    if capable:
+        assert log["detection_time"] is None
+        assert log["final_ee_error"] <= 0.02
+    else:
+        assert log["detection_time"] is not None
+        assert [p["name"] for p in log["phases"]][-1] == "hold"
+        assert log["max_object_displacement"] < 0.005
