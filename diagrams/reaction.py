@@ -24,12 +24,16 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
-from incapability.diagrams.controller import MakeRobotController
 from incapability.diagrams.scene import (
     ApplyObjectVariant,
     MakePlanningScene,
+    ObjectPose,
 )
-from incapability.diagrams.task_execution import AddTaskPlant, MakeNominalTask
+from incapability.diagrams.task_execution import (
+    AddRobotController,
+    AddTaskPlant,
+    MakeNominalTask,
+)
 from incapability.models import TOOL_FRAME
 from incapability.models.scenario import Scenario
 from incapability.systems.attempt_optimization import AttemptOptions
@@ -122,18 +126,13 @@ def MakeReactionDiagram(
         )
     planning_scene = MakePlanningScene(scenario)
     nominal = MakeNominalTask(planning_scene, scenario)
-    planning_context = planning_scene.diagram.CreateDefaultContext()
-    X_WO = planning_scene.plant.GetBodyByName(
-        scenario.task_object.body
-    ).EvalPoseInWorld(
-        planning_scene.plant.GetMyContextFromRoot(planning_context)
-    )
+    X_WO = ObjectPose(planning_scene, scenario)
 
     builder = DiagramBuilder()
     task_plant = AddTaskPlant(builder, scenario, capable=capable, X_WO=X_WO)
     plant, handles = task_plant.plant, task_plant.handles
     robot = handles.robot
-    controller = builder.AddSystem(MakeRobotController(nominal.q_s))
+    controller = AddRobotController(builder, plant, robot, nominal.q_s)
     sequencer = builder.AddNamedSystem(
         "sequencer",
         TaskSequencer(
@@ -173,11 +172,6 @@ def MakeReactionDiagram(
         ),
     )
     robot_state = plant.get_state_output_port(robot)
-    builder.Connect(robot_state, controller.GetInputPort("estimated_state"))
-    builder.Connect(
-        controller.GetOutputPort("actuation"),
-        plant.get_actuation_input_port(robot),
-    )
     desired = sequencer.GetOutputPort("desired_state")
     builder.Connect(desired, controller.GetInputPort("desired_state"))
     builder.Connect(

@@ -29,6 +29,7 @@ from incapability.diagrams.scene import (
     ApplyObjectVariant,
     FreePositions,
     MakePlanningScene,
+    ObjectPose,
     SolveTaskConfigurations,
     TaskHandles,
 )
@@ -222,12 +223,7 @@ def SimulateNominalTask(
     planning_scene = MakePlanningScene(scenario)
     nominal = MakeNominalTask(planning_scene, scenario)
     q_f, q_goal, target = nominal.q_f, nominal.q_goal, scenario.x_d
-    planning_context = planning_scene.diagram.CreateDefaultContext()
-    X_WO = planning_scene.plant.GetBodyByName(
-        scenario.task_object.body
-    ).EvalPoseInWorld(
-        planning_scene.plant.GetMyContextFromRoot(planning_context)
-    )
+    X_WO = ObjectPose(planning_scene, scenario)
 
     builder = DiagramBuilder()
     task_plant = AddTaskPlant(builder, scenario, capable=capable, X_WO=X_WO)

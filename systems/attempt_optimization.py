@@ -61,7 +61,12 @@ from pydrake.solvers import (
     SolverOptions,
 )
 
-from incapability.models import BASE_JOINTS, BODY_FRAMES, TOOL_FRAME
+from incapability.models import (
+    ARM_JOINTS,
+    BASE_JOINTS,
+    BODY_FRAMES,
+    TOOL_FRAME,
+)
 from incapability.systems.kinematics import IkProblem, SolveIk
 from incapability.systems.similarity import DISTANCES, Distance
 
@@ -374,15 +379,7 @@ def _MakeContext(problem, options) -> _Context:
         plant.GetJointByName(n, robot).position_start() for n in BASE_JOINTS
     ]
     free = np.zeros(plant.num_positions(), dtype=bool)
-    for name in (
-        "r_shoulder_pan",
-        "r_shoulder_lift",
-        "r_upper_arm_roll",
-        "r_elbow_flex",
-        "r_forearm_roll",
-        "r_wrist_flex",
-        "r_wrist_roll",
-    ):
+    for name in ARM_JOINTS:
         free[plant.GetJointByName(name, robot).position_start()] = True
     if problem.base_free:
         free[base] = True

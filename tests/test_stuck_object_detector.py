@@ -6,7 +6,11 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
 import incapability.systems.stuck_object_detector as mut
-from incapability.diagrams.scene import ApplyObjectVariant, MakePlanningScene
+from incapability.diagrams.scene import (
+    ApplyObjectVariant,
+    MakePlanningScene,
+    ObjectPose,
+)
 from incapability.diagrams.task_execution import AddTaskPlant, MakeNominalTask
 from incapability.models.scenario import LoadScenario
 
@@ -16,9 +20,7 @@ def setup():
     scenario = LoadScenario("push")
     planning_scene = MakePlanningScene(scenario)
     nominal = MakeNominalTask(planning_scene, scenario)
-    X_WO = planning_scene.plant.GetBodyByName("shelf").EvalPoseInWorld(
-        planning_scene.plant.CreateDefaultContext()
-    )
+    X_WO = ObjectPose(planning_scene, scenario)
     builder = DiagramBuilder()
     task_plant = AddTaskPlant(builder, scenario, capable=False, X_WO=X_WO)
     diagram = builder.Build()
