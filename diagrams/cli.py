@@ -153,7 +153,37 @@ def _Sweep(args) -> int:
     return 0
 
 
+class _InterruptFlag:
+    """Ctrl-C sets a flag that the simulation loop polls: a KeyboardInterrupt
+    raised inside a solver's callback would be taken for a solver failure."""
+
+    def __init__(self):
+        import signal
+
+        self.raised = False
+        self._previous = signal.signal(signal.SIGINT, self._Handle)
+
+    def _Handle(self, signum, frame):
+        self.raised = True
+
+    def Restore(self):
+        import signal
+
+        signal.signal(signal.SIGINT, self._previous)
+
+    def __call__(self) -> bool:
+        return self.raised
+
+
 def _Simulate(args) -> int:
+    interrupt = _InterruptFlag()
+    try:
+        return _SimulateUntilDone(args, interrupt)
+    finally:
+        interrupt.Restore()
+
+
+def _SimulateUntilDone(args, interrupt) -> int:
     import dataclasses as dc
 
     from incapability.diagrams.io import WriteAtomically, WriteJson
@@ -201,6 +231,7 @@ def _Simulate(args) -> int:
             aids=aids,
             compare_baseline=args.compare_baseline,
             live=args.meshcat,
+            should_stop=interrupt,
         )
         log = logs[0]
     else:
@@ -209,7 +240,10 @@ def _Simulate(args) -> int:
                 "--compare-baseline needs --record or --meshcat"
             )
         reaction, context, environment = SimulateReaction(
-            scenario, capable=args.capable, options=options
+            scenario,
+            capable=args.capable,
+            options=options,
+            should_stop=interrupt,
         )
         log = ReactionLog(scenario, reaction, context, environment)
     phases = ", ".join(p["name"] for p in log["phases"])
@@ -243,6 +277,7 @@ def _Simulate(args) -> int:
             f"{', '.join(p['name'] for p in baseline['phases'])}"
         )
     if args.meshcat:
+        interrupt.Restore()
         _ServeUntilInterrupted(meshcat)
     return 0
 
@@ -269,6 +304,14 @@ def _Plot(args) -> int:
         ("body_paths.png", BodyPathsPng(log)),
     ):
         print(f"wrote {WriteAtomically(out / name, png)}")
+    return 0
+
+
+def _Report(args) -> int:
+    from incapability.diagrams.report import MakeReport
+
+    path = MakeReport(Path(args.out), quick=args.quick, progress=print)
+    print(f"wrote {path}")
     return 0
 
 
@@ -382,6 +425,15 @@ def MakeParser() -> argparse.ArgumentParser:
     )
     p.add_argument("--no-ghost", action="store_true", help="no ghost at ξ_0")
     p.set_defaults(run=_Simulate)
+
+    p = sub.add_parser(
+        "report", help="reproduce the paper's results in simulation"
+    )
+    p.add_argument("--out", required=True, help="output directory")
+    p.add_argument(
+        "--quick", action="store_true", help="a reduced version (lift, push)"
+    )
+    p.set_defaults(run=_Report)
 
     p = sub.add_parser("plot", help="figures of a simulate log")
     p.add_argument("log", help="a JSON log from simulate --log")

@@ -93,7 +93,8 @@ def TimelinePng(log: dict) -> bytes:
     return _Png(fig)
 
 
-def _BodyPaths(positions):
+def BodyPaths(positions):
+    """World positions of base, shoulder, elbow and ee over configurations."""
     plant = MultibodyPlant(0.0)
     AddRobot(plant)
     plant.Finalize()
@@ -125,7 +126,7 @@ def BodyPathsPng(log: dict) -> bytes:
     x_d = np.asarray(log["x_d"])
     i, j = ViewAxes(x_d - x_f)
     if mask.any():
-        paths = _BodyPaths(np.asarray(log["positions"])[mask])
+        paths = BodyPaths(np.asarray(log["positions"])[mask])
         colours = {
             "base": "tab:green",
             "shoulder": "tab:orange",

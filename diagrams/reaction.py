@@ -360,12 +360,16 @@ def SimulateReaction(
     plan_function=None,
     step: float = 0.01,
     realtime_rate: float = 0.0,
+    should_stop=None,
 ):
     """Builds and runs the reaction diagram until the reaction (or the task)
     is done and ``settle_time`` has passed. Returns (reaction, context,
     environment). With ``meshcat``, the run is shown there (and recorded if
     the Meshcat is recording, see diagrams/recording.py); ``realtime_rate``
-    paces the simulation for live viewing (0: as fast as possible)."""
+    paces the simulation for live viewing (0: as fast as possible).
+    ``should_stop()`` is polled between steps; when it returns True the run
+    ends with KeyboardInterrupt (a Ctrl-C that lands inside a solver could
+    otherwise be taken for a solver failure)."""
     options = options or ReactionOptions()
     reaction = MakeReactionDiagram(
         scenario,
@@ -385,6 +389,8 @@ def SimulateReaction(
     sequencer_context = reaction.sequencer.GetMyContextFromRoot(context)
     t = 0.0
     while t < options.max_duration:
+        if should_stop is not None and should_stop():
+            raise KeyboardInterrupt
         t = min(t + step, options.max_duration)
         simulator.AdvanceTo(t)
         environment.Step(context)

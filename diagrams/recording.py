@@ -259,6 +259,7 @@ def RecordReaction(
     aids: VisualAids | None = None,
     compare_baseline: bool = False,
     live: bool = False,
+    should_stop=None,
 ) -> list[dict]:
     """Simulates the reaction (and, with ``compare_baseline``, the
     repeated-failure baseline beside it) into one Meshcat recording, adds
@@ -284,6 +285,7 @@ def RecordReaction(
             meshcat=meshcat,
             visualizer_prefix=prefix,
             realtime_rate=1.0 if live else 0.0,
+            should_stop=should_stop,
         )
         log = ReactionLog(scenario, reaction, context, environment)
         meshcat.SetTransform(f"/drake/{prefix}", RigidTransform(offset))

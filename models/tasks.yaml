@@ -27,7 +27,7 @@ lift:
   displacement: [0.0, 0.0, 0.2]
   base_free: false
   gripper_open: 0.045
-  gripper_command: 0.015
+  gripper_command: 0.025
   grasp: ball
   approach_offset: [-0.08, 0.0, 0.0]
 

@@ -5,17 +5,18 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
 
 from incapability.models.scenario import BuiltinTaskNames
 
 
-def _Run(*args, cwd=None):
+def _Run(*args, cwd=None, timeout=300):
     return subprocess.run(
         [sys.executable, "-m", "incapability.diagrams.cli", *args],
         capture_output=True,
         text=True,
         cwd=cwd,
-        timeout=300,
+        timeout=timeout,
     )
 
 
@@ -140,3 +141,15 @@ def test_simulate_log_and_plot(tmp_path):
         "plot", str(tmp_path / "missing.json"), "--out", str(tmp_path)
     )
     assert result.returncode == 2 and "Traceback" not in result.stderr
+
+
+@pytest.mark.slow
+def test_report_quick(tmp_path):
+    result = _Run("report", "--out", str(tmp_path), "--quick", timeout=600)
+    assert result.returncode == 0, result.stderr
+    report = (tmp_path / "REPORT.md").read_text()
+    for heading in ("## 1.", "## 2.", "## 3.", "## 4."):
+        assert heading in report
+    assert "95%" in report and "1.65" in report  # The paper's figures.
+    for png in ("compare_lift.png", "timeline_lift.png", "paths_lift.png"):
+        assert (tmp_path / png).read_bytes().startswith(b"\x89PNG")

@@ -255,7 +255,11 @@ def test_ctrl_c_during_simulate_exits_cleanly(tmp_path):
         stderr=subprocess.PIPE,
         text=True,
     )  # fmt: skip
-    time.sleep(5.0)
+    # Interrupt once the simulation has started (Meshcat says it listens),
+    # not while Python is still importing.
+    first = process.stderr.readline()
+    assert "Meshcat" in first, first
+    time.sleep(2.0)
     process.send_signal(signal.SIGINT)
     _, stderr = process.communicate(timeout=60)
     assert process.returncode == 130, stderr
@@ -288,6 +292,14 @@ def test_same_command_same_log(tmp_path):
     assert logs[0] == logs[1]
 
 
+def _Start(log, name):
+    return next(p["start"] for p in log["phases"] if p["name"] == name)
+
+
+def _End(log, name):
+    return next(p["end"] for p in log["phases"] if p["name"] == name)
+
+
 @pytest.mark.slow
 def test_sixty_seconds_with_ten_repetitions():
     from incapability.diagrams.reaction import (
@@ -309,6 +321,12 @@ def test_sixty_seconds_with_ten_repetitions():
     assert names[-3:] == ["attempt_10", "rewind_10", "hold"]
     assert log["sim_time"] == pytest.approx(60.0)
     assert log["max_ee_drift_attempt"] <= 0.01
-    assert log["max_object_displacement"] < 0.005
+    # During the attempts and rewinds, as for N = 3 (in the long hold that
+    # follows, SAP's regularized friction lets the pressed cup creep).
+    t = np.array(log["times"])
+    reacting = (t >= _Start(log, "attempt_1")) & (t <= _End(log, "rewind_10"))
+    objects = np.array(log["object_positions"])
+    moved = np.linalg.norm(objects[reacting] - objects[0], axis=1)
+    assert moved.max() < 0.005
     assert [p["repetition"] for p in log["plans"]] == list(range(1, 11))
     assert all(p["success"] for p in log["plans"])

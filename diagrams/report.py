@@ -1,0 +1,317 @@
+"""`incapability report`: the paper's results, reproduced in simulation.
+
+One run writes REPORT.md and PNG figures: Section 4's comparison, the
+computational observer's goal recognition for the attempt against the
+repeated-failure baseline next to the paper's human figures, repetition and
+timing conditions, and planning and simulation speed. Everything in it is
+simulation: no person rated these motions.
+"""
+
+import time
+from pathlib import Path
+
+import numpy as np
+
+from incapability.diagrams.comparison import RowsToMarkdown, RunComparison
+from incapability.diagrams.figures import AttemptGridPng
+from incapability.diagrams.io import WriteAtomically
+from incapability.diagrams.planning import MakeAttemptProblem
+from incapability.diagrams.plots import BodyPaths, BodyPathsPng, TimelinePng
+from incapability.diagrams.reaction import (
+    ReactionLog,
+    ReactionOptions,
+    SimulateReaction,
+)
+from incapability.models.scenario import BuiltinTaskNames, LoadScenario
+from incapability.systems.attempt_optimization import COSTS, PlanAttempt
+from incapability.systems.goal_observer import CANDIDATES, InferGoal
+from incapability.systems.similarity import DISTANCES
+from incapability.systems.task_sequencing import SequencerOptions
+
+# The paper's main study (Sec. 7), for comparison.
+PAPER = {
+    "top1": (0.95, 0.60),
+    "mean_rank": (1.05, 1.65),
+    "cause_rank": (1.98, 3.02),
+}
+
+
+def ObservedDisplacements(log: dict, prefix: str = "attempt") -> np.ndarray:
+    """Mean displacement of each body point (base, shoulder, elbow, ee)
+    from the start to the end of the phases named ``prefix``_k, (4, 3)."""
+    t = np.asarray(log["times"])
+    q = np.asarray(log["positions"])
+    moves = []
+    for p in log["phases"]:
+        if not p["name"].startswith(prefix):
+            continue
+        ends = [q[int(np.argmin(np.abs(t - p[k])))] for k in ("start", "end")]
+        paths = BodyPaths(ends)
+        moves.append([paths[b][1] - paths[b][0] for b in paths])
+    if not moves:
+        return np.zeros((4, 3))
+    return np.mean(moves, axis=0)
+
+
+def Recognition(task: str, log: dict) -> dict:
+    candidates = CANDIDATES[task]
+    inference = InferGoal(ObservedDisplacements(log), candidates)
+    return dict(
+        task=task,
+        top=inference.top(),
+        correct_top=bool(inference.ranks[0] == 1),
+        rank=int(inference.ranks[0]),
+        p_correct=float(inference.probabilities[0]),
+        inference=inference,
+    )
+
+
+def _Table(head, rows) -> str:
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    lines += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
+    return "\n".join(lines) + "\n"
+
+
+def _Durations(log):
+    return {p["name"]: p["end"] - p["start"] for p in log["phases"]}
+
+
+def MakeReport(out: Path, *, quick: bool = False, progress=print) -> Path:
+    """Runs everything and writes ``out``/REPORT.md; returns its path."""
+    start = time.perf_counter()
+    out = Path(out)
+    tasks = ["lift", "push"] if quick else BuiltinTaskNames()
+    md = [
+        "# Expressing Robot Incapability, reproduced in simulation\n",
+        "Made by `incapability report"
+        + (" --quick" if quick else "")
+        + "`. Every number is from simulation on this machine; the goal "
+        "recognition is a computational observer "
+        "(`incapability.systems.goal_observer`), not people.\n",
+    ]
+
+    # 1. Section 4.
+    progress("section 4: cost × distance comparison")
+    compare_tasks = ["lift"] if quick else ["lift", "push"]
+    problems = {t: MakeAttemptProblem(LoadScenario(t)) for t in tasks}
+    rows, results = RunComparison({t: problems[t] for t in compare_tasks})
+    md.append("\n## 1. Cost functions and distance metrics (paper Sec. 4)\n\n")
+    md.append(RowsToMarkdown(rows))
+    for task in compare_tasks:
+        p = problems[task]
+        png = AttemptGridPng(
+            p.planning_scene.plant,
+            results,
+            task,
+            p.x_f,
+            p.x_d,
+            COSTS,
+            DISTANCES,
+        )
+        WriteAtomically(out / f"compare_{task}.png", png)
+        md.append(f"\n![{task}](compare_{task}.png)\n")
+    ee_rows = []
+    for task in tasks:
+        r = PlanAttempt(problems[task])
+        d = problems[task].x_d - problems[task].x_f
+        mean = np.mean(
+            [r.displacements[b] for b in ("base", "shoulder", "elbow")], 0
+        )
+        cos = float(
+            mean @ d / (np.linalg.norm(mean) * np.linalg.norm(d) + 1e-12)
+        )
+        ee_rows.append(
+            [task]
+            + [
+                f"{np.linalg.norm(r.displacements[b]):.3f}"
+                for b in ("base", "shoulder", "elbow")
+            ]
+            + [f"{cos:+.2f}", f"{1000 * r.solve_time_s:.0f}"]
+        )
+    md.append("\nc_ee with d_proj (k = 3, λ = 20, α = 0.3) on every task:\n\n")
+    md.append(
+        _Table(
+            ["task", "base m", "shoulder m", "elbow m", "mean cos", "plan ms"],
+            ee_rows,
+        )
+    )
+
+    # 2. Goal recognition: attempt against the repeated-failure baseline.
+    md.append("\n## 2. Goal recognition (paper Sec. 7), by the observer\n\n")
+    recognition = {"attempt": [], "baseline": []}
+    logs = {}
+    for task in tasks:
+        scenario = LoadScenario(task)
+        for condition, baseline in (
+            ("attempt", None),
+            ("baseline", "repeated-failure"),
+        ):
+            progress(f"goal recognition: {task}, {condition}")
+            wall = time.perf_counter()
+            log = ReactionLog(
+                scenario, *SimulateReaction(scenario, baseline=baseline)
+            )
+            log["wall_s"] = time.perf_counter() - wall
+            logs[task, condition] = log
+            recognition[condition].append(Recognition(task, log))
+    rows = []
+    for task_index, task in enumerate(tasks):
+        a = recognition["attempt"][task_index]
+        b = recognition["baseline"][task_index]
+        rows.append(
+            [
+                task,
+                f"{a['top']} ({a['p_correct']:.2f})",
+                a["rank"],
+                f"{b['top']} ({b['p_correct']:.2f})",
+                b["rank"],
+            ]
+        )
+    md.append(
+        "Most probable goal (probability of the correct goal) and rank of "
+        "the correct goal, for the optimized attempt and for the "
+        "repeated-failure baseline. The observer sees the body points' "
+        "mean displacement over the fast phases (the attempts; for the "
+        "baseline, its return to ξ_0).\n\n"
+    )
+    md.append(
+        _Table(
+            ["task", "attempt: top goal", "rank", "baseline: top goal", "rank"],
+            rows,
+        )
+    )
+    summary = []
+    for name, index in (("attempt", 0), ("baseline", 1)):
+        r = recognition[name]
+        summary.append(
+            [
+                name,
+                f"{np.mean([x['correct_top'] for x in r]):.0%}",
+                f"{PAPER['top1'][index]:.0%}",
+                f"{np.mean([x['rank'] for x in r]):.2f}",
+                f"{PAPER['mean_rank'][index]:.2f}",
+                f"{np.mean([x['p_correct'] for x in r]):.2f}",
+            ]
+        )
+    md.append("\nOverall, next to the paper's participants:\n\n")
+    md.append(
+        _Table(
+            [
+                "condition",
+                "correct goal first (observer)",
+                "(paper, people)",
+                "mean rank (observer)",
+                "(paper)",
+                "P(correct) (observer)",
+            ],
+            summary,
+        )
+    )
+    md.append(
+        "\nNot reproduced: the cause of incapability (paper: mean rank 1.98 "
+        "against 3.02) and the perception and collaboration ratings; the "
+        "observer has no model of causes or attitudes.\n"
+    )
+    first = tasks[0]
+    WriteAtomically(
+        out / f"timeline_{first}.png", TimelinePng(logs[first, "attempt"])
+    )
+    WriteAtomically(
+        out / f"paths_{first}.png", BodyPathsPng(logs[first, "attempt"])
+    )
+    md.append(
+        f"\n![timeline](timeline_{first}.png)\n\n![paths](paths_{first}.png)\n"
+    )
+
+    # 3. Repetition and timing.
+    md.append(
+        "\n## 3. Timing and repetition (paper Sec. 5–6), in simulation\n\n"
+    )
+    scenario = LoadScenario("push")
+    conditions = [("fast", "moderate", 3), ("moderate", "moderate", 3)]
+    if not quick:
+        conditions += [("slow", "moderate", 3), ("fast", "moderate", 1)]
+    rows = []
+    for attempt, rewind, n in conditions:
+        progress(f"timing: {attempt}/{rewind}, N = {n}")
+        options = ReactionOptions(
+            sequencer=SequencerOptions(
+                attempt_speed=attempt, rewind_speed=rewind, repetitions=n
+            )
+        )
+        log = ReactionLog(
+            scenario, *SimulateReaction(scenario, options=options)
+        )
+        d = _Durations(log)
+        r = Recognition("push", log)
+        reaction = sum(
+            v for k, v in d.items() if k.startswith(("attempt", "rewind"))
+        )
+        rows.append(
+            [
+                f"{attempt}/{rewind}",
+                n,
+                f"{d['attempt_1']:.2f}",
+                f"{d['rewind_1']:.2f}",
+                f"{reaction:.1f}",
+                f"{r['p_correct']:.2f}",
+                f"{1000 * log['max_ee_drift_attempt']:.1f}",
+            ]
+        )
+    md.append(
+        "push. The observer sees directions only, so it cannot prefer a "
+        "timing or a number of repetitions (the paper's participants "
+        "preferred Fast/Moderate and N = 3); what simulation can say is "
+        "the motion's durations and whether the hand stays put.\n\n"
+    )
+    md.append(
+        _Table(
+            [
+                "attempt/rewind",
+                "N",
+                "attempt s",
+                "rewind s",
+                "reaction s",
+                "P(correct)",
+                "hand drift mm",
+            ],
+            rows,
+        )
+    )
+
+    # 4. Speed.
+    md.append("\n## 4. Speed on this machine\n\n")
+    rows = []
+    for task in tasks:
+        times = []
+        for _ in range(3 if quick else 5):
+            t0 = time.perf_counter()
+            PlanAttempt(problems[task])
+            times.append(time.perf_counter() - t0)
+        log = logs[task, "attempt"]
+        plan = (
+            log["plans"][0]["planning_time_s"] if log["plans"] else float("nan")
+        )
+        rows.append(
+            [
+                task,
+                f"{1000 * np.median(times):.0f}",
+                f"{1000 * plan:.0f}",
+                f"{log['sim_time'] / log['wall_s']:.2f}",
+            ]
+        )
+    md.append(
+        "The paper: about 0.5 s per solve with a fixed base, a few seconds "
+        "with a moving base (TrajOpt, OpenRAVE). Here: PlanAttempt's whole "
+        "call (median), the reaction latency of the simulated run, and its "
+        "real-time factor (diagram build included). "
+        "`benchmarks/plan_speed.py` and `benchmarks/simulate_speed.py` "
+        "measure them with more runs.\n\n"
+    )
+    md.append(
+        _Table(
+            ["task", "plan ms", "reaction latency ms", "real-time factor"], rows
+        )
+    )
+    md.append(f"\nThe report took {time.perf_counter() - start:.0f} s.\n")
+    return WriteAtomically(out / "REPORT.md", "".join(md))
