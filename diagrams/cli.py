@@ -6,6 +6,7 @@ import logging
 import sys
 from pathlib import Path
 
+from incapability.models import InputError
 from incapability.models.scenario import (
     BuiltinTaskNames,
     LoadScenario,
@@ -458,7 +459,7 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     try:
         return args.run(args)
-    except (ScenarioError, ValueError, OSError) as e:
+    except (InputError, FileNotFoundError, IsADirectoryError) as e:
         message = str(e)
         task = getattr(args, "task", None)
         if (

@@ -1,6 +1,7 @@
 """Writing output files so that an interrupted run never leaves half a file."""
 
 import json
+import math
 import os
 import tempfile
 from pathlib import Path
@@ -34,6 +35,12 @@ def WriteAtomically(path: str | os.PathLike, data: str | bytes) -> Path:
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
+
+
+def FiniteOrNone(x):
+    """JSON has no NaN or inf: they become null."""
+    x = float(x)
+    return x if math.isfinite(x) else None
 
 
 def WriteJson(path: str | os.PathLike, value) -> Path:

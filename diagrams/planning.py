@@ -3,6 +3,7 @@
 import numpy as np
 from pydrake.math import RollPitchYaw
 
+from incapability.diagrams.io import FiniteOrNone
 from incapability.diagrams.scene import (
     MakePlanningScene,
     SolveTaskConfigurations,
@@ -42,12 +43,6 @@ def MakeAttemptProblem(scenario: Scenario) -> AttemptProblem:
 PLAN_SCHEMA_VERSION = 1
 
 
-def _Finite(x):
-    """JSON has no NaN or inf: they become null."""
-    x = float(x)
-    return x if np.isfinite(x) else None
-
-
 def AttemptToJson(
     scenario: Scenario,
     problem: AttemptProblem,
@@ -78,12 +73,12 @@ def AttemptToJson(
         "lambda": options.lam,
         "alpha": options.alpha,
         "fixed_base_fk": options.fixed_base_fk,
-        "objective": _Finite(result.objective),
-        "terms": {k: _Finite(v) for k, v in result.terms.items()},
+        "objective": FiniteOrNone(result.objective),
+        "terms": {k: FiniteOrNone(v) for k, v in result.terms.items()},
         "displacements": {
             b: [float(v) for v in d] for b, d in result.displacements.items()
         },
-        "max_ee_drift": _Finite(result.max_ee_drift),
+        "max_ee_drift": FiniteOrNone(result.max_ee_drift),
         "solver": result.solver,
         "solver_status": result.solver_status,
         "solve_time_s": result.solve_time_s,

@@ -13,7 +13,7 @@ from pydrake.multibody.plant import MultibodyPlant  # noqa: E402
 
 from incapability.diagrams.figures import ViewAxes  # noqa: E402
 from incapability.diagrams.scene import AddRobot  # noqa: E402
-from incapability.models import BODY_FRAMES, TOOL_FRAME  # noqa: E402
+from incapability.models import BODY_FRAMES, TOOL_FRAME, InputError  # noqa: E402
 
 LOG_KEYS = ("times", "phases", "detector", "object_positions", "positions")
 _PHASE_COLOURS = {
@@ -29,10 +29,13 @@ _PHASE_COLOURS = {
 
 def LoadLog(path) -> dict:
     """Reads a simulate log, checking the keys the plots need."""
-    log = json.loads(Path(path).read_text())
+    try:
+        log = json.loads(Path(path).read_text())
+    except json.JSONDecodeError as e:
+        raise InputError(f"{path}: not JSON ({e})") from None
     missing = [k for k in LOG_KEYS if k not in log]
     if missing:
-        raise ValueError(
+        raise InputError(
             f"{path}: not a simulate log (missing {', '.join(missing)})"
         )
     return log
@@ -69,10 +72,7 @@ def TimelinePng(log: dict) -> bytes:
     column = {name: values[:, i] for i, name in enumerate(names)}
     objects = np.asarray(log["object_positions"])
     displacement = np.linalg.norm(objects - objects[0], axis=1)
-    stuck = np.zeros_like(t)
-    if log.get("detection_time") is not None:
-        end = log.get("release_time") or t[-1] + 1
-        stuck[(t >= log["detection_time"]) & (t < end)] = 1
+    stuck = np.asarray(log["detector"]["stuck"], dtype=float)
     rows = [
         ("contact force (N)", column["contact_force"]),
         ("object moved (mm)", 1000 * displacement),

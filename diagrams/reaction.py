@@ -24,6 +24,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
+from incapability.diagrams.io import FiniteOrNone
 from incapability.diagrams.scene import (
     ApplyObjectVariant,
     MakePlanningScene,
@@ -41,7 +42,10 @@ from incapability.systems.expressive_attempt_planner import (
     ExpressiveAttemptPlanner,
 )
 from incapability.systems.stuck_detection import DetectorConfig, SensorNoise
-from incapability.systems.stuck_object_detector import StuckObjectDetector
+from incapability.systems.stuck_object_detector import (
+    DIAGNOSTICS,
+    StuckObjectDetector,
+)
 from incapability.systems.task_sequencer import TaskSequencer
 from incapability.systems.task_sequencing import NominalTask, SequencerOptions
 
@@ -93,6 +97,7 @@ class Reaction:
     state_logger: object
     command_logger: object
     diagnostics_logger: object
+    stuck_logger: object
     visualizer: object | None
     X_WO: object
     # The options the diagram was built with, and the variant.
@@ -216,6 +221,7 @@ def MakeReactionDiagram(
     diagnostics_logger = LogVectorOutput(
         detector.GetOutputPort("diagnostics"), builder, period
     )
+    stuck_logger = LogVectorOutput(stuck, builder, period)
     visualizer = None
     if meshcat is not None:
         visualizer = MeshcatVisualizer.AddToBuilder(
@@ -241,6 +247,7 @@ def MakeReactionDiagram(
         state_logger=state_logger,
         command_logger=command_logger,
         diagnostics_logger=diagnostics_logger,
+        stuck_logger=stuck_logger,
         visualizer=visualizer,
         X_WO=X_WO,
         options=options,
@@ -287,6 +294,7 @@ class _Environment:
         self._p_BG = reaction.X_WO.inverse() @ np.asarray(scenario.x_f)
         self.grasp_changes: list[tuple[float, bool]] = []
         self.give_way_at: float | None = None
+        self._approach_end = reaction.sequencer.initial_trajectory().end_time()
 
     def Start(self, context):
         r = self._r
@@ -323,7 +331,7 @@ class _Environment:
             active = phase != "approach" and closed and near
             if phase == "approach" and closed and near:
                 # The gripper has closed at x_f: the grasp holds from here.
-                active = t >= r.sequencer.initial_trajectory().end_time() - 1e-9
+                active = t >= self._approach_end - 1e-9
             if active != self._grasp_active:
                 r.plant.SetConstraintActiveStatus(
                     plant_context, r.task_plant.grasp_constraint, active
@@ -406,11 +414,6 @@ def SimulateReaction(
     return reaction, context, environment
 
 
-def _Finite(x):
-    x = float(x)
-    return x if np.isfinite(x) else None
-
-
 def ReactionLog(
     scenario: Scenario, reaction: Reaction, context, environment: _Environment
 ) -> dict:
@@ -487,11 +490,15 @@ def ReactionLog(
         "object_positions": [[float(v) for v in p] for p in object_positions],
         "ee_positions": [[float(v) for v in p] for p in tool_positions],
         "detector": {
-            "names": ["contact_force", "lead", "object_speed", "object_motion"],
+            "names": list(DIAGNOSTICS),
             "values": [[float(v) for v in d] for d in diagnostics.data().T],
+            "stuck": [
+                bool(v > 0.5)
+                for v in reaction.stuck_logger.FindLog(context).data()[0]
+            ],
         },
-        "detection_time": _Finite(memory.detection_time),
-        "release_time": _Finite(memory.release_time),
+        "detection_time": FiniteOrNone(memory.detection_time),
+        "release_time": FiniteOrNone(memory.release_time),
         "x_f": None if x_f is None else [float(v) for v in x_f],
         "x_f_scenario": [float(v) for v in scenario.x_f],
         "x_d": [float(v) for v in scenario.x_d],
@@ -509,7 +516,7 @@ def ReactionLog(
             for p in plans
         ],
         "phases": phases,
-        "give_way_time": _Finite(
+        "give_way_time": FiniteOrNone(
             np.nan
             if environment.give_way_at is None
             else environment.give_way_at

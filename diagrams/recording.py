@@ -34,6 +34,7 @@ from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import DiagramBuilder
 
+from incapability.diagrams.plots import BodyPaths
 from incapability.diagrams.reaction import (
     ReactionLog,
     ReactionOptions,
@@ -210,10 +211,10 @@ def DrawAttemptAids(meshcat, log: dict, aids: VisualAids, *, prefix, offset):
         meshcat.SetProperty(path, "modulated_opacity", 0.3)
         _Visible(meshcat, path, [reaction], end)
     if aids.body_arrows and knots is not None:
-        points = _BodyPoints(knots[[0, -1]])
+        points = BodyPaths(knots[[0, -1]])
         root = f"/aids/{prefix}/body_arrows"
-        meshcat.SetTransform(f"/aids/{prefix}", shift)
-        for b, (p0, pT) in points.items():
+        for b in BODY_FRAMES:
+            p0, pT = points[b]
             # Long enough to see: at least 15 cm along the motion.
             v = pT - p0
             n = np.linalg.norm(v)
@@ -227,27 +228,6 @@ def DrawAttemptAids(meshcat, log: dict, aids: VisualAids, *, prefix, offset):
 def _Nearest(log, t):
     times = np.asarray(log["times"])
     return np.asarray(log["positions"])[int(np.argmin(np.abs(times - t)))]
-
-
-def _BodyPoints(configurations):
-    """{b: (p at the first, p at the last configuration)} for the paper's
-    body points, world frame."""
-    plant = MultibodyPlant(0.0)
-    AddRobot(plant)
-    plant.Finalize()
-    context = plant.CreateDefaultContext()
-    out = {}
-    for b, frame in BODY_FRAMES.items():
-        p = []
-        for q in configurations:
-            plant.SetPositions(context, q)
-            p.append(
-                plant.GetFrameByName(frame)
-                .CalcPoseInWorld(context)
-                .translation()
-            )
-        out[b] = tuple(p)
-    return out
 
 
 def RecordReaction(
@@ -289,12 +269,12 @@ def RecordReaction(
         )
         log = ReactionLog(scenario, reaction, context, environment)
         meshcat.SetTransform(f"/drake/{prefix}", RigidTransform(offset))
+        # Aids are drawn in the world frame under /aids/prefix, which is
+        # offset like the robot.
+        meshcat.SetTransform(f"/aids/{prefix}", RigidTransform(offset))
         if aids.goal:
             DrawGoal(
-                meshcat,
-                f"/aids/{prefix}/goal",
-                np.asarray(scenario.x_f) + offset,
-                scenario.x_d + offset,
+                meshcat, f"/aids/{prefix}/goal", scenario.x_f, scenario.x_d
             )
         DrawAttemptAids(meshcat, log, aids, prefix=prefix, offset=offset)
         logs.append(log)

@@ -207,10 +207,11 @@ def MakeReport(out: Path, *, quick: bool = False, progress=print) -> Path:
             summary,
         )
     )
+    cause = PAPER["cause_rank"]
     md.append(
-        "\nNot reproduced: the cause of incapability (paper: mean rank 1.98 "
-        "against 3.02) and the perception and collaboration ratings; the "
-        "observer has no model of causes or attitudes.\n"
+        f"\nNot reproduced: the cause of incapability (paper: mean rank "
+        f"{cause[0]} against {cause[1]}) and the perception and collaboration "
+        "ratings; the observer has no model of causes or attitudes.\n"
     )
     first = tasks[0]
     WriteAtomically(

@@ -33,7 +33,6 @@ from incapability.models import (
     BASE_JOINTS,
     FINGER_JOINTS,
     GRIPPER_BODIES,
-    TORSO_JOINT,
     PackageXml,
     ResolveUrl,
     RobotModelFile,
@@ -156,12 +155,6 @@ def ApplyObjectVariant(plant, plant_context, handles, variant):
             joint.Lock(plant_context)
         else:
             joint.Unlock(plant_context)
-
-
-def RobotPositionIndices(plant, robot) -> dict[str, int]:
-    """Maps each robot joint name to its index in the plant's q."""
-    names = (*BASE_JOINTS, TORSO_JOINT, *ARM_JOINTS, *FINGER_JOINTS)
-    return {n: plant.GetJointByName(n, robot).position_start() for n in names}
 
 
 def DefaultRobotPositions(plant, robot, overrides: dict[str, float]):

@@ -1,7 +1,7 @@
 """A diagram in which the robot tracks a commanded trajectory in physics.
 
 The plant is discrete (1 ms). The controller (diagrams/controller.py) is
-joint PD with gravity compensation from a robot-only plant, saturated at
+joint PD plus inverse-dynamics feedforward on a robot-only plant, saturated at
 each actuator's effort limit, so that what the robot can and cannot do is
 decided by physics.
 """

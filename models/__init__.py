@@ -17,6 +17,12 @@ Public frame names of the robot (part of the API):
 
 from pathlib import Path
 
+
+class InputError(ValueError):
+    """Bad input (a scenario, an option): the message says what is wrong.
+    The command line reports these with exit code 2 and no traceback."""
+
+
 _HERE = Path(__file__).resolve().parent
 
 ROBOT_MODEL_NAME = "pr2_like"

@@ -14,13 +14,13 @@ from pathlib import Path
 import numpy as np
 from pydrake.common.yaml import yaml_dump, yaml_load_file, yaml_load_typed
 
-from incapability.models import ResolveUrl, TasksFile
+from incapability.models import InputError, ResolveUrl, TasksFile
 
 JOINT_TYPES = ("free", "prismatic", "revolute")
 GRASP_TYPES = ("none", "ball", "weld")
 
 
-class ScenarioError(ValueError):
+class ScenarioError(InputError):
     """A scenario is malformed; the message names the file and the field."""
 
 

@@ -66,6 +66,7 @@ from incapability.models import (
     BASE_JOINTS,
     BODY_FRAMES,
     TOOL_FRAME,
+    InputError,
 )
 from incapability.systems.kinematics import IkProblem, SolveIk
 from incapability.systems.similarity import DISTANCES, Distance
@@ -190,7 +191,7 @@ class AttemptResult:
 def _CheckVector(value, name):
     v = np.asarray(value, dtype=float)
     if v.shape != (3,) or not np.all(np.isfinite(v)):
-        raise ValueError(f"{name}: expected 3 finite numbers, got {value!r}")
+        raise InputError(f"{name}: expected 3 finite numbers, got {value!r}")
     return v
 
 
@@ -199,7 +200,7 @@ def ValidateAttempt(problem: AttemptProblem, options: AttemptOptions):
     _CheckVector(problem.x_f, "x_f")
     _CheckVector(problem.x_d, "x_d")
     if np.linalg.norm(np.subtract(problem.x_d, problem.x_f)) < 1e-6:
-        raise ValueError("x_d: must differ from x_f")
+        raise InputError("x_d: must differ from x_f")
     plant = problem.planning_scene.plant
     configurations = [("q_reference", problem.q_reference)] + [
         (f"initial_configurations[{i}]", q)
@@ -210,19 +211,19 @@ def ValidateAttempt(problem: AttemptProblem, options: AttemptOptions):
     for name, q in configurations:
         q = np.asarray(q, dtype=float)
         if q.shape != (plant.num_positions(),) or not np.all(np.isfinite(q)):
-            raise ValueError(
+            raise InputError(
                 f"{name}: expected {plant.num_positions()} finite positions"
             )
     choices = {"cost": COSTS, "distance": DISTANCES, "solver": SOLVERS}
     for field, valid in choices.items():
         if getattr(options, field) not in valid:
-            raise ValueError(
+            raise InputError(
                 f"unknown {field} {getattr(options, field)!r}: expected one "
                 f"of {', '.join(valid)}"
             )
     for b in options.body_points or ():
         if b not in BODY_FRAMES:
-            raise ValueError(
+            raise InputError(
                 f"unknown body point {b!r}: expected one of "
                 f"{', '.join(BODY_FRAMES)}"
             )
@@ -236,11 +237,11 @@ def ValidateAttempt(problem: AttemptProblem, options: AttemptOptions):
     ]
     for field, ok in checks:
         if not ok:
-            raise ValueError(
+            raise InputError(
                 f"{field}: invalid value {getattr(options, field)}"
             )
     if not np.isfinite(options.alpha):
-        raise ValueError("alpha: must be finite")
+        raise InputError("alpha: must be finite")
 
 
 class _Kinematics:
@@ -596,28 +597,36 @@ def _Solve(ctx: _Context, prog):
 _SNOPT_ACCEPTABLE = (41, 32)
 
 
-def _Verified(ctx: _Context, q, lower, upper) -> bool:
+def _Verified(ctx: _Context, q, lower, upper, R_WT0=None) -> bool:
     """Whether knot q keeps the tool within tolerance of x_f (per axis, as
     the PositionConstraint's box), stays within
     bounds and keeps at least half the collision margin."""
     o = ctx.options
     x_f = np.asarray(ctx.problem.x_f, dtype=float)
     p = ctx.kinematics.Points(q, q, ["ee"], jacobians=False)["ee"][0]
+    turned = 0.0
+    if R_WT0 is not None and o.orientation_tolerance is not None:
+        R = R_WT0.inverse() @ _ToolRotation(ctx, q)
+        turned = abs(R.ToAngleAxis().angle())
     return bool(
         np.all(q >= lower - 1e-9)
         and np.all(q <= upper + 1e-9)
         and np.max(np.abs(p - x_f)) <= o.position_tolerance + 1e-6
         and _MinDistance(ctx, q) >= 0.5 * o.min_distance
+        and (
+            o.orientation_tolerance is None
+            or turned <= o.orientation_tolerance + 1e-6
+        )
     )
 
 
-def _Accepted(ctx: _Context, result, knots, lower, upper):
+def _Accepted(ctx: _Context, result, knots, lower, upper, R_WT0=None):
     """Returns the status to report, or None if the result is rejected."""
     if result.is_success():
         return result.get_solution_result().name
     info = getattr(result.get_solver_details(), "info", None)
     if info in _SNOPT_ACCEPTABLE and all(
-        _Verified(ctx, q, lower, upper) for q in knots
+        _Verified(ctx, q, lower, upper, R_WT0) for q in knots
     ):
         return f"feasible (SNOPT info {info}, verified)"
     return None
@@ -688,7 +697,8 @@ def _SolveStage1(ctx: _Context, source, xi_0, q_d):
         ctx, cost, xi_0, q_d, lower, upper
     )
     xi_T = result.GetSolution(q)
-    if _Accepted(ctx, result, [xi_T], lower, upper) is None:
+    R_WT0 = _ToolRotation(ctx, xi_0)
+    if _Accepted(ctx, result, [xi_T], lower, upper, R_WT0) is None:
         return _Failure(prog, result, elapsed, "final knot")
     objective = (
         cost.Eval(xi_T)[0]
@@ -728,7 +738,7 @@ def _SolveStage2(ctx: _Context, s1: _Stage1):
     result, elapsed, solver_name = _Solve(ctx, prog)
     elapsed += s1.time
     knots = np.vstack([xi_0, result.GetSolution(Q).T])
-    status = _Accepted(ctx, result, knots[1:], lower, upper)
+    status = _Accepted(ctx, result, knots[1:], lower, upper, R_WT0)
     if status is None:
         return _Failure(prog, result, elapsed, "trajectory")
     similarity = s1.cost.Eval(knots[-1])[0]

@@ -94,10 +94,13 @@ class ExpressiveAttemptPlanner(LeafSystem):
         stuck = self._stuck_port.Eval(context)[0] > 0.5
         request = int(self._replan_port.Eval(context)[0])
         first = stuck and last.plan_id == 0
+        # Warm starts come from the last plan that succeeded; a failed
+        # re-plan is answered (with fallback=True) so the sequencer goes on.
+        good = next((p for p in reversed(plans) if p.success), None)
         replan = (
             stuck
+            and good is not None
             and last.plan_id > 0
-            and last.success
             and request > last.repetition
         )
         if not (first or replan):
@@ -107,7 +110,7 @@ class ExpressiveAttemptPlanner(LeafSystem):
         x_f = self._x_f_port.Eval(context)
         if replan:
             # Re-plan for the same failure point, from where the robot is.
-            x_f = last.x_f
+            x_f = good.x_f
         plan_id, repetition = last.plan_id + 1, request if replan else 1
         start = time.perf_counter()
         try:
@@ -122,7 +125,7 @@ class ExpressiveAttemptPlanner(LeafSystem):
                 repetition=repetition,
                 press_distance=self._press,
                 R_WT=self._R_WT,
-                warm_start=last if replan else None,
+                warm_start=good if replan else None,
             )
         except Exception as e:  # The robot must not stop for a planner bug.
             log.exception("the attempt planner raised")

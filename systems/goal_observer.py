@@ -82,7 +82,7 @@ class Inference:
 
     statements: list[str]
     probabilities: np.ndarray
-    # 1 = most probable.
+    # 1 = most probable; tied candidates all get the worst of their ranks.
     ranks: np.ndarray
 
     def top(self) -> str:
@@ -117,7 +117,7 @@ def InferGoal(
     scores = np.array([Score(m, c, visible) for c in candidates])
     p = np.exp(beta * (scores - scores.max()))
     p /= p.sum()
-    order = np.argsort(-p, kind="stable")
-    ranks = np.empty(len(p), dtype=int)
-    ranks[order] = np.arange(1, len(p) + 1)
+    # Ties get the worst rank among them: a motion that says nothing ranks
+    # no candidate first.
+    ranks = np.array([int(np.sum(p >= p_i - 1e-12)) for p_i in p])
     return Inference([c.statement for c in candidates], p, ranks)

@@ -52,9 +52,9 @@ class AttemptPlan:
     xi_0_source: str = ""
 
 
-def _Transition(planning_scene, q_from, q_to, x_f, steps=6):
+def _Transition(planning_scene, q_from, q_to, x_f, min_distance, steps=6):
     """Knots from q_from to q_to with the tool at x_f at each (IK of the
-    straight line). Returns None if an intermediate knot is unreachable."""
+    straight line), collision-free. Returns None if a knot is not."""
     context = planning_scene.diagram.CreateDefaultContext()
     free = np.abs(np.asarray(q_to) - np.asarray(q_from)) > 1e-12
     knots = [np.asarray(q_from, dtype=float)]
@@ -68,7 +68,7 @@ def _Transition(planning_scene, q_from, q_to, x_f, steps=6):
                 q_nominal=q_line,
                 free=free,
                 position_tolerance=5e-4,
-                min_distance=None,
+                min_distance=min_distance,
             ),
         )
         if not result.success:
@@ -128,7 +128,11 @@ def PlanReaction(
         transition = np.zeros((0, len(q_measured)))
         if result.xi_0_source != "supplied_0":
             transition = _Transition(
-                planning_scene, np.asarray(q_measured), result.xi_0, target
+                planning_scene,
+                np.asarray(q_measured),
+                result.xi_0,
+                target,
+                0.5 * options.min_distance,
             )
         if transition is None:
             plan.status = "no transition keeps the tool at x_f"

@@ -15,6 +15,8 @@ v1 = 0 (where its gradient vanishes, the trap the initial guess avoids).
 
 import numpy as np
 
+from incapability.models import InputError
+
 DISTANCES = ("proj", "dot", "l2")
 
 # Smoothing of norms, m (or rad); far below any motion that matters.
@@ -55,6 +57,6 @@ def Distance(name: str, v1, v2, k: float = 3.0):
         return DistanceDot(v1, v2)
     if name == "proj":
         return DistanceProj(v1, v2, k)
-    raise ValueError(
+    raise InputError(
         f"unknown distance {name!r}: expected one of {', '.join(DISTANCES)}"
     )

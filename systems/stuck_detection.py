@@ -157,7 +157,6 @@ def Filter(
         p_WE=Mix(previous.p_WE, obs.p_WE),
         p_WO=Mix(previous.p_WO, obs.p_WO),
         object_speed=float(Mix(previous.object_speed, obs.object_speed)),
-        v_WO=Mix(previous.v_WO, obs.v_WO),
     )
 
 

@@ -207,10 +207,11 @@ class TaskSequencer(LeafSystem):
     def _StartAttempt(self, s, k, t):
         # From wherever the command is (ξ_0, or the previous ξ_0 when a
         # re-plan moved it by the tracking error) into the attempt.
-        knots = np.vstack([self._Commanded(s, t)[None, :], s.knots])
         if s.baseline:
             knots = BaselineRewindKnots(self._nominal, s.knots[0])[::-1]
-            knots = np.vstack([self._Commanded(s, t)[None, :], knots])
+        else:
+            knots = s.knots
+        knots = np.vstack([self._Commanded(s, t)[None, :], knots])
         s.repetition = k
         self._Enter(
             s,
@@ -275,7 +276,7 @@ class TaskSequencer(LeafSystem):
                 # the first rewind) then starts exactly at ξ_0.
                 transition = (
                     np.zeros((0, self._n))
-                    if s.baseline
+                    if plan.fallback
                     else self._Knots(plan.transition.reshape(-1, self._n))
                 )
                 knots = np.vstack(

@@ -12,6 +12,7 @@ import dataclasses as dc
 
 import numpy as np
 
+from incapability.models import InputError
 from incapability.systems.timing import SpeedSettings
 
 BASELINES = ("repeated-failure",)
@@ -90,20 +91,20 @@ def BaselineRewindKnots(nominal: NominalTask, xi_0) -> np.ndarray:
 
 def ValidateSequencerOptions(options: SequencerOptions):
     if options.repetitions < 1:
-        raise ValueError(
+        raise InputError(
             f"repetitions: expected at least 1, got {options.repetitions}"
         )
     options.speeds.fraction(options.attempt_speed)
     options.speeds.fraction(options.rewind_speed)
     if options.baseline is not None and options.baseline not in BASELINES:
-        raise ValueError(
+        raise InputError(
             f"unknown baseline {options.baseline!r}: expected one of "
             f"{', '.join(BASELINES)}"
         )
     for name in ("slow", "moderate", "fast"):
         value = getattr(options.speeds, name)
         if not 0 < value <= 1:
-            raise ValueError(
+            raise InputError(
                 f"speeds.{name}: expected a fraction of the velocity limits "
                 f"in (0, 1], got {value}"
             )

@@ -12,6 +12,8 @@ import dataclasses as dc
 import numpy as np
 from pydrake.trajectories import PiecewisePolynomial
 
+from incapability.models import InputError
+
 SPEED_NAMES = ("slow", "moderate", "fast")
 
 
@@ -23,12 +25,12 @@ class SpeedSettings:
     slow: float = 0.075
     # The paper's Moderate (rewinds, approach and task).
     moderate: float = 0.15
-    # The paper's Fast (attempts); at least 1.5 × moderate by default.
+    # The paper's Fast (attempts): 2 × moderate (the issue asks ≥ 1.5 ×).
     fast: float = 0.3
 
     def fraction(self, name: str) -> float:
         if name not in SPEED_NAMES:
-            raise ValueError(
+            raise InputError(
                 f"unknown speed {name!r}: expected one of "
                 f"{', '.join(SPEED_NAMES)}"
             )

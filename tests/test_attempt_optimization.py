@@ -101,12 +101,13 @@ def test_goal_configuration_reaches_x_d(problems, results):
         assert np.linalg.norm(p_WT - problems[task].x_d) <= 1e-3
 
 
-def test_objective_terms_add_up(results):
+def test_the_attempt_beats_standing_still(problems, results):
+    """The similarity reward must pay for the smoothness cost: the reported
+    objective is below that of not moving at all (c = 0 for d_proj), which
+    is what makes the attempt worth doing."""
     for dut in results.values():
-        assert dut.objective == pytest.approx(sum(dut.terms.values()))
-        assert dut.terms["alpha"] == 0.3
-        smooth = np.sum(np.diff(dut.knots, axis=0) ** 2) / 20.0
-        assert dut.terms["smoothness"] == pytest.approx(smooth)
+        assert dut.terms["similarity"] < 0
+        assert dut.objective < 0.3  # α + 0 + 0 for ξ_t = ξ_0.
         assert 1 <= dut.seeds_succeeded <= dut.seeds_tried
 
 

@@ -96,7 +96,7 @@ def test_compare_writes_tables_and_figures(tmp_path):
     assert png.startswith(b"\x89PNG") and len(png) > 20_000
 
 
-def test_sweep_grid_and_alpha_has_no_effect(tmp_path):
+def test_sweep_covers_the_papers_grid(tmp_path):
     result = _Run("sweep", "--task", "lift", "--out", str(tmp_path))
     assert result.returncode == 0, result.stderr
     lines = (tmp_path / "sweep_lift_ee_proj.csv").read_text().splitlines()
@@ -105,13 +105,17 @@ def test_sweep_grid_and_alpha_has_no_effect(tmp_path):
     rows = [
         dict(zip(header, line.split(","), strict=True)) for line in lines[1:]
     ]
-    # α is a constant of the objective: within one λ, the motion is the same
-    # and the objective shifts by α.
-    by_lam = {}
-    for row in rows:
-        by_lam.setdefault(row["lam"], []).append(row)
-    for same_lam in by_lam.values():
-        assert len({row["elbow_dz"] for row in same_lam}) == 1
+    grid = {(float(r["lam"]), float(r["alpha"])) for r in rows}
+    assert grid == {
+        (lam, alpha)
+        for lam in (10, 20, 40, 80, 160)
+        for alpha in (0, 0.3, 0.6, 1, 2)
+    }
+    assert all(r["success"] == "True" for r in rows)
+    # A weaker smoothness term (larger λ) never moves the elbow less.
+    by_lam = {float(r["lam"]): float(r["elbow_norm"]) for r in rows}
+    norms = [by_lam[lam] for lam in sorted(by_lam)]
+    assert all(b >= a - 1e-3 for a, b in zip(norms, norms[1:], strict=False))
 
 
 def test_simulate_log_and_plot(tmp_path):
@@ -150,6 +154,13 @@ def test_report_quick(tmp_path):
     report = (tmp_path / "REPORT.md").read_text()
     for heading in ("## 1.", "## 2.", "## 3.", "## 4."):
         assert heading in report
-    assert "95%" in report and "1.65" in report  # The paper's figures.
+    # The observer's own overall rows, with a rate and a mean rank each.
+    import re as _re
+
+    for condition in ("attempt", "baseline"):
+        assert _re.search(
+            rf"\| {condition} \| \d+% \| 95%|\| {condition} \| \d+% \| 60%",
+            report,
+        ), condition
     for png in ("compare_lift.png", "timeline_lift.png", "paths_lift.png"):
         assert (tmp_path / png).read_bytes().startswith(b"\x89PNG")

@@ -13,6 +13,8 @@ from incapability.systems.attempt_optimization import PlanAttempt
 def test_no_motion_is_uniform(task):
     dut = mut.InferGoal([np.zeros(3)] * 4, mut.CANDIDATES[task])
     np.testing.assert_allclose(dut.probabilities, 0.25)
+    # Nothing is ranked first: all tie at the worst rank.
+    np.testing.assert_array_equal(dut.ranks, 4)
 
 
 def test_a_motion_along_a_direction_gets_its_candidate():

@@ -152,7 +152,6 @@ def _Scene():
     if not _SCENE:
         scenario = LoadScenario("lift")
         _SCENE["scene"] = MakePlanningScene(scenario)
-        _SCENE["q_s"] = _SCENE["scene"].plant.GetPositionLowerLimits() * 0
     return _SCENE["scene"]
 
 
@@ -257,11 +256,14 @@ def test_ctrl_c_during_simulate_exits_cleanly(tmp_path):
     )  # fmt: skip
     # Interrupt once the simulation has started (Meshcat says it listens),
     # not while Python is still importing.
-    first = process.stderr.readline()
-    assert "Meshcat" in first, first
-    time.sleep(2.0)
-    process.send_signal(signal.SIGINT)
-    _, stderr = process.communicate(timeout=60)
+    try:
+        first = process.stderr.readline()
+        assert "Meshcat" in first, first
+        time.sleep(2.0)
+        process.send_signal(signal.SIGINT)
+        _, stderr = process.communicate(timeout=60)
+    finally:
+        process.kill()
     assert process.returncode == 130, stderr
     assert "interrupted" in stderr and "Traceback" not in stderr
     assert list(tmp_path.iterdir()) == []
