@@ -51,12 +51,12 @@ def test_c_b_swings_sideways_on_push_more_than_c_ee(rows):
     assert sideways["b"] > sideways["ee"]
 
 
-def test_c_q_does_not_lift_the_elbow(rows):
+def test_c_q_moves_the_elbow_down_on_lift(rows):
     # The paper: c_q on lift moves the elbow down instead of up. Here it
-    # does not raise it (d_proj: no motion; d_l2: a few mm down).
+    # does with d_proj; with d_l2 it does not raise it either.
     assert rows["lift", "ee", "proj"].motion["elbow"][2] > 0.05
-    for distance in ("proj", "l2"):
-        assert rows["lift", "q", distance].motion["elbow"][2] < 0.01
+    assert rows["lift", "q", "proj"].motion["elbow"][2] < -0.05
+    assert rows["lift", "q", "l2"].motion["elbow"][2] < 0.01
 
 
 def test_tables(rows):
