@@ -255,7 +255,8 @@ class _Kinematics:
         }
         self._frames["ee"] = plant.GetFrameByName(TOOL_FRAME)
         self._fixed_base_fk = fixed_base_fk
-        self._base = base_indices
+        # Position indices of base_x, base_y, base_yaw.
+        self.base_indices = base_indices
 
     def Points(self, q, xi_0, names, *, jacobians=True):
         """Returns {b: (p_WB, J)}; J is ∂p_WB/∂q (3 × n)."""
@@ -265,7 +266,7 @@ class _Kinematics:
             held = self._fixed_base_fk and b != "base"
             if held:
                 qb = q.copy()
-                qb[self._base] = xi_0[self._base]
+                qb[self.base_indices] = xi_0[self.base_indices]
             self._plant.SetPositions(self._context, qb)
             frame = self._frames[b]
             p = frame.CalcPoseInWorld(self._context).translation()
@@ -280,9 +281,14 @@ class _Kinematics:
                     self._plant.world_frame(),
                 )
                 if held:
-                    J[:, self._base] = 0.0
+                    J[:, self.base_indices] = 0.0
             out[b] = (p, J)
         return out
+
+    def ToolRotation(self, q) -> RotationMatrix:
+        """R_WT of the tool frame at q."""
+        self._plant.SetPositions(self._context, q)
+        return self._frames["ee"].CalcPoseInWorld(self._context).rotation()
 
 
 class _SimilarityCost:
@@ -293,7 +299,7 @@ class _SimilarityCost:
         self._opt = options
         self._xi_0 = xi_0
         self._q_d = q_d
-        self._points = (
+        self.points = (
             options.body_points
             if options.body_points is not None
             else DEFAULT_BODY_POINTS[options.cost]
@@ -301,15 +307,15 @@ class _SimilarityCost:
         self._p0 = {
             b: p
             for b, (p, _) in kinematics.Points(
-                xi_0, xi_0, self._points, jacobians=False
+                xi_0, xi_0, self.points, jacobians=False
             ).items()
         }
         if options.cost == "ee":
             target = np.asarray(x_d) - np.asarray(x_f)
-            self._targets = {b: target for b in self._points}
+            self.targets = {b: target for b in self.points}
         elif options.cost == "b":
-            pd = kinematics.Points(q_d, xi_0, self._points, jacobians=False)
-            self._targets = {b: pd[b][0] - self._p0[b] for b in self._points}
+            pd = kinematics.Points(q_d, xi_0, self.points, jacobians=False)
+            self.targets = {b: pd[b][0] - self._p0[b] for b in self.points}
 
     def Eval(self, q):
         """Returns (c, ∂c/∂q)."""
@@ -319,8 +325,8 @@ class _SimilarityCost:
                 o.distance, q - self._xi_0, self._q_d - self._xi_0, o.k
             )
         value, grad = 0.0, np.zeros_like(q)
-        for b, (p, J) in self._kin.Points(q, self._xi_0, self._points).items():
-            d, dd = Distance(o.distance, p - self._p0[b], self._targets[b], o.k)
+        for b, (p, J) in self._kin.Points(q, self._xi_0, self.points).items():
+            d, dd = Distance(o.distance, p - self._p0[b], self.targets[b], o.k)
             value += d
             grad += dd @ J
         return value, grad
@@ -419,7 +425,7 @@ def _Candidates(ctx: _Context):
     x_f = np.asarray(problem.x_f, dtype=float)
     # The base stays where the reference has it (the robot is there now).
     arm_only = ctx.free.copy()
-    arm_only[list(ctx.kinematics._base)] = False
+    arm_only[list(ctx.kinematics.base_indices)] = False
     found = []
 
     def Ik(q_nominal, seed, R_WT):
@@ -499,9 +505,9 @@ def _InitialStep(ctx: _Context, cost: _SimilarityCost, xi_0, q_d):
         direction = (q_d - xi_0)[free]
     else:
         direction = np.zeros(free.sum())
-        points = cost._kin.Points(xi_0, xi_0, cost._points)
+        points = ctx.kinematics.Points(xi_0, xi_0, cost.points)
         for b, (_, Jb) in points.items():
-            direction += Jb[:, free].T @ cost._targets[b]
+            direction += Jb[:, free].T @ cost.targets[b]
     step = N @ direction
     if np.linalg.norm(step) < 1e-9:
         rng = np.random.default_rng(o.random_seed)
@@ -527,7 +533,7 @@ def _Bounds(ctx: _Context, xi_0):
     o = ctx.options
     lower = np.where(ctx.free, ctx.lower, xi_0)
     upper = np.where(ctx.free, ctx.upper, xi_0)
-    base_x, base_y, yaw = ctx.kinematics._base
+    base_x, base_y, yaw = ctx.kinematics.base_indices
     if ctx.free[yaw]:
         for i, reach in (
             (base_x, o.max_base_travel),
@@ -540,9 +546,7 @@ def _Bounds(ctx: _Context, xi_0):
 
 
 def _ToolRotation(ctx: _Context, q) -> RotationMatrix:
-    ctx.plant.SetPositions(ctx.kinematics._context, q)
-    frame = ctx.plant.GetFrameByName(TOOL_FRAME)
-    return frame.CalcPoseInWorld(ctx.kinematics._context).rotation()
+    return ctx.kinematics.ToolRotation(q)
 
 
 def _AddKnotConstraints(ctx: _Context, prog, q, label, R_WT0=None):
