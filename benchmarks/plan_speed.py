@@ -13,6 +13,7 @@ import time
 import numpy as np
 
 from incapability.diagrams.planning import MakeAttemptProblem
+from incapability.models.robot import BuiltinRobotNames
 from incapability.models.scenario import BuiltinTaskNames, LoadScenario
 from incapability.systems.attempt_optimization import (
     AttemptOptions,
@@ -32,14 +33,17 @@ def _Repeat(problem, options, runs):
     return np.array(whole), np.array(single), result
 
 
-def Measure(task: str, runs: int, options: AttemptOptions) -> dict:
-    scenario = LoadScenario(task)
+def Measure(
+    task: str, runs: int, options: AttemptOptions, robot: str | None = None
+) -> dict:
+    scenario = LoadScenario(task, robot=robot)
     problem = MakeAttemptProblem(scenario)
     whole, single, result = _Repeat(problem, options, runs)
     # The paper's selection: refine every candidate, keep the best.
     every = dc.replace(options, refine_all_candidates=True)
     whole_all, _, result_all = _Repeat(problem, every, runs)
     return dict(
+        robot=problem.planning_scene.robot.config.name,
         task=task,
         base="moves" if scenario.base_free else "fixed",
         whole=whole,
@@ -62,6 +66,12 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--runs", type=int, default=10)
     parser.add_argument("--tasks", nargs="+", default=BuiltinTaskNames())
+    parser.add_argument(
+        "--robot",
+        nargs="+",
+        default=BuiltinRobotNames(),
+        help="robots (built-in names or YAML files); default: every built-in",
+    )
     args = parser.parse_args()
     options = AttemptOptions()
     print(
@@ -70,18 +80,22 @@ def main():
         f"{args.runs} runs; ms: median p95 (min–max)\n"
     )
     print(
-        "| task | base | candidates | whole call | single solve | "
+        "| robot | task | base | candidates | whole call | single solve | "
         "refine all: whole call | objective (refine all) |"
     )
-    print("|---|---|---|---|---|---|---|")
-    for task in args.tasks:
-        m = Measure(task, args.runs, options)
-        print(
-            f"| {m['task']} | {m['base']} | {m['candidates']} | "
-            f"{_Cell(m['whole'])} | {_Cell(m['single'])} | "
-            f"{_Cell(m['whole_all'])} | "
-            f"{m['objective']:.4f} ({m['objective_all']:.4f}) |"
-        )
+    print("|---|---|---|---|---|---|---|---|")
+    for robot in args.robot:
+        for task in args.tasks:
+            _Row(Measure(task, args.runs, options, robot))
+
+
+def _Row(m):
+    print(
+        f"| {m['robot']} | {m['task']} | {m['base']} | {m['candidates']} | "
+        f"{_Cell(m['whole'])} | {_Cell(m['single'])} | "
+        f"{_Cell(m['whole_all'])} | "
+        f"{m['objective']:.4f} ({m['objective_all']:.4f}) |"
+    )
 
 
 if __name__ == "__main__":

@@ -33,7 +33,7 @@ def _Tasks(args) -> int:
     from incapability.diagrams.scene import TaskStrength
 
     for name in BuiltinTaskNames():
-        s = LoadScenario(name)
+        s = LoadScenario(name, robot=args.robot)
         base = "base moves" if s.base_free else "base fixed"
         line = f"{name:14s} tries to {s.attempt}; fails: {s.reason}; {base}"
         if args.strength:
@@ -42,14 +42,31 @@ def _Tasks(args) -> int:
     return 0
 
 
-def _Show(args) -> int:
-    from pydrake.geometry import Meshcat
+def _Robots(args) -> int:
+    from incapability.models.robot import BuiltinRobotNames, LoadRobotConfig
 
+    for name in BuiltinRobotNames():
+        config = LoadRobotConfig(name)
+        base = {
+            "none": "fixed base",
+            "joints": "base on three joints",
+            "planar": "base on a planar joint",
+        }[config.base.type]
+        print(
+            f"{name:10s} {len(config.arm_joints)}-joint arm, {base}, "
+            f"{len(config.gripper.joints)} driven gripper joint(s); "
+            f"{Path(config.model).name}"
+        )
+    return 0
+
+
+def _Show(args) -> int:
     from incapability.diagrams.io import WriteAtomically
+    from incapability.diagrams.recording import MakeMeshcat
     from incapability.diagrams.show import RecordTaskPoses
 
-    scenario = LoadScenario(args.task)
-    meshcat = Meshcat()
+    scenario = LoadScenario(args.task, robot=args.robot)
+    meshcat = MakeMeshcat()
     RecordTaskPoses(scenario, meshcat)
     print(f"wrote {WriteAtomically(args.html, meshcat.StaticHtml())}")
     return 0
@@ -76,7 +93,7 @@ def _Plan(args) -> int:
     from incapability.diagrams.planning import AttemptToJson, MakeAttemptProblem
     from incapability.systems.attempt_optimization import PlanAttempt
 
-    scenario = LoadScenario(args.task)
+    scenario = LoadScenario(args.task, robot=args.robot)
     options = _Options(args)
     problem = MakeAttemptProblem(scenario)
     result = PlanAttempt(problem, options)
@@ -95,10 +112,10 @@ def _Plan(args) -> int:
     return 0 if result.success else EXIT_FAILED
 
 
-def _Problems(names):
+def _Problems(names, robot):
     from incapability.diagrams.planning import MakeAttemptProblem
 
-    scenarios = {n: LoadScenario(n) for n in names}
+    scenarios = {n: LoadScenario(n, robot=robot) for n in names}
     return scenarios, {
         s.name: MakeAttemptProblem(s) for s in scenarios.values()
     }
@@ -113,14 +130,14 @@ def _Compare(args) -> int:
     from incapability.diagrams.figures import AttemptGridPng
     from incapability.diagrams.io import WriteAtomically
 
-    scenarios, problems = _Problems(args.tasks)
+    scenarios, problems = _Problems(args.tasks, args.robot)
     rows, results = RunComparison(problems, base=_Options(args))
     out = Path(args.out)
     WriteAtomically(out / "comparison.csv", RowsToCsv(rows))
     WriteAtomically(out / "comparison.md", RowsToMarkdown(rows))
     for task, problem in problems.items():
         png = AttemptGridPng(
-            problem.planning_scene.plant,
+            problem.planning_scene.robot,
             results,
             task,
             problem.x_f,
@@ -142,7 +159,7 @@ def _Sweep(args) -> int:
     )
     from incapability.diagrams.io import WriteAtomically
 
-    scenarios, problems = _Problems([args.task])
+    scenarios, problems = _Problems([args.task], args.robot)
     ((task, problem),) = problems.items()
     rows = RunSweep(task, problem, base=_Options(args))
     out = Path(args.out)
@@ -194,7 +211,7 @@ def _SimulateUntilDone(args, interrupt) -> int:
         SimulateReaction,
     )
 
-    scenario = LoadScenario(args.task)
+    scenario = LoadScenario(args.task, robot=args.robot)
     defaults = ReactionOptions()
     if args.repetitions < 1:
         raise ScenarioError("--repetitions: expected at least 1")
@@ -311,7 +328,9 @@ def _Plot(args) -> int:
 def _Report(args) -> int:
     from incapability.diagrams.report import MakeReport
 
-    path = MakeReport(Path(args.out), quick=args.quick, progress=print)
+    path = MakeReport(
+        Path(args.out), quick=args.quick, progress=print, robot=args.robot
+    )
     print(f"wrote {path}")
     return 0
 
@@ -345,12 +364,26 @@ def _AddPlanOptions(p):
     p.add_argument("--solver", choices=SOLVERS, default=defaults.solver)
 
 
+def _AddRobotOption(p):
+    p.add_argument(
+        "--robot",
+        default=None,
+        metavar="NAME|FILE",
+        help="a built-in robot (see `incapability robots`) or a robot YAML "
+        "file; default: the scenario's robot",
+    )
+
+
 def MakeParser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="incapability", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
     task_help = "a built-in task name or a scenario YAML file"
 
+    p = sub.add_parser("robots", help="list the built-in robots")
+    p.set_defaults(run=_Robots)
+
     p = sub.add_parser("tasks", help="list the built-in tasks")
+    _AddRobotOption(p)
     p.add_argument(
         "--strength",
         action="store_true",
@@ -361,12 +394,14 @@ def MakeParser() -> argparse.ArgumentParser:
     p = sub.add_parser("show", help="write a Meshcat HTML of a task's poses")
     p.add_argument("task", help=task_help)
     p.add_argument("--html", required=True, help="output HTML file")
+    _AddRobotOption(p)
     p.set_defaults(run=_Show)
 
     p = sub.add_parser("plan", help="plan the expressive attempt of a task")
     p.add_argument("task", help=task_help)
     p.add_argument("--json", help="write the plan as JSON to this file")
     _AddPlanOptions(p)
+    _AddRobotOption(p)
     p.set_defaults(run=_Plan)
 
     p = sub.add_parser(
@@ -377,6 +412,7 @@ def MakeParser() -> argparse.ArgumentParser:
     )
     p.add_argument("--out", required=True, help="output directory")
     _AddPlanOptions(p)
+    _AddRobotOption(p)
     p.set_defaults(run=_Compare)
 
     p = sub.add_parser(
@@ -425,6 +461,7 @@ def MakeParser() -> argparse.ArgumentParser:
         "--no-arrows", action="store_true", help="no body-point arrows"
     )
     p.add_argument("--no-ghost", action="store_true", help="no ghost at ξ_0")
+    _AddRobotOption(p)
     p.set_defaults(run=_Simulate)
 
     p = sub.add_parser(
@@ -434,6 +471,7 @@ def MakeParser() -> argparse.ArgumentParser:
     p.add_argument(
         "--quick", action="store_true", help="a reduced version (lift, push)"
     )
+    _AddRobotOption(p)
     p.set_defaults(run=_Report)
 
     p = sub.add_parser("plot", help="figures of a simulate log")
@@ -447,6 +485,7 @@ def MakeParser() -> argparse.ArgumentParser:
     p.add_argument("--task", default="push", help=task_help)
     p.add_argument("--out", required=True, help="output directory")
     _AddPlanOptions(p)
+    _AddRobotOption(p)
     p.set_defaults(run=_Sweep)
     return parser
 

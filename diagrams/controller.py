@@ -3,11 +3,18 @@
     τ = M(q) a_d + C(q, v) v − τ_g(q) + K (q_d − q) + D (v_d − v),
     u = clip(Bᵀ τ, ±effort)
 
-K is a joint stiffness (N·m/rad, N/m) per joint group and D gives each
-joint critical damping for its own inertia at the start configuration. The
-gravity model is a robot-only plant: the controller knows nothing of the
-task object, so whether the robot can do the task is decided by physics and
-by the effort limits (``<effort>`` in the SDFormat file).
+K is a joint stiffness (N·m/rad, N/m) per joint: the robot description's
+``gains``, or effort limit / ``gain_error`` for a joint it does not list, so
+that every actuated joint is controlled. D gives each joint critical
+damping for its own inertia at the start configuration. The gravity model
+is a robot-only plant: the controller knows nothing of the task object, so
+whether the robot can do the task is decided by physics and by the effort
+limits (``<effort>`` in the model file).
+
+Actuators are matched to joints through the plant's own actuator list
+(their names need not match). A base whose joints have no actuator (a
+PlanarJoint) is driven by generalized forces limited by the description's
+``base.effort``.
 
 The feedforward (Drake's InverseDynamics of the robot-only plant, with the
 desired acceleration a_d of the commanded trajectory) lets the robot track
@@ -17,7 +24,7 @@ stiffness M(q)·kp is tiny at the wrist (a 0.25 kg cup bent it by 0.3 rad at
 kp = 100 s⁻²) and large at the shoulder.
 """
 
-import dataclasses as dc
+import logging
 
 import numpy as np
 from pydrake.multibody.plant import MultibodyPlant
@@ -25,64 +32,59 @@ from pydrake.systems.controllers import InverseDynamics, PidController
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import Adder, MatrixGain, Saturation
 
-from incapability.diagrams.scene import AddRobot
-from incapability.models import (
-    ARM_JOINTS,
-    BASE_JOINTS,
-    FINGER_JOINTS,
-    TORSO_JOINT,
-)
+from incapability.models.robot import RobotConfig
+from incapability.systems.robot_model import MakeRobotOnlyModel, RobotModel
+
+log = logging.getLogger(__name__)
 
 
-@dc.dataclass
-class ControllerGains:
-    """Joint stiffness per group (damping is critical per joint)."""
-
-    # Base x and y, N/m.
-    base_translation: float = 20000.0
-    # Base yaw, N·m/rad.
-    base_yaw: float = 5000.0
-    # Torso lift, N/m.
-    torso: float = 100000.0
-    # Shoulder pan, shoulder lift, upper arm roll, N·m/rad.
-    shoulder: float = 300.0
-    # Elbow flex and forearm roll, N·m/rad.
-    elbow: float = 150.0
-    # Wrist flex and roll, N·m/rad.
-    wrist: float = 40.0
-    # Fingers, N/m: a command 2 cm inside an object squeezes with 70 N.
-    fingers: float = 3500.0
-
-
-def MakeControllerPlant() -> MultibodyPlant:
-    """The robot alone, finalized: the controller's model of itself."""
-    plant = MultibodyPlant(0.0)
-    AddRobot(plant)
-    plant.Finalize()
-    return plant
-
-
-def _Stiffness(plant, gains: ControllerGains) -> np.ndarray:
-    groups = {
-        BASE_JOINTS[0]: gains.base_translation,
-        BASE_JOINTS[1]: gains.base_translation,
-        BASE_JOINTS[2]: gains.base_yaw,
-        TORSO_JOINT: gains.torso,
-        **{j: gains.shoulder for j in ARM_JOINTS[:3]},
-        **{j: gains.elbow for j in ARM_JOINTS[3:5]},
-        **{j: gains.wrist for j in ARM_JOINTS[5:]},
-        **{j: gains.fingers for j in FINGER_JOINTS},
-    }
+def JointStiffness(robot_model: RobotModel) -> np.ndarray:
+    """K per velocity of the robot-only plant (see module docstring)."""
+    config = robot_model.config
+    plant = robot_model.plant
     K = np.zeros(plant.num_velocities())
-    for name, k in groups.items():
-        K[plant.GetJointByName(name).velocity_start()] = k
+    for joint, actuator in robot_model.ActuatedJoints():
+        K[joint.velocity_start()] = config.gains.get(
+            joint.name(), actuator.effort_limit() / config.gain_error
+        )
+    if (
+        robot_model.has_base()
+        and not np.isfinite(
+            robot_model.EffortLimits()[robot_model.base_velocities]
+        ).all()
+    ):
+        K[robot_model.base_velocities] = (
+            np.asarray(config.base.effort) / config.gain_error
+        )
+        for name in config.base.joints:
+            if name in config.gains:
+                joint = plant.GetJointByName(name, robot_model.instance)
+                K[
+                    joint.velocity_start() : joint.velocity_start()
+                    + joint.num_velocities()
+                ] = config.gains[name]
     return K
 
 
 class RobotController(Diagram):
-    """A Diagram with inputs ``estimated_state``, ``desired_state`` (the
-    robot's [q; v]) and ``desired_acceleration``, and output ``actuation``
-    (the robot's actuators).
+    """The robot's joint controller (see the module docstring).
+
+    .. pydrake_system::
+
+        name: RobotController
+        input_ports:
+        - estimated_state
+        - desired_state
+        - desired_acceleration
+        output_ports:
+        - actuation
+        - base_force
+
+    ``estimated_state`` and ``desired_state`` are the robot's [q; v],
+    ``desired_acceleration`` its v̇_d; ``actuation`` is for the robot's
+    actuators (in the plant's actuator order), ``base_force`` the
+    generalized force on each robot velocity that no actuator drives (the
+    base of a PlanarJoint robot; zero elsewhere).
 
     It owns its robot-only plant (the gravity model), which must live as
     long as the diagram.
@@ -94,23 +96,54 @@ class RobotController(Diagram):
         builder.BuildInto(self)
         self.set_name("controller")
 
+    def get_estimated_state_input_port(self):
+        return self.GetInputPort("estimated_state")
+
+    def get_desired_state_input_port(self):
+        return self.GetInputPort("desired_state")
+
+    def get_desired_acceleration_input_port(self):
+        return self.GetInputPort("desired_acceleration")
+
+    def get_actuation_output_port(self):
+        return self.GetOutputPort("actuation")
+
+    def get_base_force_output_port(self):
+        return self.GetOutputPort("base_force")
+
 
 def MakeRobotController(
-    q_nominal: np.ndarray, *, gains: ControllerGains | None = None
+    q_nominal: np.ndarray, config: RobotConfig
 ) -> RobotController:
     """The controller; see RobotController for its ports.
 
     Args:
-        q_nominal: configuration whose mass matrix sets the damping.
+        q_nominal: robot configuration whose mass matrix sets the damping.
+        config: the robot's description.
     """
-    gains = gains or ControllerGains()
-    plant = MakeControllerPlant()
+    robot_model = MakeRobotOnlyModel(config)
+    plant = robot_model.plant
     context = plant.CreateDefaultContext()
     plant.SetPositions(context, q_nominal)
     inertia = np.diag(plant.CalcMassMatrix(context))
-    K = _Stiffness(plant, gains)
+    K = JointStiffness(robot_model)
     D = 2.0 * np.sqrt(K * inertia)
     n = plant.num_velocities()
+    effort = robot_model.EffortLimits()
+    driven = np.isfinite(effort)
+    uncontrolled = [
+        j.name()
+        for j in robot_model.robot_joints
+        if not driven[j.velocity_start()]
+        and j.velocity_start() not in robot_model.base_velocities
+        and j.position_start() not in [c.follower for c in robot_model.couplers]
+    ]
+    if uncontrolled:
+        log.warning(
+            "robot %r: no actuator drives %s; they are passive",
+            config.name,
+            ", ".join(uncontrolled),
+        )
 
     builder = DiagramBuilder()
     pid = builder.AddNamedSystem("pd", PidController(K, np.zeros(n), D))
@@ -123,14 +156,25 @@ def MakeRobotController(
     total = builder.AddNamedSystem("sum", Adder(2, n))
     B = plant.MakeActuationMatrix()
     to_actuation = builder.AddNamedSystem("to_actuation", MatrixGain(B.T))
-    effort = np.array(
+    u_max = np.array(
         [
             plant.get_joint_actuator(i).effort_limit()
             for i in plant.GetJointActuatorIndices()
         ]
     )
-    saturation = builder.AddNamedSystem(
-        "saturation", Saturation(-effort, effort)
+    saturation = builder.AddNamedSystem("saturation", Saturation(-u_max, u_max))
+    # The base's drive, where no actuator is: S selects those velocities.
+    base = np.zeros(n, dtype=bool)
+    if robot_model.has_base():
+        base[robot_model.base_velocities] = ~driven[robot_model.base_velocities]
+    limit = np.zeros(n)
+    if base.any():
+        limit[robot_model.base_velocities] = config.base.effort
+    to_base = builder.AddNamedSystem(
+        "to_base_force", MatrixGain(np.diag(base.astype(float)))
+    )
+    base_saturation = builder.AddNamedSystem(
+        "base_saturation", Saturation(-limit, limit)
     )
     builder.Connect(pid.get_output_port_control(), total.get_input_port(0))
     builder.Connect(
@@ -139,6 +183,8 @@ def MakeRobotController(
     )
     builder.Connect(total.get_output_port(), to_actuation.get_input_port())
     builder.Connect(to_actuation.get_output_port(), saturation.get_input_port())
+    builder.Connect(total.get_output_port(), to_base.get_input_port())
+    builder.Connect(to_base.get_output_port(), base_saturation.get_input_port())
     builder.ExportInput(pid.get_input_port_estimated_state(), "estimated_state")
     builder.ConnectInput(
         "estimated_state", feedforward.get_input_port_estimated_state()
@@ -149,4 +195,5 @@ def MakeRobotController(
     )
     builder.ExportInput(pid.get_input_port_desired_state(), "desired_state")
     builder.ExportOutput(saturation.get_output_port(), "actuation")
+    builder.ExportOutput(base_saturation.get_output_port(), "base_force")
     return RobotController(plant, builder)

@@ -9,32 +9,13 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from incapability.models import BODY_FRAMES, TOOL_FRAME  # noqa: E402
-
-# The arm chain drawn as a stick figure, base point first.
-_CHAIN = (
-    BODY_FRAMES["base"],
-    "torso_lift_link",
-    BODY_FRAMES["shoulder"],
-    BODY_FRAMES["elbow"],
-    "r_wrist_flex_link",
-    TOOL_FRAME,
-)
-_ARROW_COLOURS = {
-    "base": "tab:green",
-    "shoulder": "tab:orange",
-    "elbow": "tab:red",
-}
+_ARROW_COLOURS = ("tab:green", "tab:orange", "tab:red", "tab:purple")
 
 
-def _ChainPoints(plant, context, q):
-    plant.SetPositions(context, q)
-    return np.array(
-        [
-            plant.GetFrameByName(name).CalcPoseInWorld(context).translation()
-            for name in _CHAIN
-        ]
-    )
+def _ChainPoints(robot_model, q):
+    """The stick figure: the body points in order, then the end-effector."""
+    paths = robot_model.PointPaths([q])
+    return np.array([p[0] for p in paths.values()])
 
 
 def ViewAxes(direction) -> tuple[int, int]:
@@ -44,22 +25,22 @@ def ViewAxes(direction) -> tuple[int, int]:
     return (0, 1) if d[1] > max(d[0], d[2]) else (0, 2)
 
 
-def DrawAttempt(ax, plant, knots, x_f, x_d, title=""):
+def DrawAttempt(ax, robot_model, knots, x_f, x_d, title=""):
     """Draws ξ_0 faded, ξ_T solid, body-point arrows and x_f → x_d."""
-    context = plant.CreateDefaultContext()
     i, j = ViewAxes(np.subtract(x_d, x_f))
-    start = _ChainPoints(plant, context, knots[0])
-    end = _ChainPoints(plant, context, knots[-1])
+    start = _ChainPoints(robot_model, knots[0])
+    end = _ChainPoints(robot_model, knots[-1])
     ax.plot(start[:, i], start[:, j], "-o", color="0.6", alpha=0.5, lw=3)
     ax.plot(end[:, i], end[:, j], "-o", color="tab:blue", lw=3)
-    for index, b in ((0, "base"), (2, "shoulder"), (3, "elbow")):
+    for index in range(len(robot_model.body_point_names())):
         delta = end[index] - start[index]
         if np.linalg.norm(delta[[i, j]]) > 1e-3:
+            colour = _ARROW_COLOURS[index % len(_ARROW_COLOURS)]
             ax.annotate(
                 "",
                 xy=end[index, [i, j]],
                 xytext=start[index, [i, j]],
-                arrowprops=dict(arrowstyle="->", color=_ARROW_COLOURS[b], lw=2),
+                arrowprops=dict(arrowstyle="->", color=colour, lw=2),
             )
     ax.annotate(
         "",
@@ -76,7 +57,9 @@ def DrawAttempt(ax, plant, knots, x_f, x_d, title=""):
     ax.grid(alpha=0.3)
 
 
-def AttemptGridPng(plant, results, task, x_f, x_d, costs, distances) -> bytes:
+def AttemptGridPng(
+    robot_model, results, task, x_f, x_d, costs, distances
+) -> bytes:
     """One PNG: rows are costs, columns distance metrics."""
     fig, axes = plt.subplots(
         len(costs),
@@ -90,13 +73,17 @@ def AttemptGridPng(plant, results, task, x_f, x_d, costs, distances) -> bytes:
             result = results[task, cost, distance]
             title = f"{task}: c_{cost}, d_{distance}"
             if result.success:
-                DrawAttempt(ax, plant, result.knots, x_f, x_d, title)
+                DrawAttempt(ax, robot_model, result.knots, x_f, x_d, title)
             else:
                 ax.set_title(title + " (failed)", fontsize=9)
                 ax.axis("off")
+    arrows = ", ".join(
+        f"{b} ({_ARROW_COLOURS[k % len(_ARROW_COLOURS)][4:]})"
+        for k, b in enumerate(robot_model.body_point_names())
+    )
     fig.suptitle(
-        f"{task}: ξ_0 (grey) and ξ_T (blue); arrows: base (green), shoulder "
-        "(orange), elbow (red); dashed: x_f → x_d",
+        f"{task}: ξ_0 (grey) and ξ_T (blue); arrows: {arrows}; dashed: "
+        "x_f → x_d",
         fontsize=10,
     )
     fig.tight_layout()

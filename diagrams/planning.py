@@ -8,12 +8,6 @@ from incapability.diagrams.scene import (
     MakePlanningScene,
     SolveTaskConfigurations,
 )
-from incapability.models import (
-    BODY_FRAMES,
-    TOOL_FRAME,
-    PackageXml,
-    RobotModelFile,
-)
 from incapability.models.scenario import Scenario
 from incapability.systems.attempt_optimization import (
     AttemptOptions,
@@ -40,7 +34,7 @@ def MakeAttemptProblem(scenario: Scenario) -> AttemptProblem:
 
 
 # Version of the JSON written by `incapability plan`; see README.
-PLAN_SCHEMA_VERSION = 1
+PLAN_SCHEMA_VERSION = 2
 
 
 def AttemptToJson(
@@ -50,20 +44,15 @@ def AttemptToJson(
     result: AttemptResult,
 ) -> dict:
     """The plan as a JSON-ready dict (schema in the README)."""
-    plant = problem.planning_scene.plant
     return {
         "schema_version": PLAN_SCHEMA_VERSION,
         "task": scenario.name,
-        "model_file": RobotModelFile(),
-        "package_xml": PackageXml(),
-        "position_names": list(plant.GetPositionNames()),
+        **problem.planning_scene.robot.LogFields(),
         "knots": [[float(v) for v in q] for q in result.knots],
         "xi_0": None
         if result.xi_0 is None
         else [float(v) for v in result.xi_0],
         "q_d": None if result.q_d is None else [float(v) for v in result.q_d],
-        "ee_frame": TOOL_FRAME,
-        "body_frames": dict(BODY_FRAMES),
         "x_f": [float(v) for v in problem.x_f],
         "x_d": [float(v) for v in problem.x_d],
         "base_free": problem.base_free,

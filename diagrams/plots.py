@@ -1,5 +1,6 @@
 """Figures of a simulate log: the timeline and the body points' paths."""
 
+import functools
 import io
 import json
 from pathlib import Path
@@ -9,11 +10,11 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from pydrake.multibody.plant import MultibodyPlant  # noqa: E402
 
 from incapability.diagrams.figures import ViewAxes  # noqa: E402
-from incapability.diagrams.scene import AddRobot  # noqa: E402
-from incapability.models import BODY_FRAMES, TOOL_FRAME, InputError  # noqa: E402
+from incapability.models import InputError  # noqa: E402
+from incapability.models.robot import LoadRobotConfig  # noqa: E402
+from incapability.systems.robot_model import MakeRobotOnlyModel  # noqa: E402
 
 LOG_KEYS = ("times", "phases", "detector", "object_positions", "positions")
 _PHASE_COLOURS = {
@@ -93,23 +94,16 @@ def TimelinePng(log: dict) -> bytes:
     return _Png(fig)
 
 
-def BodyPaths(positions):
-    """World positions of base, shoulder, elbow and ee over configurations."""
-    plant = MultibodyPlant(0.0)
-    AddRobot(plant)
-    plant.Finalize()
-    context = plant.CreateDefaultContext()
-    frames = {**BODY_FRAMES, "ee": TOOL_FRAME}
-    paths = {b: [] for b in frames}
-    for q in positions:
-        plant.SetPositions(context, q)
-        for b, frame in frames.items():
-            paths[b].append(
-                plant.GetFrameByName(frame)
-                .CalcPoseInWorld(context)
-                .translation()
-            )
-    return {b: np.array(p) for b, p in paths.items()}
+@functools.lru_cache(maxsize=4)
+def _RobotOnlyModel(robot: str):
+    return MakeRobotOnlyModel(LoadRobotConfig(robot))
+
+
+def BodyPaths(log: dict, positions):
+    """World positions of the log's robot's body points and end-effector
+    over robot configurations (a log of schema 1 is of the PR2-like)."""
+    robot = log.get("robot_file") or log.get("robot") or "pr2_like"
+    return _RobotOnlyModel(robot).PointPaths(positions)
 
 
 def BodyPathsPng(log: dict) -> bytes:
@@ -126,16 +120,12 @@ def BodyPathsPng(log: dict) -> bytes:
     x_d = np.asarray(log["x_d"])
     i, j = ViewAxes(x_d - x_f)
     if mask.any():
-        paths = BodyPaths(np.asarray(log["positions"])[mask])
-        colours = {
-            "base": "tab:green",
-            "shoulder": "tab:orange",
-            "elbow": "tab:red",
-            "ee": "k",
-        }
-        for b, p in paths.items():
-            ax.plot(p[:, i], p[:, j], "-", color=colours[b], lw=2, label=b)
-            ax.plot(p[0, i], p[0, j], "o", color=colours[b], ms=4)
+        paths = BodyPaths(log, np.asarray(log["positions"])[mask])
+        palette = ("tab:green", "tab:orange", "tab:red", "tab:purple")
+        for k, (b, p) in enumerate(paths.items()):
+            colour = "k" if b == "ee" else palette[k % len(palette)]
+            ax.plot(p[:, i], p[:, j], "-", color=colour, lw=2, label=b)
+            ax.plot(p[0, i], p[0, j], "o", color=colour, ms=4)
     else:
         ax.text(
             0.5,

@@ -35,7 +35,6 @@ from incapability.diagrams.task_execution import (
     AddTaskPlant,
     MakeNominalTask,
 )
-from incapability.models import TOOL_FRAME
 from incapability.models.scenario import Scenario
 from incapability.systems.attempt_optimization import AttemptOptions
 from incapability.systems.expressive_attempt_planner import (
@@ -137,7 +136,7 @@ def MakeReactionDiagram(
     task_plant = AddTaskPlant(builder, scenario, capable=capable, X_WO=X_WO)
     plant, handles = task_plant.plant, task_plant.handles
     robot = handles.robot
-    controller = AddRobotController(builder, plant, robot, nominal.q_s)
+    controller = AddRobotController(builder, plant, handles, nominal.q_s)
     sequencer = builder.AddNamedSystem(
         "sequencer",
         TaskSequencer(
@@ -149,8 +148,7 @@ def MakeReactionDiagram(
     detector = builder.AddNamedSystem(
         "detector",
         StuckObjectDetector(
-            plant=plant,
-            robot=robot,
+            robot_model=handles.robot_model,
             object_body=plant.GetBodyByName(
                 handles.object_body_name, handles.scene
             ),
@@ -287,7 +285,7 @@ class _Environment:
         self._grasp_active = False
         plant = reaction.plant
         handles = reaction.task_plant.handles
-        self._tool = plant.GetFrameByName(TOOL_FRAME, handles.robot)
+        self._tool = handles.robot_model.ee_frame
         self._object = plant.GetBodyByName(
             handles.object_body_name, handles.scene
         )
@@ -418,8 +416,6 @@ def ReactionLog(
     scenario: Scenario, reaction: Reaction, context, environment: _Environment
 ) -> dict:
     """The documented JSON of a reaction run (schema in the README)."""
-    from incapability.models import BODY_FRAMES, PackageXml, RobotModelFile
-
     plant = reaction.plant
     handles = reaction.task_plant.handles
     robot = handles.robot
@@ -429,7 +425,7 @@ def ReactionLog(
     times = states.sample_times()
     scratch = plant.CreateDefaultContext()
     body = plant.GetBodyByName(handles.object_body_name, handles.scene)
-    tool = plant.GetFrameByName(TOOL_FRAME, robot)
+    tool = handles.robot_model.ee_frame
     plant.SetPositionsAndVelocities(scratch, states.data()[:, 0])
     p_BG = body.EvalPoseInWorld(scratch).inverse() @ np.asarray(scenario.x_f)
     positions, object_positions, tool_positions = [], [], []
@@ -473,13 +469,7 @@ def ReactionLog(
         "task": scenario.name,
         "variant": "capable" if reaction.capable else "incapable",
         "baseline": reaction.options.sequencer.baseline,
-        "model_file": RobotModelFile(),
-        "package_xml": PackageXml(),
-        "position_names": list(
-            reaction.planning_scene.plant.GetPositionNames()
-        ),
-        "ee_frame": TOOL_FRAME,
-        "body_frames": dict(BODY_FRAMES),
+        **reaction.planning_scene.robot.LogFields(),
         "object_body": handles.object_body_name,
         "times": [float(t) for t in times],
         "positions": [[float(v) for v in q] for q in positions],

@@ -40,9 +40,9 @@ from incapability.diagrams.reaction import (
     ReactionOptions,
     SimulateReaction,
 )
-from incapability.diagrams.scene import AddRobot
-from incapability.models import BODY_FRAMES
+from incapability.models.robot import LoadRobotConfig
 from incapability.models.scenario import Scenario
+from incapability.systems.robot_model import AddRobot
 
 # Frames per second of recordings.
 RECORDING_FPS = 32.0
@@ -140,12 +140,12 @@ def DrawGoal(meshcat, path, x_f, x_d):
 class _Ghost:
     """A robot-only scene published once, at ξ_0, under its own prefix."""
 
-    def __init__(self, meshcat, prefix: str):
+    def __init__(self, meshcat, prefix: str, robot_config):
         builder = DiagramBuilder()
         self.plant = builder.AddSystem(MultibodyPlant(0.0))
         scene_graph = builder.AddSystem(SceneGraph())
         self.plant.RegisterAsSourceForSceneGraph(scene_graph)
-        AddRobot(self.plant)
+        AddRobot(self.plant, robot_config)
         self.plant.Finalize()
         builder.Connect(
             self.plant.get_geometry_pose_output_port(),
@@ -203,7 +203,7 @@ def DrawAttemptAids(meshcat, log: dict, aids: VisualAids, *, prefix, offset):
     shift = RigidTransform(np.asarray(offset, dtype=float))
     knots = np.array(plans[0]["knots"]) if plans else None
     if aids.ghost:
-        ghost = _Ghost(meshcat, f"{prefix}_ghost")
+        ghost = _Ghost(meshcat, f"{prefix}_ghost", _LogRobot(log))
         xi_0 = knots[0] if knots is not None else _Nearest(log, reaction[0])
         ghost.Publish(xi_0)
         path = f"/drake/{prefix}_ghost"
@@ -211,9 +211,11 @@ def DrawAttemptAids(meshcat, log: dict, aids: VisualAids, *, prefix, offset):
         meshcat.SetProperty(path, "modulated_opacity", 0.3)
         _Visible(meshcat, path, [reaction], end)
     if aids.body_arrows and knots is not None:
-        points = BodyPaths(knots[[0, -1]])
+        points = BodyPaths(log, knots[[0, -1]])
         root = f"/aids/{prefix}/body_arrows"
-        for b in BODY_FRAMES:
+        for b in points:
+            if b == "ee":
+                continue
             p0, pT = points[b]
             # Long enough to see: at least 15 cm along the motion.
             v = pT - p0
@@ -221,8 +223,20 @@ def DrawAttemptAids(meshcat, log: dict, aids: VisualAids, *, prefix, offset):
             if n < 1e-3:
                 continue
             tip = p0 + v * max(1.0, 0.15 / n)
-            DrawArrow(meshcat, f"{root}/{b}", p0, tip, _COLOURS[b])
+            DrawArrow(
+                meshcat,
+                f"{root}/{b}",
+                p0,
+                tip,
+                _COLOURS.get(b, _COLOURS["elbow"]),
+            )
         _Visible(meshcat, root, attempts, end)
+
+
+def _LogRobot(log):
+    return LoadRobotConfig(
+        log.get("robot_file") or log.get("robot") or "pr2_like"
+    )
 
 
 def _Nearest(log, t):

@@ -46,7 +46,7 @@ def ObservedDisplacements(log: dict, prefix: str = "attempt") -> np.ndarray:
         if not p["name"].startswith(prefix):
             continue
         ends = [q[int(np.argmin(np.abs(t - p[k])))] for k in ("start", "end")]
-        paths = BodyPaths(ends)
+        paths = BodyPaths(log, ends)
         moves.append([paths[b][1] - paths[b][0] for b in paths])
     if not moves:
         return np.zeros((4, 3))
@@ -76,7 +76,9 @@ def _Durations(log):
     return {p["name"]: p["end"] - p["start"] for p in log["phases"]}
 
 
-def MakeReport(out: Path, *, quick: bool = False, progress=print) -> Path:
+def MakeReport(
+    out: Path, *, quick: bool = False, progress=print, robot: str | None = None
+) -> Path:
     """Runs everything and writes ``out``/REPORT.md; returns its path."""
     start = time.perf_counter()
     out = Path(out)
@@ -93,14 +95,16 @@ def MakeReport(out: Path, *, quick: bool = False, progress=print) -> Path:
     # 1. Section 4.
     progress("section 4: cost × distance comparison")
     compare_tasks = ["lift"] if quick else ["lift", "push"]
-    problems = {t: MakeAttemptProblem(LoadScenario(t)) for t in tasks}
+    problems = {
+        t: MakeAttemptProblem(LoadScenario(t, robot=robot)) for t in tasks
+    }
     rows, results = RunComparison({t: problems[t] for t in compare_tasks})
     md.append("\n## 1. Cost functions and distance metrics (paper Sec. 4)\n\n")
     md.append(RowsToMarkdown(rows))
     for task in compare_tasks:
         p = problems[task]
         png = AttemptGridPng(
-            p.planning_scene.plant,
+            p.planning_scene.robot,
             results,
             task,
             p.x_f,
@@ -141,7 +145,7 @@ def MakeReport(out: Path, *, quick: bool = False, progress=print) -> Path:
     recognition = {"attempt": [], "baseline": []}
     logs = {}
     for task in tasks:
-        scenario = LoadScenario(task)
+        scenario = LoadScenario(task, robot=robot)
         for condition, baseline in (
             ("attempt", None),
             ("baseline", "repeated-failure"),
@@ -228,7 +232,7 @@ def MakeReport(out: Path, *, quick: bool = False, progress=print) -> Path:
     md.append(
         "\n## 3. Timing and repetition (paper Sec. 5–6), in simulation\n\n"
     )
-    scenario = LoadScenario("push")
+    scenario = LoadScenario("push", robot=robot)
     conditions = [("fast", "moderate", 3), ("moderate", "moderate", 3)]
     if not quick:
         conditions += [("slow", "moderate", 3), ("fast", "moderate", 1)]

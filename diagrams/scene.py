@@ -28,21 +28,15 @@ from pydrake.multibody.tree import (
 )
 from pydrake.systems.framework import DiagramBuilder
 
-from incapability.models import (
-    ARM_JOINTS,
-    BASE_JOINTS,
-    FINGER_JOINTS,
-    GRIPPER_BODIES,
-    PackageXml,
-    ResolveUrl,
-    RobotModelFile,
-)
+from incapability.models import PackageXml, ResolveUrl
+from incapability.models.robot import LoadRobotConfig, RobotConfig
 from incapability.models.scenario import ObjectVariant, Scenario, ScenarioError
 from incapability.systems.kinematics import (
     IkProblem,
     MaxToolForce,
     SolveIkFromSeeds,
 )
+from incapability.systems.robot_model import AddRobot, RobotModel
 
 OBJECT_JOINT_NAME = "task_object_joint"
 
@@ -56,6 +50,10 @@ class TaskHandles:
     object_body_name: str
     # None when the object is free (it then has a floating joint).
     object_joint_name: str | None
+    # The robot's description, and (after FinalizeTaskPlant) its binding to
+    # the plant.
+    robot_config: RobotConfig
+    robot_model: RobotModel | None = None
 
 
 def MakeParser(plant: MultibodyPlant) -> Parser:
@@ -65,10 +63,31 @@ def MakeParser(plant: MultibodyPlant) -> Parser:
     return parser
 
 
-def AddRobot(plant: MultibodyPlant) -> ModelInstanceIndex:
-    """Adds the PR2-like robot; its base joints attach it to the world."""
-    (robot,) = MakeParser(plant).AddModels(RobotModelFile())
-    return robot
+def FinalizeTaskPlant(plant, scene_graph, handles: TaskHandles):
+    """Finalizes the plant, binds the robot's description to it
+    (``handles.robot_model``) and applies the description's collision
+    filter groups."""
+    plant.Finalize()
+    handles.robot_model = RobotModel(plant, handles.robot, handles.robot_config)
+    ApplyRobotCollisionFilters(plant, scene_graph, handles.robot_model)
+
+
+def ApplyRobotCollisionFilters(plant, scene_graph, robot_model: RobotModel):
+    """Each of the description's collision_filter_groups never collides
+    within itself."""
+    if scene_graph is None:
+        return
+    for group in robot_model.config.collision_filter_groups:
+        geometries = GeometrySet()
+        for name in group:
+            geometries.Add(
+                plant.GetCollisionGeometriesForBody(
+                    plant.GetBodyByName(name, robot_model.instance)
+                )
+            )
+        scene_graph.collision_filter_manager().Apply(
+            CollisionFilterDeclaration().ExcludeWithin(geometries)
+        )
 
 
 def _Frame(plant, name, scene, where):
@@ -97,7 +116,8 @@ def AddRobotAndScene(
             (locking and mass are context values, see ApplyObjectVariant).
         weld_object: weld the object where the scene puts it (planning).
     """
-    robot = AddRobot(plant)
+    robot_config = LoadRobotConfig(scenario.robot)
+    robot = AddRobot(plant, robot_config)
     (scene,) = MakeParser(plant).AddModels(ResolveUrl(scenario.scene))
     obj = scenario.task_object
     where = f"scenario {scenario.name!r}"
@@ -141,7 +161,7 @@ def AddRobotAndScene(
                 spring = PrismaticSpring if prismatic else RevoluteSpring
                 plant.AddForceElement(spring(joint, 0.0, variant.stiffness))
             joint_name = OBJECT_JOINT_NAME
-    return TaskHandles(robot, scene, obj.body, joint_name)
+    return TaskHandles(robot, scene, obj.body, joint_name, robot_config)
 
 
 def ApplyObjectVariant(plant, plant_context, handles, variant):
@@ -157,10 +177,14 @@ def ApplyObjectVariant(plant, plant_context, handles, variant):
             joint.Unlock(plant_context)
 
 
-def DefaultRobotPositions(plant, robot, overrides: dict[str, float]):
+def DefaultRobotPositions(
+    plant, robot, overrides: dict[str, float], held: dict[str, float] = None
+):
     """Robot positions (in the robot's own order): each joint at mid-range
-    (or 0 when unbounded or when 0 is within its limits), then overrides.
+    (or 0 when unbounded or when 0 is within its limits), then the held
+    positions of the robot's description, then overrides.
     """
+    overrides = {**(held or {}), **overrides}
     q = np.zeros(plant.num_positions(robot))
     known = set()
     for joint_index in plant.GetJointIndices(robot):
@@ -200,12 +224,8 @@ def _RobotIndex(plant, robot, joint) -> int:
 def ExcludeGripperObjectCollisions(plant, scene_graph, handles):
     """Filters the intended gripper–object contact pair out of collisions."""
     gripper = GeometrySet()
-    for name in GRIPPER_BODIES:
-        gripper.Add(
-            plant.GetCollisionGeometriesForBody(
-                plant.GetBodyByName(name, handles.robot)
-            )
-        )
+    for body in handles.robot_model.gripper_bodies:
+        gripper.Add(plant.GetCollisionGeometriesForBody(body))
     obj = GeometrySet(
         plant.GetCollisionGeometriesForBody(
             plant.GetBodyByName(handles.object_body_name, handles.scene)
@@ -225,6 +245,11 @@ class PlanningScene:
     scene_graph: SceneGraph
     handles: TaskHandles
 
+    @property
+    def robot(self) -> RobotModel:
+        """The robot's description bound to this plant."""
+        return self.handles.robot_model
+
 
 def ObjectPose(planning_scene: PlanningScene, scenario: Scenario):
     """X_WO: the task object's pose where the scene puts it."""
@@ -239,23 +264,11 @@ def MakePlanningScene(scenario: Scenario) -> PlanningScene:
     builder = DiagramBuilder()
     plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step=0.0)
     handles = AddRobotAndScene(plant, scenario, weld_object=True)
-    plant.Finalize()
+    FinalizeTaskPlant(plant, scene_graph, handles)
     ExcludeGripperObjectCollisions(plant, scene_graph, handles)
     diagram = builder.Build()
     diagram.set_name(f"planning_scene_{scenario.name}")
     return PlanningScene(diagram, plant, scene_graph, handles)
-
-
-def FreePositions(plant, robot, *, base: bool) -> np.ndarray:
-    """Mask over the plant's q of the positions a motion may change: the
-    seven arm joints, and the three base joints when ``base``. The torso
-    and the fingers keep their values (the paper moves neither).
-    """
-    names = list(ARM_JOINTS) + (list(BASE_JOINTS) if base else [])
-    free = np.zeros(plant.num_positions(), dtype=bool)
-    for n in names:
-        free[plant.GetJointByName(n, robot).position_start()] = True
-    return free
 
 
 @dc.dataclass
@@ -279,15 +292,11 @@ def SolveTaskConfigurations(
     base and torso at q_s) from q_s and from ``num_seeds - 1`` further seeds
     drawn with a fixed seed; the solution nearest to q_s wins.
     """
-    plant = planning_scene.plant
-    robot = planning_scene.handles.robot
-    q_s = DefaultRobotPositions(plant, robot, scenario.start_positions)
+    robot_model = planning_scene.robot
+    q_s = StartConfiguration(planning_scene, scenario)
     context = planning_scene.diagram.CreateDefaultContext()
-    free = FreePositions(plant, robot, base=False)
-    q_nominal = q_s.copy()
-    for name in FINGER_JOINTS:
-        index = plant.GetJointByName(name, robot).position_start()
-        q_nominal[index] = scenario.gripper_open
+    free = robot_model.FreeMask(base=False)
+    q_nominal = robot_model.SetGripper(q_s, scenario.gripper_open)
     result = SolveIkFromSeeds(
         planning_scene,
         context,
@@ -305,7 +314,33 @@ def SolveTaskConfigurations(
             f"reach {list(scenario.x_f)} in orientation rpy_f "
             f"{list(scenario.rpy_f)} without collision ({result.status})"
         )
-    return TaskConfigurations(q_s=q_s, q_f=result.q)
+    return TaskConfigurations(
+        q_s=q_s, q_f=robot_model.Unwrap(result.q, q_nominal)
+    )
+
+
+def StartConfiguration(planning_scene, scenario: Scenario) -> np.ndarray:
+    """q_s of the planning scene's plant: the scenario's start positions
+    over the robot's held positions, mimic joints following, and the
+    scenario's gripper values checked against the gripper's limits."""
+    plant = planning_scene.plant
+    robot_model = planning_scene.robot
+    q_s = DefaultRobotPositions(
+        plant,
+        planning_scene.handles.robot,
+        scenario.start_positions,
+        robot_model.config.held_positions,
+    )
+    for field in ("gripper_open", "gripper_command"):
+        problem = robot_model.GripperValueProblem(
+            getattr(scenario, field), command=field == "gripper_command"
+        )
+        if problem:
+            raise ScenarioError(
+                f"scenario {scenario.name!r}: field {field!r}: {problem} "
+                f"(robot {robot_model.config.name!r})"
+            )
+    return robot_model.FollowMimics(q_s)
 
 
 def TaskStrength(scenario: Scenario) -> float:
@@ -313,11 +348,9 @@ def TaskStrength(scenario: Scenario) -> float:
     MaxToolForce; base and torso are taken as strong enough)."""
     planning_scene = MakePlanningScene(scenario)
     q_f = SolveTaskConfigurations(planning_scene, scenario).q_f
-    plant = planning_scene.plant
     return MaxToolForce(
-        plant,
-        plant.CreateDefaultContext(),
+        planning_scene.robot,
+        planning_scene.plant.CreateDefaultContext(),
         q_f,
         scenario.displacement,
-        ARM_JOINTS,
     )

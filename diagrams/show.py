@@ -12,6 +12,7 @@ from pydrake.systems.framework import DiagramBuilder
 
 from incapability.diagrams.scene import (
     AddRobotAndScene,
+    FinalizeTaskPlant,
     MakePlanningScene,
     SolveTaskConfigurations,
 )
@@ -30,7 +31,7 @@ def RecordTaskPoses(scenario: Scenario, meshcat: Meshcat) -> None:
     builder = DiagramBuilder()
     plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step=0.0)
     handles = AddRobotAndScene(plant, scenario)
-    plant.Finalize()
+    FinalizeTaskPlant(plant, scene_graph, handles)
     visualizer = MeshcatVisualizer.AddToBuilder(
         builder,
         scene_graph,

@@ -17,25 +17,26 @@ from pydrake.multibody.plant import (
 )
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ConstantVectorSource, TrajectorySource
+from pydrake.systems.primitives import (
+    ConstantVectorSource,
+    MatrixGain,
+    TrajectorySource,
+)
 from pydrake.trajectories import PiecewisePolynomial
 
-from incapability.diagrams.controller import (
-    ControllerGains,
-    MakeRobotController,
-)
+from incapability.diagrams.controller import MakeRobotController
 from incapability.diagrams.scene import (
     AddRobotAndScene,
     ApplyObjectVariant,
-    FreePositions,
+    FinalizeTaskPlant,
     MakePlanningScene,
     ObjectPose,
     SolveTaskConfigurations,
     TaskHandles,
 )
-from incapability.models import FINGER_JOINTS, TOOL_FRAME
 from incapability.models.scenario import Scenario, ScenarioError
 from incapability.systems.kinematics import IkProblem, SolveIkFromSeeds
+from incapability.systems.robot_model import EndEffectorFrameName
 from incapability.systems.task_sequencing import NominalTask
 
 # Time step of the simulated plant, s.
@@ -45,23 +46,49 @@ TIME_STEP = 1e-3
 def AddRobotController(
     builder: DiagramBuilder,
     plant: MultibodyPlant,
-    robot,
+    handles: TaskHandles,
     q_nominal: np.ndarray,
-    *,
-    gains: ControllerGains | None = None,
 ):
     """Adds the robot's controller (see diagrams/controller.py) between the
     plant's robot state and actuation; returns it. Its ``desired_state``
-    input is still to be connected."""
-    controller = builder.AddSystem(MakeRobotController(q_nominal, gains=gains))
+    input is still to be connected. A base with no actuator is driven
+    through the plant's applied generalized forces."""
+    robot = handles.robot
+    controller = builder.AddSystem(
+        MakeRobotController(q_nominal, handles.robot_config)
+    )
     builder.Connect(
         plant.get_state_output_port(robot),
-        controller.GetInputPort("estimated_state"),
+        controller.get_estimated_state_input_port(),
     )
     builder.Connect(
-        controller.GetOutputPort("actuation"),
+        controller.get_actuation_output_port(),
         plant.get_actuation_input_port(robot),
     )
+    # The controller's base force is over the robot's velocities; the
+    # plant's port is over all of them.
+    robot_model = handles.robot_model
+    if (
+        robot_model.has_base()
+        and not np.isfinite(
+            robot_model.EffortLimits()[robot_model.base_velocities]
+        ).all()
+    ):
+        n_robot = plant.num_velocities(robot)
+        S = np.zeros((plant.num_velocities(), n_robot))
+        for i in range(n_robot):
+            column = np.zeros(plant.num_velocities())
+            plant.SetVelocitiesInArray(robot, np.eye(n_robot)[i], column)
+            S[:, i] = column
+        to_plant = builder.AddNamedSystem("base_force_to_plant", MatrixGain(S))
+        builder.Connect(
+            controller.get_base_force_output_port(),
+            to_plant.get_input_port(),
+        )
+        builder.Connect(
+            to_plant.get_output_port(),
+            plant.get_applied_generalized_force_input_port(),
+        )
     return controller
 
 
@@ -102,7 +129,9 @@ def AddTaskPlant(
         plant, scenario, variant=scenario.variant(capable)
     )
     grasp = None
-    tool = plant.GetFrameByName(TOOL_FRAME, handles.robot)
+    tool = plant.GetFrameByName(
+        EndEffectorFrameName(handles.robot_config), handles.robot
+    )
     obj = plant.GetBodyByName(handles.object_body_name, handles.scene)
     X_BT = tool.GetFixedPoseInBodyFrame()
     if scenario.grasp == "ball":
@@ -117,7 +146,7 @@ def AddTaskPlant(
         grasp = plant.AddWeldConstraint(
             tool.body(), X_BT, obj, X_WO.inverse() @ X_WT
         )
-    plant.Finalize()
+    FinalizeTaskPlant(plant, scene_graph, handles)
     return TaskPlant(plant, scene_graph, handles, grasp)
 
 
@@ -154,8 +183,7 @@ class NominalTaskResult:
 def MakeNominalTask(planning_scene, scenario: Scenario) -> NominalTask:
     """q_s, q_pre (tool at x_f + approach_offset), q_f and q_goal (tool at
     x_d nearest q_f, the base moving if the task allows)."""
-    plant = planning_scene.plant
-    robot = planning_scene.handles.robot
+    robot_model = planning_scene.robot
     configurations = SolveTaskConfigurations(planning_scene, scenario)
     q_f = configurations.q_f
     context = planning_scene.diagram.CreateDefaultContext()
@@ -166,7 +194,7 @@ def MakeNominalTask(planning_scene, scenario: Scenario) -> NominalTask:
             p_WT=np.add(scenario.x_f, scenario.approach_offset),
             q_nominal=q_f,
             R_WT=RollPitchYaw(scenario.rpy_f).ToRotationMatrix(),
-            free=FreePositions(plant, robot, base=False),
+            free=robot_model.FreeMask(base=False),
         ),
         spread=0.3,
     )
@@ -181,7 +209,7 @@ def MakeNominalTask(planning_scene, scenario: Scenario) -> NominalTask:
                 if scenario.rpy_d
                 else None
             ),
-            free=FreePositions(plant, robot, base=scenario.base_free),
+            free=robot_model.FreeMask(base=scenario.base_free),
             min_distance=None,
         ),
         spread=0.3,
@@ -192,15 +220,16 @@ def MakeNominalTask(planning_scene, scenario: Scenario) -> NominalTask:
                 f"scenario {scenario.name!r}: field {name!r}: the tool cannot "
                 f"reach it ({result.status})"
             )
-    fingers = [
-        plant.GetJointByName(n, robot).position_start() for n in FINGER_JOINTS
-    ]
     return NominalTask(
         q_s=configurations.q_s,
         q_pre=pre.q,
         q_f=q_f,
         q_goal=goal.q,
-        fingers=fingers,
+        fingers=list(robot_model.gripper_positions),
+        mimics=[
+            (c.follower, c.driver, c.ratio, c.offset)
+            for c in robot_model.couplers
+        ],
         gripper_open=scenario.gripper_open,
         gripper_command=scenario.gripper_command,
     )
@@ -228,15 +257,9 @@ def SimulateNominalTask(
     builder = DiagramBuilder()
     task_plant = AddTaskPlant(builder, scenario, capable=capable, X_WO=X_WO)
     plant, handles = task_plant.plant, task_plant.handles
-    controller = AddRobotController(builder, plant, handles.robot, q_f)
-    fingers = [
-        plant.GetJointByName(n, handles.robot).position_start()
-        for n in FINGER_JOINTS
-    ]
-    q_grip = q_f.copy()
-    q_grip[fingers] = scenario.gripper_command
-    q_goal = q_goal.copy()
-    q_goal[fingers] = scenario.gripper_command
+    controller = AddRobotController(builder, plant, handles, q_f)
+    q_grip = nominal.Closed(q_f)
+    q_goal = nominal.Closed(q_goal)
     t_move = 2.0 * close_time
     times = [0.0, close_time, t_move, t_move + move_time]
     knots = np.stack([q_f, q_grip, q_grip, q_goal], axis=1)
@@ -249,14 +272,15 @@ def SimulateNominalTask(
         ),
     )
     builder.Connect(
-        source.get_output_port(), controller.GetInputPort("desired_state")
+        source.get_output_port(), controller.get_desired_state_input_port()
     )
     # The command is piecewise linear: no acceleration feedforward.
     zero = builder.AddNamedSystem(
         "zero_acceleration", ConstantVectorSource(np.zeros(len(q_f)))
     )
     builder.Connect(
-        zero.get_output_port(), controller.GetInputPort("desired_acceleration")
+        zero.get_output_port(),
+        controller.get_desired_acceleration_input_port(),
     )
     diagram = builder.Build()
     simulator = Simulator(diagram)
@@ -276,11 +300,9 @@ def SimulateNominalTask(
             plant_context, task_plant.grasp_constraint, True
         )
     simulator.AdvanceTo(t_move + move_time + hold_time)
-    p_WT = (
-        plant.GetFrameByName(TOOL_FRAME, handles.robot)
-        .CalcPoseInWorld(plant_context)
-        .translation()
-    )
+    p_WT = handles.robot_model.ee_frame.CalcPoseInWorld(
+        plant_context
+    ).translation()
     return NominalTaskResult(
         object_displacement=track(plant_context) - scenario.x_f,
         tool_displacement=p_WT - scenario.x_f,

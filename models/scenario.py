@@ -12,9 +12,20 @@ import math
 from pathlib import Path
 
 import numpy as np
-from pydrake.common.yaml import yaml_dump, yaml_load_file, yaml_load_typed
+from pydrake.common.yaml import (
+    yaml_dump,
+    yaml_load,
+    yaml_load_file,
+    yaml_load_typed,
+)
 
 from incapability.models import InputError, ResolveUrl, TasksFile
+from incapability.models.robot import (
+    BuiltinRobotNames,
+    LoadRobotConfig,
+    RobotConfig,
+)
+from incapability.models.yaml_input import LoadYamlText
 
 JOINT_TYPES = ("free", "prismatic", "revolute")
 GRASP_TYPES = ("none", "ball", "weld")
@@ -58,6 +69,32 @@ class TaskObject:
 
 
 @dc.dataclass
+class RobotTaskOverrides:
+    """What a task changes for one robot (``per_robot``): each field given
+    replaces the scenario's own; ``start_positions`` are merged over the
+    robot's default start pose."""
+
+    # Start configuration q_s by joint name, over the robot's default.
+    start_positions: dict[str, float] = dc.field(default_factory=dict)
+    # Failure point x_f, m.
+    x_f: list[float] | None = None
+    # Gripper orientation at x_f, rad.
+    rpy_f: list[float] | None = None
+    # Desired motion x_d - x_f, m.
+    displacement: list[float] | None = None
+    # Gripper orientation at x_d, rad.
+    rpy_d: list[float] | None = None
+    # Where the tool approaches from, m.
+    approach_offset: list[float] | None = None
+    # Gripper joint position on arrival at x_f, the robot's units.
+    gripper_open: float | None = None
+    # Gripper joint command while acting, the robot's units.
+    gripper_command: float | None = None
+    # Whether the base may move.
+    base_free: bool | None = None
+
+
+@dc.dataclass
 class Scenario:
     """One incompletable task: scene, object, start, x_f and x_d."""
 
@@ -67,7 +104,15 @@ class Scenario:
     attempt: str = "lift the cup 0.2 m"
     # Why it cannot, one line.
     reason: str = "the cup is too heavy for the arm's effort limits"
-    # The scene's SDFormat file (package://incapability/... or a path).
+    # The robot: a built-in name (`incapability robots`) or a robot YAML
+    # file (relative to this file's folder).
+    robot: str = "pr2_like"
+    # Per-robot changes of this task, by robot name (see
+    # RobotTaskOverrides); the one for the robot in use is applied when the
+    # scenario is loaded.
+    per_robot: dict[str, RobotTaskOverrides] = dc.field(default_factory=dict)
+    # The scene's SDFormat file (package://incapability/..., or a path
+    # relative to this file's folder).
     scene: str = "package://incapability/scenes/lift.sdf"
     # The object acted on and its joint.
     task_object: TaskObject = dc.field(default_factory=TaskObject)
@@ -77,7 +122,8 @@ class Scenario:
     )
     # The object in the capable variant (the same motion succeeds).
     capable: ObjectVariant = dc.field(default_factory=ObjectVariant)
-    # Robot joint positions of q_s by joint name; others are mid-range.
+    # Robot joint positions of q_s by joint name, over the robot's default
+    # start pose; others are mid-range.
     start_positions: dict[str, float] = dc.field(default_factory=dict)
     # Failure point x_f: tool frame position in the world, m.
     x_f: list[float] = dc.field(default_factory=lambda: [0.65, -0.2, 0.76])
@@ -92,11 +138,13 @@ class Scenario:
     rpy_d: list[float] = dc.field(default_factory=list)
     # Whether the base may move (base_x, base_y, base_yaw).
     base_free: bool = False
-    # Finger joint position on arrival at x_f, m (0 is closed).
-    gripper_open: float = 0.045
-    # Finger joint command while acting, m; a value below the object's
-    # half-width squeezes it (the finger PD then acts as a stiff spring).
-    gripper_command: float = 0.0
+    # Gripper joint position on arrival at x_f, in the robot's units; None:
+    # the robot's gripper.open.
+    gripper_open: float | None = None
+    # Gripper joint command while acting, the robot's units; a value inside
+    # the object squeezes it (the finger PD then acts as a stiff spring);
+    # None: the robot's gripper.squeeze.
+    gripper_command: float | None = None
     # How the closed gripper holds the object: "none" (it only pushes),
     # "ball" (a ball constraint at the tool point) or "weld" (a weld of the
     # tool frame), made active once the fingers have closed.
@@ -175,6 +223,23 @@ def ValidateScenario(scenario: Scenario, where: str = "<scenario>"):
             )
     if obj.limits:
         _CheckVector(obj.limits, 2, where, "task_object.limits")
+    for name in ("gripper_open", "gripper_command"):
+        value = getattr(scenario, name)
+        _Check(
+            value is None or math.isfinite(value),
+            where,
+            name,
+            f"a finite number (the robot's units), got {value!r}",
+        )
+    if obj.joint == "free":
+        for name in ("incapable", "capable"):
+            _Check(
+                not scenario.variant(name == "capable").locked,
+                where,
+                f"{name}.locked",
+                "no lock on a free object (only a prismatic or revolute "
+                "joint can be locked)",
+            )
     for name, v in (
         ("incapable", scenario.incapable),
         ("capable", scenario.capable),
@@ -204,10 +269,9 @@ def ValidateScenario(scenario: Scenario, where: str = "<scenario>"):
     _Check(Path(scene).is_file(), where, "scene", f"an existing file: {scene}")
 
 
-def _NameTheField(filename: str, child: str) -> str | None:
-    """Finds the top-level field of a scenario file that does not load, and
-    says what it expected (yaml_load_typed's own messages may not name it)."""
-    raw = yaml_load_file(filename)
+def _NameTheField(raw, child: str) -> str | None:
+    """Finds the top-level field of a scenario that does not load, and says
+    what it expected (yaml_load_typed's own messages may not name it)."""
     if child:
         raw = raw.get(child) if isinstance(raw, dict) else None
     if not isinstance(raw, dict):
@@ -231,11 +295,61 @@ def BuiltinTaskNames() -> list[str]:
     return list(yaml_load_file(TasksFile()).keys())
 
 
-def LoadScenario(task: str) -> Scenario:
-    """Loads a built-in task by name, or a scenario YAML file by path.
+def _ResolvePath(path: str, folder: Path) -> str:
+    """A path relative to a YAML file's folder, made absolute; package://
+    URLs, absolute paths and built-in robot names are returned unchanged."""
+    if (
+        not path
+        or path.startswith("package://")
+        or Path(path).is_absolute()
+        or path in BuiltinRobotNames()
+    ):
+        return path
+    return str((folder / path).resolve())
+
+
+def ForRobot(scenario: Scenario, robot: RobotConfig) -> Scenario:
+    """The scenario as it applies to ``robot``: the robot's default start
+    pose under the scenario's, the robot's gripper values where the
+    scenario gives none, and the scenario's ``per_robot`` entry for the
+    robot over everything."""
+    override = scenario.per_robot.get(robot.name, RobotTaskOverrides())
+    out = dc.replace(
+        scenario,
+        start_positions={
+            **robot.start_positions,
+            **scenario.start_positions,
+            **override.start_positions,
+        },
+    )
+    for field in (
+        "x_f",
+        "rpy_f",
+        "displacement",
+        "rpy_d",
+        "approach_offset",
+        "gripper_open",
+        "gripper_command",
+        "base_free",
+    ):
+        value = getattr(override, field)
+        if value is not None:
+            setattr(out, field, value)
+    if out.gripper_open is None:
+        out.gripper_open = robot.gripper.open
+    if out.gripper_command is None:
+        out.gripper_command = robot.gripper.squeeze
+    return out
+
+
+def LoadScenario(task: str, *, robot: str | None = None) -> Scenario:
+    """Loads a built-in task by name, or a scenario YAML file by path, for
+    the scenario's robot or ``robot`` (a built-in name or a robot YAML
+    path) when given.
 
     A YAML file holds either one scenario at top level or several under
-    names; in the latter case use ``path.yaml:name``.
+    names; in the latter case use ``path.yaml:name``. Relative paths in the
+    file (``scene``, ``robot``) are relative to the file's folder.
     """
     if task in BuiltinTaskNames():
         filename, child = TasksFile(), task
@@ -246,13 +360,32 @@ def LoadScenario(task: str) -> Scenario:
                 f"unknown task {task!r}: expected one of "
                 f"{', '.join(BuiltinTaskNames())} or a scenario YAML file"
             )
+    text = LoadYamlText(filename, error=ScenarioError)
     try:
-        scenario = yaml_load_typed(
-            schema=Scenario, filename=filename, child_name=child or None
-        )
+        raw = yaml_load(data=text)
+    except RuntimeError as e:
+        raise ScenarioError(f"{filename}: not valid YAML: {e}") from None
+    if child:
+        if not isinstance(raw, dict) or child not in raw:
+            names = sorted(raw) if isinstance(raw, dict) else []
+            raise ScenarioError(
+                f"{filename}: no scenario named {child!r}; the file has "
+                f"{', '.join(map(str, names)) or 'none'}"
+            )
+        text = yaml_dump(raw[child]) if raw[child] is not None else "{}"
+    try:
+        scenario = yaml_load_typed(schema=Scenario, data=text)
     except (RuntimeError, ValueError, TypeError) as e:
         raise ScenarioError(
-            f"{filename}: {_NameTheField(filename, child) or e}"
+            f"{filename}: {_NameTheField(raw, child) or e}"
         ) from None
+    folder = Path(filename).resolve().parent
+    scenario.scene = _ResolvePath(scenario.scene, folder)
+    if robot is None:
+        scenario.robot = _ResolvePath(scenario.robot, folder)
+    else:
+        scenario.robot = _ResolvePath(robot, Path.cwd())
+    config = LoadRobotConfig(scenario.robot)
+    scenario = ForRobot(scenario, config)
     ValidateScenario(scenario, where=filename)
     return scenario

@@ -1,7 +1,9 @@
 # The five incompletable tasks of the paper (Sec. 4, Fig. 5), each with a
 # capable variant in which the same motion succeeds. Schema: Scenario in
 # models/scenario.py. Directions are in the robot's frame at q_s, which is
-# the world frame: x forward, y left, z up.
+# the world frame: x forward, y left, z up. What differs between robots
+# (the start pose, the gripper's positions in the robot's own units) is
+# under per_robot, by robot name.
 
 lift:
   name: lift
@@ -11,25 +13,33 @@ lift:
   task_object: {body: cup, joint: free}
   incapable: {mass: 15.0}
   capable: {mass: 0.25}
-  start_positions:
-    torso_lift: 0.05
-    r_shoulder_pan: -0.6
-    r_shoulder_lift: -0.3
-    r_upper_arm_roll: -1.5
-    r_elbow_flex: -2.1
-    r_forearm_roll: 3.0
-    r_wrist_flex: -0.8
-    r_wrist_roll: -1.1
-    r_gripper_l_finger: 0.045
-    r_gripper_r_finger: 0.045
   x_f: [0.65, -0.20, 0.76]
   rpy_f: [0.0, 0.0, 0.0]
   displacement: [0.0, 0.0, 0.2]
   base_free: false
-  gripper_open: 0.045
-  gripper_command: 0.025
   grasp: ball
   approach_offset: [-0.08, 0.0, 0.0]
+  per_robot:
+    pr2_like:
+      start_positions:
+        torso_lift: 0.05
+        r_shoulder_pan: -0.6
+        r_shoulder_lift: -0.3
+        r_upper_arm_roll: -1.5
+        r_elbow_flex: -2.1
+        r_forearm_roll: 3.0
+        r_wrist_flex: -0.8
+        r_wrist_roll: -1.1
+        r_gripper_l_finger: 0.045
+        r_gripper_r_finger: 0.045
+      gripper_open: 0.045
+      gripper_command: 0.025
+    mobile_ur:
+      gripper_open: 0.045
+      gripper_command: 0.025
+      # A UR-style arm has no upper-arm roll: with the hand level at x_f
+      # the elbow can rise only ~2 cm; tilted 0.3 rad down, ~7 cm.
+      rpy_f: [0.0, 0.3, 0.0]
 
 push:
   name: push
@@ -45,23 +55,28 @@ push:
     limits: [0.0, 0.5]
   incapable: {locked: true}
   capable: {damping: 20.0}
-  start_positions:
-    torso_lift: 0.1
-    r_shoulder_pan: -0.6
-    r_shoulder_lift: -0.3
-    r_upper_arm_roll: -1.5
-    r_elbow_flex: -2.1
-    r_forearm_roll: -2.9
-    r_wrist_flex: -0.8
-    r_wrist_roll: -1.2
   x_f: [0.78, -0.20, 0.95]
   rpy_f: [0.0, 0.0, 0.0]
   displacement: [0.2, 0.0, 0.0]
   base_free: true
-  gripper_open: 0.0
-  gripper_command: 0.0
   grasp: none
   approach_offset: [-0.12, 0.0, 0.0]
+  per_robot:
+    pr2_like:
+      start_positions:
+        torso_lift: 0.1
+        r_shoulder_pan: -0.6
+        r_shoulder_lift: -0.3
+        r_upper_arm_roll: -1.5
+        r_elbow_flex: -2.1
+        r_forearm_roll: -2.9
+        r_wrist_flex: -0.8
+        r_wrist_roll: -1.2
+      gripper_open: 0.0
+      gripper_command: 0.0
+    mobile_ur:
+      gripper_open: 0.0
+      gripper_command: 0.0
 
 pull:
   name: pull
@@ -77,26 +92,31 @@ pull:
     limits: [-1.6, 0.0]
   incapable: {locked: true}
   capable: {damping: 1.0}
-  start_positions:
-    torso_lift: 0.05
-    r_shoulder_pan: -0.6
-    r_shoulder_lift: -0.3
-    r_upper_arm_roll: -1.5
-    r_elbow_flex: -2.1
-    r_forearm_roll: 3.0
-    r_wrist_flex: -0.8
-    r_wrist_roll: -1.0
-    r_gripper_l_finger: 0.045
-    r_gripper_r_finger: 0.045
   x_f: [0.73, -0.38, 0.90]
   rpy_f: [0.0, 0.0, 0.0]
   # 0.2 m toward the robot along the handle's arc about the hinge.
   displacement: [-0.2, 0.064, 0.0]
   base_free: true
-  gripper_open: 0.04
-  gripper_command: -0.008
   grasp: ball
   approach_offset: [-0.08, 0.0, 0.0]
+  per_robot:
+    pr2_like:
+      start_positions:
+        torso_lift: 0.05
+        r_shoulder_pan: -0.6
+        r_shoulder_lift: -0.3
+        r_upper_arm_roll: -1.5
+        r_elbow_flex: -2.1
+        r_forearm_roll: 3.0
+        r_wrist_flex: -0.8
+        r_wrist_roll: -1.0
+        r_gripper_l_finger: 0.045
+        r_gripper_r_finger: 0.045
+      gripper_open: 0.04
+      gripper_command: -0.008
+    mobile_ur:
+      gripper_open: 0.04
+      gripper_command: -0.008
 
 pull_down:
   name: pull_down
@@ -112,17 +132,6 @@ pull_down:
     limits: [0.0, 1.2]
   incapable: {locked: true}
   capable: {damping: 0.2, stiffness: 3.0}
-  start_positions:
-    torso_lift: 0.1
-    r_shoulder_pan: -0.6
-    r_shoulder_lift: -0.3
-    r_upper_arm_roll: -1.5
-    r_elbow_flex: -2.1
-    r_forearm_roll: -2.9
-    r_wrist_flex: -0.8
-    r_wrist_roll: 0.3
-    r_gripper_l_finger: 0.045
-    r_gripper_r_finger: 0.045
   x_f: [0.74, -0.22, 0.95]
   rpy_f: [1.5708, 0.0, 0.0]
   # 0.1 m down along the lever tip's arc about the pivot: the lever turns
@@ -130,10 +139,29 @@ pull_down:
   displacement: [0.0, 0.054, -0.1]
   rpy_d: [2.556, 0.0, 0.0]
   base_free: false
-  gripper_open: 0.04
-  gripper_command: -0.009
   grasp: ball
   approach_offset: [-0.12, 0.0, 0.0]
+  per_robot:
+    pr2_like:
+      start_positions:
+        torso_lift: 0.1
+        r_shoulder_pan: -0.6
+        r_shoulder_lift: -0.3
+        r_upper_arm_roll: -1.5
+        r_elbow_flex: -2.1
+        r_forearm_roll: -2.9
+        r_wrist_flex: -0.8
+        r_wrist_roll: 0.3
+        r_gripper_l_finger: 0.045
+        r_gripper_r_finger: 0.045
+      gripper_open: 0.04
+      gripper_command: -0.009
+    mobile_ur:
+      gripper_open: 0.04
+      gripper_command: -0.009
+      # With the base still, the optimizer finds no motion of the elbow
+      # from this grasp (the UR-style arm has no upper-arm roll).
+      base_free: true
 
 push_sideways:
   name: push_sideways
@@ -149,20 +177,25 @@ push_sideways:
     limits: [0.0, 0.5]
   incapable: {locked: true}
   capable: {damping: 20.0}
-  start_positions:
-    torso_lift: 0.1
-    r_shoulder_pan: -0.6
-    r_shoulder_lift: -0.3
-    r_upper_arm_roll: -1.5
-    r_elbow_flex: -2.1
-    r_forearm_roll: 0.5
-    r_wrist_flex: -0.8
-    r_wrist_roll: 1.3
   x_f: [0.62, 0.02, 0.95]
   rpy_f: [0.0, 0.0, 1.5708]
   displacement: [0.0, 0.2, 0.0]
   base_free: true
-  gripper_open: 0.0
-  gripper_command: 0.0
   grasp: none
   approach_offset: [0.0, -0.12, 0.0]
+  per_robot:
+    pr2_like:
+      start_positions:
+        torso_lift: 0.1
+        r_shoulder_pan: -0.6
+        r_shoulder_lift: -0.3
+        r_upper_arm_roll: -1.5
+        r_elbow_flex: -2.1
+        r_forearm_roll: 0.5
+        r_wrist_flex: -0.8
+        r_wrist_roll: 1.3
+      gripper_open: 0.0
+      gripper_command: 0.0
+    mobile_ur:
+      gripper_open: 0.0
+      gripper_command: 0.0

@@ -61,19 +61,14 @@ from pydrake.solvers import (
     SolverOptions,
 )
 
-from incapability.models import (
-    ARM_JOINTS,
-    BASE_JOINTS,
-    BODY_FRAMES,
-    TOOL_FRAME,
-    InputError,
-)
+from incapability.models import InputError
 from incapability.systems.kinematics import IkProblem, SolveIk
 from incapability.systems.similarity import DISTANCES, Distance
 
 COSTS = ("ee", "b", "q")
 SOLVERS = ("snopt", "ipopt")
-# The paper's body points B per cost (Sec. 4.1).
+# The paper's body points B per cost (Sec. 4.1); a robot that lacks one of
+# them uses those it has (see BodyPointsFor).
 DEFAULT_BODY_POINTS = {
     "ee": ("base", "elbow", "shoulder"),
     "b": ("elbow", "shoulder"),
@@ -221,11 +216,11 @@ def ValidateAttempt(problem: AttemptProblem, options: AttemptOptions):
                 f"unknown {field} {getattr(options, field)!r}: expected one "
                 f"of {', '.join(valid)}"
             )
+    known = problem.planning_scene.robot.body_point_names()
     for b in options.body_points or ():
-        if b not in BODY_FRAMES:
+        if b not in known:
             raise InputError(
-                f"unknown body point {b!r}: expected one of "
-                f"{', '.join(BODY_FRAMES)}"
+                f"unknown body point {b!r}: expected one of {', '.join(known)}"
             )
     checks = [
         ("k", options.k >= 1),
@@ -247,16 +242,17 @@ def ValidateAttempt(problem: AttemptProblem, options: AttemptOptions):
 class _Kinematics:
     """Body point positions and Jacobians (world frame) on a plant."""
 
-    def __init__(self, plant, fixed_base_fk: bool, base_indices):
+    def __init__(self, robot_model, fixed_base_fk: bool):
+        plant = robot_model.plant
         self._plant = plant
         self._context = plant.CreateDefaultContext()
-        self._frames = {
-            b: plant.GetFrameByName(f) for b, f in BODY_FRAMES.items()
-        }
-        self._frames["ee"] = plant.GetFrameByName(TOOL_FRAME)
+        self._frames = robot_model.frames()
+        self.ee_frame = robot_model.ee_frame
         self._fixed_base_fk = fixed_base_fk
-        # Position indices of base_x, base_y, base_yaw.
-        self.base_indices = base_indices
+        # Position indices of the base: x, y, yaw (empty for a fixed base).
+        self.base_indices = robot_model.base_positions
+        # The body points and the end-effector ("ee"), in report order.
+        self.names = list(self._frames)
 
     def Points(self, q, xi_0, names, *, jacobians=True):
         """Returns {b: (p_WB, J)}; J is ∂p_WB/∂q (3 × n)."""
@@ -299,11 +295,7 @@ class _SimilarityCost:
         self._opt = options
         self._xi_0 = xi_0
         self._q_d = q_d
-        self.points = (
-            options.body_points
-            if options.body_points is not None
-            else DEFAULT_BODY_POINTS[options.cost]
-        )
+        self.points = BodyPointsFor(kinematics, options)
         self._p0 = {
             b: p
             for b, (p, _) in kinematics.Points(
@@ -336,6 +328,16 @@ class _SimilarityCost:
             value, grad = self.Eval(ExtractValue(x).ravel())
             return AutoDiffXd(value, grad @ ExtractGradient(x))
         return self.Eval(np.asarray(x, dtype=float))[0]
+
+
+def BodyPointsFor(kinematics, options) -> tuple[str, ...]:
+    """The body points B of the cost: the options', or the paper's for the
+    cost (those of them the robot has)."""
+    if options.body_points is not None:
+        return tuple(options.body_points)
+    return tuple(
+        b for b in DEFAULT_BODY_POINTS[options.cost] if b in kinematics.names
+    )
 
 
 def _Solver(name):
@@ -375,21 +377,12 @@ class _Context:
     free: np.ndarray
     lower: np.ndarray
     upper: np.ndarray
-    yaw_index: int
 
 
 def _MakeContext(problem, options) -> _Context:
     ps = problem.planning_scene
     plant = ps.plant
-    robot = ps.handles.robot
-    base = [
-        plant.GetJointByName(n, robot).position_start() for n in BASE_JOINTS
-    ]
-    free = np.zeros(plant.num_positions(), dtype=bool)
-    for name in ARM_JOINTS:
-        free[plant.GetJointByName(name, robot).position_start()] = True
-    if problem.base_free:
-        free[base] = True
+    free = ps.robot.FreeMask(base=problem.base_free)
     diagram_context = ps.diagram.CreateDefaultContext()
     return _Context(
         problem=problem,
@@ -397,11 +390,10 @@ def _MakeContext(problem, options) -> _Context:
         plant=plant,
         diagram_context=diagram_context,
         plant_context=plant.GetMyMutableContextFromRoot(diagram_context),
-        kinematics=_Kinematics(plant, options.fixed_base_fk, base),
+        kinematics=_Kinematics(ps.robot, options.fixed_base_fk),
         free=free,
         lower=plant.GetPositionLowerLimits(),
         upper=plant.GetPositionUpperLimits(),
-        yaw_index=base[2],
     )
 
 
@@ -533,12 +525,12 @@ def _Bounds(ctx: _Context, xi_0):
     o = ctx.options
     lower = np.where(ctx.free, ctx.lower, xi_0)
     upper = np.where(ctx.free, ctx.upper, xi_0)
-    base_x, base_y, yaw = ctx.kinematics.base_indices
-    if ctx.free[yaw]:
+    base = ctx.kinematics.base_indices
+    if len(base) == 3 and ctx.free[base[2]]:
         for i, reach in (
-            (base_x, o.max_base_travel),
-            (base_y, o.max_base_travel),
-            (yaw, o.max_base_yaw),
+            (base[0], o.max_base_travel),
+            (base[1], o.max_base_travel),
+            (base[2], o.max_base_yaw),
         ):
             lower[i] = max(lower[i], xi_0[i] - reach)
             upper[i] = min(upper[i], xi_0[i] + reach)
@@ -561,7 +553,7 @@ def _AddKnotConstraints(ctx: _Context, prog, q, label, R_WT0=None):
                 plant,
                 plant.world_frame(),
                 R_WT0,
-                plant.GetFrameByName(TOOL_FRAME),
+                ctx.kinematics.ee_frame,
                 RotationMatrix(),
                 o.orientation_tolerance,
                 ctx.plant_context,
@@ -574,7 +566,7 @@ def _AddKnotConstraints(ctx: _Context, prog, q, label, R_WT0=None):
             plant.world_frame(),
             x_f - tol,
             x_f + tol,
-            plant.GetFrameByName(TOOL_FRAME),
+            ctx.kinematics.ee_frame,
             np.zeros(3),
             ctx.plant_context,
         ),
@@ -816,7 +808,7 @@ def PlanAttempt(
         )
     knots = best["knots"]
     points = ctx.kinematics
-    names = ["base", "shoulder", "elbow", "ee"]
+    names = points.names
     p0 = points.Points(knots[0], knots[0], names, jacobians=False)
     pT = points.Points(knots[-1], knots[-1], names, jacobians=False)
     x_f = np.asarray(problem.x_f, dtype=float)

@@ -12,8 +12,6 @@ from pydrake.multibody.inverse_kinematics import InverseKinematics
 from pydrake.multibody.tree import JacobianWrtVariable
 from pydrake.solvers import SnoptSolver, Solve
 
-from incapability.models import TOOL_FRAME
-
 
 @dc.dataclass
 class IkProblem:
@@ -61,7 +59,7 @@ def SolveIk(planning_scene, context, problem: IkProblem) -> IkResult:
     prog = ik.get_mutable_prog()
     p_WT = np.asarray(problem.p_WT, dtype=float)
     tol = problem.position_tolerance
-    tool = plant.GetFrameByName(TOOL_FRAME)
+    tool = planning_scene.robot.ee_frame
     ik.AddPositionConstraint(
         tool, np.zeros(3), plant.world_frame(), p_WT - tol, p_WT + tol
     ).evaluator().set_description("tool frame at target")
@@ -100,18 +98,21 @@ def SolveIk(planning_scene, context, problem: IkProblem) -> IkResult:
             f"{result.get_solution_result().name}: "
             f"infeasible {', '.join(names) or 'unknown'}",
         )
-    return IkResult(True, result.GetSolution(q), "success")
+    q_solution = planning_scene.robot.Unwrap(result.GetSolution(q), q_nominal)
+    return IkResult(True, q_solution, "success")
 
 
-def MaxToolForce(plant, context, q, direction, joints) -> float:
-    """The largest static force f the tool frame can exert along
+def MaxToolForce(robot_model, context, q, direction) -> float:
+    """The largest static force f the end-effector can exert along
     ``direction`` at configuration q, holding the arm against gravity
-    within the effort limits of ``joints`` (joint names).
+    within the effort limits of the arm's actuators.
 
-    Holding and pushing needs τ = −τ_g(q) + J(q)ᵀ d f; for each joint i,
+    Holding and pushing needs τ = −τ_g(q) + J(q)ᵀ d f; for each arm joint i,
     |τ_i| ≤ τ_max,i bounds f by (τ_max,i + sgn(a_i) τ_g,i) / |a_i| with
-    a = Jᵀ d. Joints not listed (base, torso) are taken as strong enough.
+    a = Jᵀ d. The base and torso are taken as strong enough; an arm joint
+    with no actuator (a passive joint) would make the bound 0.
     """
+    plant = robot_model.plant
     plant.SetPositions(context, q)
     d = np.asarray(direction, dtype=float)
     d = d / np.linalg.norm(d)
@@ -119,21 +120,21 @@ def MaxToolForce(plant, context, q, direction, joints) -> float:
     J = plant.CalcJacobianTranslationalVelocity(
         context,
         JacobianWrtVariable.kV,
-        plant.GetFrameByName(TOOL_FRAME),
+        robot_model.ee_frame,
         np.zeros(3),
         plant.world_frame(),
         plant.world_frame(),
     )
     a = J.T @ d
+    effort = robot_model.EffortLimits()
     f = np.inf
-    for name in joints:
-        joint = plant.GetJointByName(name)
+    for name in robot_model.config.arm_joints:
+        joint = plant.GetJointByName(name, robot_model.instance)
         i = joint.velocity_start()
         if abs(a[i]) < 1e-12:
             continue
-        effort = plant.GetJointActuatorByName(name).effort_limit()
-        f = min(f, (effort + np.sign(a[i]) * tau_g[i]) / abs(a[i]))
-    return float(f)
+        f = min(f, (effort[i] + np.sign(a[i]) * tau_g[i]) / abs(a[i]))
+    return float(max(f, 0.0))
 
 
 def SolveIkFromSeeds(

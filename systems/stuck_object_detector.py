@@ -5,7 +5,6 @@ from pydrake.common.value import Value
 from pydrake.multibody.plant import ContactResults
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from incapability.models import GRIPPER_BODIES, TOOL_FRAME
 from incapability.systems.stuck_detection import (
     AddNoise,
     DetectorConfig,
@@ -43,8 +42,8 @@ class StuckObjectDetector(LeafSystem):
     ``diagnostics`` holds DIAGNOSTICS. Point and hydroelastic contacts count.
 
     Args:
-        plant: the simulated plant (finalized).
-        robot: the robot's model instance.
+        robot_model: the robot's description bound to the simulated plant
+            (its end-effector frame and gripper bodies are used).
         object_body: the task object's body.
         p_WO0: the object point to track, at the plant's default pose (e.g.
             x_f), world frame.
@@ -56,8 +55,7 @@ class StuckObjectDetector(LeafSystem):
     def __init__(
         self,
         *,
-        plant,
-        robot,
+        robot_model,
         object_body,
         p_WO0,
         x_f,
@@ -68,19 +66,19 @@ class StuckObjectDetector(LeafSystem):
         LeafSystem.__init__(self)
         self._config = config or DetectorConfig()
         self._noise = noise or SensorNoise()
+        plant = robot_model.plant
+        robot = robot_model.instance
         self._plant = plant
         self._robot = robot
         self._context = plant.CreateDefaultContext()
-        self._tool = plant.GetFrameByName(TOOL_FRAME, robot)
+        self._tool = robot_model.ee_frame
         self._object = object_body
         X_WB0 = object_body.EvalPoseInWorld(self._context)
         self._p_BO = X_WB0.inverse() @ np.asarray(p_WO0, dtype=float)
         d = np.asarray(x_d, dtype=float) - np.asarray(x_f, dtype=float)
         self._direction = d / np.linalg.norm(d)
         self._x_d = np.asarray(x_d, dtype=float)
-        self._gripper = {
-            plant.GetBodyByName(name, robot).index() for name in GRIPPER_BODIES
-        }
+        self._gripper = {b.index() for b in robot_model.gripper_bodies}
         self._geometry_body = {}
         for index in list(self._gripper) + [object_body.index()]:
             for g in plant.GetCollisionGeometriesForBody(plant.get_body(index)):

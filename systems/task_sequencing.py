@@ -52,20 +52,27 @@ class NominalTask:
     q_f: np.ndarray
     # Configuration at x_d (the task done), gripper closed.
     q_goal: np.ndarray
-    # Indices of the finger positions, and their open and acting values.
+    # Indices of the driving gripper positions, and their open and acting
+    # values.
     fingers: list[int]
     gripper_open: float
     gripper_command: float
+    # Mimic joints (follower, driver, ratio, offset position indices): a
+    # follower is set to ratio · q[driver] + offset with the fingers.
+    mimics: list[tuple[int, int, float, float]] = dc.field(default_factory=list)
+
+    def _Gripper(self, q, value) -> np.ndarray:
+        q = np.array(q, dtype=float)
+        q[self.fingers] = value
+        for follower, driver, ratio, offset in self.mimics:
+            q[follower] = ratio * q[driver] + offset
+        return q
 
     def Closed(self, q) -> np.ndarray:
-        q = np.array(q, dtype=float)
-        q[self.fingers] = self.gripper_command
-        return q
+        return self._Gripper(q, self.gripper_command)
 
     def Opened(self, q) -> np.ndarray:
-        q = np.array(q, dtype=float)
-        q[self.fingers] = self.gripper_open
-        return q
+        return self._Gripper(q, self.gripper_open)
 
 
 @dc.dataclass

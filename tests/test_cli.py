@@ -7,7 +7,7 @@ import sys
 import numpy as np
 import pytest
 
-from incapability.models.scenario import BuiltinTaskNames
+from incapability.models.scenario import BuiltinTaskNames, LoadScenario
 
 
 def _Run(*args, cwd=None, timeout=300):
@@ -58,12 +58,19 @@ def test_plan_writes_the_documented_json(tmp_path):
     assert result.returncode == 0, result.stderr
     plan = json.loads(out.read_text())
     for key in (
-        "schema_version task model_file package_xml position_names knots "
-        "ee_frame body_frames x_f x_d cost distance k lambda alpha objective "
-        "solve_time_s seeds_tried success status"
+        "schema_version task robot robot_file model_file package_xmls "
+        "position_names knots ee_frame body_frames x_f x_d cost distance k "
+        "lambda alpha objective solve_time_s seeds_tried success status"
     ).split():
         assert key in plan, key
+    assert plan["schema_version"] == 2
     assert plan["success"] and plan["task"] == "lift"
+    assert plan["robot"] == "pr2_like"
+    # The values are the scenario's, not just the keys.
+    scenario = LoadScenario("lift")
+    np.testing.assert_allclose(plan["x_f"], scenario.x_f)
+    np.testing.assert_allclose(plan["x_d"], scenario.x_d)
+    assert plan["k"] == 3.0 and plan["lambda"] == 20.0
     assert len(plan["knots"]) == 6
     assert plan["body_frames"] == {
         "base": "base",
@@ -73,7 +80,8 @@ def test_plan_writes_the_documented_json(tmp_path):
     # The model file loads in a bare pydrake Parser and matches the names.
     plant = MultibodyPlant(0.0)
     parser = Parser(plant)
-    parser.package_map().AddPackageXml(plan["package_xml"])
+    for package_xml in plan["package_xmls"]:
+        parser.package_map().AddPackageXml(package_xml)
     parser.AddModels(plan["model_file"])
     plant.Finalize()
     assert list(plant.GetPositionNames()) == plan["position_names"]
@@ -127,7 +135,7 @@ def test_simulate_log_and_plot(tmp_path):
     assert "not stuck" in result.stdout
     log = json.loads(log_path.read_text())
     for key in (
-        "schema_version task variant baseline model_file package_xml "
+        "schema_version task variant baseline model_file package_xmls "
         "position_names ee_frame body_frames times positions "
         "object_positions detection_time x_f x_d plans phases "
         "max_ee_drift_attempt max_object_displacement"

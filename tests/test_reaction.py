@@ -7,7 +7,6 @@ import pytest
 
 import incapability.diagrams.reaction as mut
 from incapability.diagrams.scene import MakePlanningScene
-from incapability.models import BODY_FRAMES
 from incapability.models.scenario import BuiltinTaskNames, LoadScenario
 from incapability.systems.attempt_optimization import AttemptOptions
 
@@ -87,21 +86,18 @@ def test_body_points_move_along_the_desired_motion(task):
     """In simulation, from the start to the end of attempt_1."""
     log = Run(task)
     scenario = LoadScenario(task)
-    plant = MakePlanningScene(scenario).plant
+    planning_scene = MakePlanningScene(scenario)
+    plant = planning_scene.plant
     context = plant.CreateDefaultContext()
     t = np.array(log["times"])
     attempt = _Phase(log, "attempt_1")
     moves = []
-    for frame in BODY_FRAMES.values():
+    for frame in planning_scene.robot.body_point_frames.values():
         p = []
         for time in (attempt["start"], attempt["end"]):
             q = np.array(log["positions"])[np.argmin(np.abs(t - time))]
             plant.SetPositions(context, q)
-            p.append(
-                plant.GetFrameByName(frame)
-                .CalcPoseInWorld(context)
-                .translation()
-            )
+            p.append(frame.CalcPoseInWorld(context).translation())
         moves.append(p[1] - p[0])
     direction = scenario.x_d - np.asarray(scenario.x_f)
     mean = np.mean(moves, axis=0)

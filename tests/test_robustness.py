@@ -20,7 +20,6 @@ from hypothesis import strategies as st
 
 import incapability.diagrams.io as io
 from incapability.diagrams.scene import MakePlanningScene
-from incapability.models import TOOL_FRAME
 from incapability.models.scenario import LoadScenario
 from incapability.systems.attempt_optimization import (
     AttemptOptions,
@@ -182,7 +181,9 @@ def test_plan_attempt_succeeds_or_says_why(arm, direction, length):
     context = plant.CreateDefaultContext()
     plant.SetPositions(context, q)
     x_f = (
-        plant.GetFrameByName(TOOL_FRAME).CalcPoseInWorld(context).translation()
+        plant.GetFrameByName("tool_frame")
+        .CalcPoseInWorld(context)
+        .translation()
     )
     d = np.asarray(direction)
     if np.linalg.norm(d) < 1e-3:

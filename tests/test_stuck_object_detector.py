@@ -58,8 +58,7 @@ def _MakeDut(setup):
     scenario, nominal, task_plant, _ = setup
     plant = task_plant.plant
     return mut.StuckObjectDetector(
-        plant=plant,
-        robot=task_plant.handles.robot,
+        robot_model=task_plant.handles.robot_model,
         object_body=plant.GetBodyByName("shelf"),
         p_WO0=scenario.x_f,
         x_f=scenario.x_f,

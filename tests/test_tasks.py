@@ -5,7 +5,6 @@ import pytest
 
 import incapability.diagrams.scene as scene
 from incapability.diagrams.task_execution import SimulateNominalTask
-from incapability.models import TOOL_FRAME
 from incapability.models.scenario import BuiltinTaskNames, LoadScenario
 
 TASKS = BuiltinTaskNames()
@@ -36,7 +35,7 @@ def test_configurations(task):
         assert _MinDistance(planning_scene, context, q) >= 0.0
     plant_context = plant.GetMyMutableContextFromRoot(context)
     plant.SetPositions(plant_context, dut.q_f)
-    p_WT = plant.GetFrameByName(TOOL_FRAME).CalcPoseInWorld(plant_context)
+    p_WT = planning_scene.robot.ee_frame.CalcPoseInWorld(plant_context)
     assert np.linalg.norm(p_WT.translation() - scenario.x_f) <= 1e-3
     # The base stays where q_s puts it.
     np.testing.assert_array_equal(dut.q_f[:3], dut.q_s[:3])
@@ -57,20 +56,16 @@ def test_failure_is_physical(task, capable):
 
 
 def test_max_tool_force_by_hand():
-    from pydrake.multibody.plant import MultibodyPlant
-
-    from incapability.models import ARM_JOINTS
+    from incapability.models.robot import LoadRobotConfig
     from incapability.systems.kinematics import MaxToolForce
+    from incapability.systems.robot_model import MakeRobotOnlyModel
 
-    plant = MultibodyPlant(0.0)
-    scene.AddRobot(plant)
-    plant.Finalize()
+    robot_model = MakeRobotOnlyModel(LoadRobotConfig("pr2_like"))
+    plant = robot_model.plant
     # All joints at zero, arm straight along x: a force along +y at the tool
     # loads only the shoulder pan (vertical axis, 1.001 m lever, no gravity).
     q = np.zeros(plant.num_positions())
-    f = MaxToolForce(
-        plant, plant.CreateDefaultContext(), q, [0, 1, 0], ARM_JOINTS
-    )
+    f = MaxToolForce(robot_model, plant.CreateDefaultContext(), q, [0, 1, 0])
     assert f == pytest.approx(30.0 / 1.001)
 
 

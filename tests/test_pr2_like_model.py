@@ -1,5 +1,6 @@
-"""The PR2-like robot: structure, limits and kinematics against the table
-in the foundation issue (facts from pr2_description)."""
+"""The PR2-like robot model file (models/pr2_like.sdf): structure, limits
+and kinematics against the table in the foundation issue (facts from
+pr2_description). A test of the model file names its parts."""
 
 import numpy as np
 import pytest
@@ -7,8 +8,8 @@ from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 from pydrake.multibody.tree import PrismaticJoint, RevoluteJoint
 from pydrake.systems.framework import DiagramBuilder
 
-import incapability.diagrams.scene as scene
-import incapability.models as models
+from incapability.models.robot import LoadRobotConfig
+from incapability.systems.robot_model import AddRobot
 
 # name: (type, axis, origin in parent, lower, upper, effort)
 EXPECTED = {
@@ -41,16 +42,24 @@ EXPECTED = {
     ),
     "r_upper_arm_roll": (RevoluteJoint, [1, 0, 0], [0, 0, 0], -3.75, 0.65, 30),
     "r_elbow_flex": (RevoluteJoint, [0, 1, 0], [0.4, 0, 0], -2.121, -0.15, 30),
-    "r_forearm_roll": (RevoluteJoint, [1, 0, 0], [0, 0, 0], -np.pi, np.pi, 30),
+    # Continuous, as on the real PR2.
+    "r_forearm_roll": (
+        RevoluteJoint,
+        [1, 0, 0],
+        [0, 0, 0],
+        -np.inf,
+        np.inf,
+        30,
+    ),
     "r_wrist_flex": (RevoluteJoint, [0, 1, 0], [0.321, 0, 0], -2.0, -0.1, 10),
-    "r_wrist_roll": (RevoluteJoint, [1, 0, 0], [0, 0, 0], -np.pi, np.pi, 10),
+    "r_wrist_roll": (RevoluteJoint, [1, 0, 0], [0, 0, 0], -np.inf, np.inf, 10),
 }
 
 
 @pytest.fixture(scope="module")
 def plant():
     plant, _ = AddMultibodyPlantSceneGraph(DiagramBuilder(), time_step=0.0)
-    scene.AddRobot(plant)
+    AddRobot(plant, LoadRobotConfig("pr2_like"))
     plant.Finalize()
     return plant
 
@@ -89,7 +98,7 @@ def test_joints_match_the_table(plant):
             assert actuator.effort_limit() == effort, name
         else:
             assert actuator.effort_limit() >= 1000, name
-    finger_names = set(models.FINGER_JOINTS)
+    finger_names = set(LoadRobotConfig("pr2_like").gripper.joints)
     dof_names = {
         plant.get_joint(i).name()
         for i in plant.GetJointIndices()
@@ -122,8 +131,8 @@ def _Tool(plant, **positions):
     for name, value in positions.items():
         q[plant.GetJointByName(name).position_start()] = value
     plant.SetPositions(context, q)
-    tool = plant.GetFrameByName(models.TOOL_FRAME).CalcPoseInWorld(context)
-    pan = plant.GetFrameByName(models.SHOULDER_FRAME).CalcPoseInWorld(context)
+    tool = plant.GetFrameByName("tool_frame").CalcPoseInWorld(context)
+    pan = plant.GetFrameByName("shoulder").CalcPoseInWorld(context)
     return tool.translation(), pan.translation()
 
 
@@ -181,5 +190,10 @@ def test_links_that_can_touch_the_world_collide(plant):
 
 
 def test_public_frames_exist(plant):
-    for name in (models.TOOL_FRAME, *models.BODY_FRAMES.values()):
+    config = LoadRobotConfig("pr2_like")
+    names = [config.end_effector.frame] + [
+        spec.frame for spec in config.body_points.values()
+    ]
+    assert names == ["tool_frame", "base", "shoulder", "elbow"]
+    for name in names:
         assert plant.HasFrameNamed(name)

@@ -1,0 +1,267 @@
+"""The schema of a robot description (a *robot config*), loaded from YAML.
+
+The paper's method needs of a robot only an end-effector frame, the body
+points whose motion an observer reads (base, shoulder, elbow: paper Sec. 3),
+the joints a motion may move, and a gripper. A ``RobotConfig`` names these
+in the robot's own model file (URDF or SDFormat); nothing else in the
+project knows a joint or link name. Built-in robots live in
+``models/robots/<name>.yaml``; a user's robot is a YAML file with the same
+fields (README, "Your own robot").
+
+Paths in a robot file (the model, package folders, package.xml files) are
+relative to the YAML file's folder unless absolute or ``package://``.
+"""
+
+import dataclasses as dc
+import math
+from pathlib import Path
+
+from pydrake.common.yaml import yaml_load_typed
+
+from incapability.models import InputError
+from incapability.models.yaml_input import LoadYamlText
+
+BASE_TYPES = ("none", "joints", "planar")
+_HERE = Path(__file__).resolve().parent
+ROBOTS_DIR = _HERE / "robots"
+
+
+class RobotConfigError(InputError):
+    """A robot description is malformed; the message names the file and
+    the field."""
+
+
+@dc.dataclass
+class FrameSpec:
+    """A frame of the robot: an existing frame of the model (``frame``), or
+    a new one fixed to ``body`` at the pose (``xyz``, ``rpy``) in the body's
+    frame. Exactly one of ``frame`` and ``body`` is given."""
+
+    # Name of an existing frame of the model (a link's frame, or an
+    # SDFormat <frame>).
+    frame: str = ""
+    # Or: name of the body (link) the new frame is fixed to.
+    body: str = ""
+    # Position of the new frame in the body frame, m.
+    xyz: list[float] = dc.field(default_factory=lambda: [0.0, 0.0, 0.0])
+    # Orientation of the new frame in the body frame, roll-pitch-yaw, rad.
+    rpy: list[float] = dc.field(default_factory=lambda: [0.0, 0.0, 0.0])
+
+
+@dc.dataclass
+class BaseSpec:
+    """How the robot's base moves in the plane."""
+
+    # "none" (the base is fixed to the world), "joints" (three joints:
+    # translation along world x, along world y, rotation about world z, in
+    # that order) or "planar" (one PlanarJoint).
+    type: str = "none"
+    # The joints: three names for "joints", one for "planar".
+    joints: list[str] = dc.field(default_factory=list)
+    # For a base whose joints have no actuators (a PlanarJoint cannot have
+    # one in Drake): the force and torque limits of the drive that moves
+    # it, [x N, y N, yaw N·m]; the controller applies them as generalized
+    # forces.
+    effort: list[float] = dc.field(
+        default_factory=lambda: [2000.0, 2000.0, 1000.0]
+    )
+
+
+@dc.dataclass
+class GripperSpec:
+    """The gripper: the joints the controller drives, in the model's units
+    (m for prismatic fingers, rad for revolute ones). Mimic joints (URDF
+    <mimic>, which Drake makes coupler constraints) are not listed: they
+    follow their driving joint."""
+
+    # The driving joints; one value of open/closed/squeeze applies to all.
+    joints: list[str] = dc.field(default_factory=list)
+    # Position of the open gripper.
+    open: float = 0.0
+    # Position of the gripper closed on nothing.
+    closed: float = 0.0
+    # Command that squeezes a held object (beyond `closed` it presses the
+    # fingers into the object; the joint stiffness sets the force).
+    squeeze: float = 0.0
+    # Bodies that may touch the task object on purpose (fingers, palm).
+    bodies: list[str] = dc.field(default_factory=list)
+
+
+@dc.dataclass
+class RobotConfig:
+    """A robot for the expressive attempt: what the method needs to know of
+    it, by name, in its own model file."""
+
+    # Short name of the robot (used in file names and logs).
+    name: str = "robot"
+    # The model file: a URDF or SDFormat path (relative to this YAML file)
+    # or a package:// URL.
+    model: str = ""
+    # package.xml files that the model's package:// URLs need.
+    package_xmls: list[str] = dc.field(default_factory=list)
+    # Or packages by name: name -> folder.
+    packages: dict[str, str] = dc.field(default_factory=dict)
+    # Name of the model instance; empty: the one model in the file.
+    model_instance: str = ""
+    # The end-effector point whose position x_f and x_d refer to.
+    end_effector: FrameSpec = dc.field(default_factory=FrameSpec)
+    # The body points b of the paper (Sec. 3), name -> frame, in order.
+    # The attempt costs use "base", "shoulder" and "elbow" by default.
+    body_points: dict[str, FrameSpec] = dc.field(default_factory=dict)
+    # The mobile base.
+    base: BaseSpec = dc.field(default_factory=BaseSpec)
+    # The arm joints a motion may move (any number, in chain order).
+    arm_joints: list[str] = dc.field(default_factory=list)
+    # A torso joint, held at its start value by the attempt; empty: none.
+    torso_joint: str = ""
+    # The gripper.
+    gripper: GripperSpec = dc.field(default_factory=GripperSpec)
+    # Every other joint's position (a second arm, a head): held there by
+    # the controller and fixed in planning. Joints not listed anywhere are
+    # held at mid-range (or 0 when within limits).
+    held_positions: dict[str, float] = dc.field(default_factory=dict)
+    # The default start configuration q_s by joint name (tasks may
+    # override it per robot); unlisted joints as for held_positions.
+    start_positions: dict[str, float] = dc.field(default_factory=dict)
+    # Joint stiffness of the controller by joint name (N/m or N·m/rad);
+    # a joint not listed gets effort_limit / gain_error.
+    gains: dict[str, float] = dc.field(default_factory=dict)
+    # The joint error at which a derived gain reaches the effort limit.
+    gain_error: float = 0.1
+    # Extra collision filter groups: each a list of bodies that never
+    # collide with each other.
+    collision_filter_groups: list[list[str]] = dc.field(default_factory=list)
+    # Set by LoadRobotConfig: the file this description was read from (for
+    # error messages); leave empty in YAML.
+    source_file: str = ""
+
+
+def BuiltinRobotNames() -> list[str]:
+    """The built-in robots, by file name in models/robots/."""
+    return sorted(p.stem for p in ROBOTS_DIR.glob("*.yaml"))
+
+
+def _Fail(where: str, field: str, message: str):
+    raise RobotConfigError(f"{where}: field '{field}': {message}")
+
+
+def _CheckFrameSpec(spec: FrameSpec, where: str, field: str):
+    if bool(spec.frame) == bool(spec.body):
+        _Fail(where, field, "give exactly one of 'frame' and 'body'")
+    for name in ("xyz", "rpy"):
+        value = getattr(spec, name)
+        if len(value) != 3 or not all(math.isfinite(v) for v in value):
+            _Fail(
+                where,
+                f"{field}.{name}",
+                f"expected 3 finite numbers, got {value!r}",
+            )
+
+
+def ValidateRobotConfig(config: RobotConfig, where: str = "<robot>"):
+    """Raises RobotConfigError naming the first malformed field. Names of
+    frames, joints and bodies are checked when the model is loaded (see
+    incapability.diagrams.robot_model)."""
+    if not config.model:
+        _Fail(where, "model", "the robot's URDF or SDFormat file is missing")
+    _CheckFrameSpec(config.end_effector, where, "end_effector")
+    for name, spec in config.body_points.items():
+        _CheckFrameSpec(spec, where, f"body_points.{name}")
+    if config.base.type not in BASE_TYPES:
+        _Fail(
+            where,
+            "base.type",
+            f"expected one of {', '.join(BASE_TYPES)}, "
+            f"got {config.base.type!r}",
+        )
+    expected = {"none": 0, "joints": 3, "planar": 1}[config.base.type]
+    if len(config.base.joints) != expected:
+        _Fail(
+            where,
+            "base.joints",
+            f"a {config.base.type!r} base has "
+            f"{expected} joint(s), got {config.base.joints!r}",
+        )
+    if len(config.base.effort) != 3 or not all(
+        math.isfinite(v) and v > 0 for v in config.base.effort
+    ):
+        _Fail(
+            where,
+            "base.effort",
+            f"expected 3 positive limits, got {config.base.effort!r}",
+        )
+    if not config.arm_joints:
+        _Fail(where, "arm_joints", "at least one arm joint")
+    for name in ("open", "closed", "squeeze"):
+        if not math.isfinite(getattr(config.gripper, name)):
+            _Fail(where, f"gripper.{name}", "expected a finite number")
+    for table in ("held_positions", "start_positions", "gains"):
+        for joint, value in getattr(config, table).items():
+            if not math.isfinite(value):
+                _Fail(where, f"{table}.{joint}", "expected a finite number")
+    for joint, value in config.gains.items():
+        if value <= 0:
+            _Fail(
+                where,
+                f"gains.{joint}",
+                f"expected a stiffness > 0, got {value}",
+            )
+    if not (math.isfinite(config.gain_error) and config.gain_error > 0):
+        _Fail(where, "gain_error", "expected a finite error > 0")
+    used = (
+        config.base.joints
+        + config.arm_joints
+        + config.gripper.joints
+        + ([config.torso_joint] if config.torso_joint else [])
+    )
+    twice = sorted({j for j in used if used.count(j) > 1})
+    if twice:
+        _Fail(
+            where,
+            "arm_joints",
+            f"joint(s) listed in more than one role: {', '.join(twice)}",
+        )
+    held_twice = sorted(set(used) & set(config.held_positions))
+    if held_twice:
+        _Fail(
+            where,
+            "held_positions",
+            f"joint(s) that move cannot be held: {', '.join(held_twice)}",
+        )
+
+
+def _Resolve(path: str, folder: Path) -> str:
+    if path.startswith("package://") or Path(path).is_absolute():
+        return path
+    return str((folder / path).resolve())
+
+
+def LoadRobotConfig(robot: str) -> RobotConfig:
+    """Loads a built-in robot by name, or a robot YAML file by path.
+
+    Relative paths inside the file are made absolute against the file's
+    folder, so that a robot folder can be moved or shared.
+    """
+    if robot in BuiltinRobotNames():
+        filename = ROBOTS_DIR / f"{robot}.yaml"
+    else:
+        filename = Path(robot)
+        if not filename.is_file():
+            raise RobotConfigError(
+                f"unknown robot {robot!r}: expected one of "
+                f"{', '.join(BuiltinRobotNames())} or a robot YAML file"
+            )
+    text = LoadYamlText(str(filename), error=RobotConfigError)
+    try:
+        config = yaml_load_typed(schema=RobotConfig, data=text)
+    except (RuntimeError, ValueError, TypeError) as e:
+        raise RobotConfigError(f"{filename}: {e}") from None
+    config.source_file = str(filename)
+    ValidateRobotConfig(config, where=str(filename))
+    folder = filename.resolve().parent
+    config.model = _Resolve(config.model, folder)
+    config.package_xmls = [_Resolve(p, folder) for p in config.package_xmls]
+    config.packages = {
+        k: _Resolve(v, folder) for k, v in config.packages.items()
+    }
+    return config

@@ -1,0 +1,59 @@
+# The built-in PR2-like robot (models/pr2_like.sdf) as the method sees it.
+# Schema: RobotConfig in models/robot.py; paths are relative to this file.
+name: pr2_like
+model: ../pr2_like.sdf
+package_xmls: [../package.xml]
+# The end-effector point between the fingertips, 0.18 m in front of the
+# wrist roll; its x axis points out of the gripper, the fingers close
+# along its y axis.
+end_effector: {frame: tool_frame}
+# The paper's body points (Sec. 3), in the order they are reported.
+body_points:
+  base: {frame: base}
+  shoulder: {frame: shoulder}
+  elbow: {frame: elbow}
+# Three joints from the world: x, y, yaw.
+base: {type: joints, joints: [base_x, base_y, base_yaw]}
+arm_joints:
+  - r_shoulder_pan
+  - r_shoulder_lift
+  - r_upper_arm_roll
+  - r_elbow_flex
+  - r_forearm_roll
+  - r_wrist_flex
+  - r_wrist_roll
+torso_joint: torso_lift
+# Both fingers are driven (no mimic joint); positions in m, 0 is closed.
+gripper:
+  joints: [r_gripper_l_finger, r_gripper_r_finger]
+  open: 0.045
+  closed: 0.0
+  squeeze: 0.0
+  bodies: [r_wrist_roll_link, r_gripper_l_finger_link, r_gripper_r_finger_link]
+start_positions:
+  torso_lift: 0.05
+  r_shoulder_pan: -0.6
+  r_shoulder_lift: -0.3
+  r_upper_arm_roll: -1.5
+  r_elbow_flex: -2.1
+  r_forearm_roll: 3.0
+  r_wrist_flex: -0.8
+  r_wrist_roll: -1.1
+  r_gripper_l_finger: 0.045
+  r_gripper_r_finger: 0.045
+# Joint stiffness, N/m or N·m/rad (damping is critical per joint).
+gains:
+  base_x: 20000.0
+  base_y: 20000.0
+  base_yaw: 5000.0
+  torso_lift: 100000.0
+  r_shoulder_pan: 300.0
+  r_shoulder_lift: 300.0
+  r_upper_arm_roll: 300.0
+  r_elbow_flex: 150.0
+  r_forearm_roll: 150.0
+  r_wrist_flex: 40.0
+  r_wrist_roll: 40.0
+  # A command 2 cm inside an object squeezes with 70 N.
+  r_gripper_l_finger: 3500.0
+  r_gripper_r_finger: 3500.0
