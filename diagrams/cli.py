@@ -61,8 +61,8 @@ def _Robots(args) -> int:
 
 
 def _Show(args) -> int:
-    from incapability.diagrams.io import WriteAtomically
-    from incapability.diagrams.recording import MakeMeshcat
+    from incapability.diagrams.outputs.io import WriteAtomically
+    from incapability.diagrams.outputs.recording import MakeMeshcat
     from incapability.diagrams.show import RecordTaskPoses
 
     scenario = LoadScenario(args.task, robot=args.robot)
@@ -89,7 +89,7 @@ def _Options(args) -> AttemptOptions:
 
 
 def _Plan(args) -> int:
-    from incapability.diagrams.io import WriteJson
+    from incapability.diagrams.outputs.io import WriteJson
     from incapability.diagrams.planning import AttemptToJson, MakeAttemptProblem
     from incapability.systems.attempt_optimization import PlanAttempt
 
@@ -122,13 +122,13 @@ def _Problems(names, robot):
 
 
 def _Compare(args) -> int:
-    from incapability.diagrams.comparison import (
+    from incapability.diagrams.outputs.figures import AttemptGridPng
+    from incapability.diagrams.outputs.io import WriteAtomically
+    from incapability.diagrams.studies.comparison import (
         RowsToCsv,
         RowsToMarkdown,
         RunComparison,
     )
-    from incapability.diagrams.figures import AttemptGridPng
-    from incapability.diagrams.io import WriteAtomically
 
     scenarios, problems = _Problems(args.tasks, args.robot)
     rows, results = RunComparison(problems, base=_Options(args))
@@ -152,12 +152,12 @@ def _Compare(args) -> int:
 
 
 def _Sweep(args) -> int:
-    from incapability.diagrams.comparison import (
+    from incapability.diagrams.outputs.io import WriteAtomically
+    from incapability.diagrams.studies.comparison import (
         RowsToCsv,
         RowsToMarkdown,
         RunSweep,
     )
-    from incapability.diagrams.io import WriteAtomically
 
     scenarios, problems = _Problems([args.task], args.robot)
     ((task, problem),) = problems.items()
@@ -204,15 +204,18 @@ def _Simulate(args) -> int:
 def _SimulateUntilDone(args, interrupt) -> int:
     import dataclasses as dc
 
-    from incapability.diagrams.io import WriteAtomically, WriteJson
+    from incapability.diagrams.outputs.io import WriteAtomically, WriteJson
+    from incapability.diagrams.outputs.reaction_log import ReactionRunToJson
     from incapability.diagrams.reaction import (
-        ReactionLog,
+        LoadReactionOptions,
         ReactionOptions,
-        SimulateReaction,
     )
+    from incapability.diagrams.reaction_run import RunReaction
 
     scenario = LoadScenario(args.task, robot=args.robot)
-    defaults = ReactionOptions()
+    defaults = (
+        LoadReactionOptions(args.options) if args.options else ReactionOptions()
+    )
     if args.repetitions < 1:
         raise ScenarioError("--repetitions: expected at least 1")
     options = dc.replace(
@@ -227,7 +230,7 @@ def _SimulateUntilDone(args, interrupt) -> int:
         give_way_time=args.give_way,
     )
     if args.record or args.meshcat:
-        from incapability.diagrams.recording import (
+        from incapability.diagrams.outputs.recording import (
             MakeMeshcat,
             RecordReaction,
             VisualAids,
@@ -257,13 +260,14 @@ def _SimulateUntilDone(args, interrupt) -> int:
             raise ScenarioError(
                 "--compare-baseline needs --record or --meshcat"
             )
-        reaction, context, environment = SimulateReaction(
-            scenario,
-            capable=args.capable,
-            options=options,
-            should_stop=interrupt,
+        log = ReactionRunToJson(
+            RunReaction(
+                scenario,
+                capable=args.capable,
+                options=options,
+                should_stop=interrupt,
+            )
         )
-        log = ReactionLog(scenario, reaction, context, environment)
     phases = ", ".join(p["name"] for p in log["phases"])
     detected = log["detection_time"]
     stuck = f"stuck at t = {detected:.3f} s" if detected else "not stuck"
@@ -312,8 +316,9 @@ def _ServeUntilInterrupted(meshcat):
 
 
 def _Plot(args) -> int:
-    from incapability.diagrams.io import WriteAtomically
-    from incapability.diagrams.plots import BodyPathsPng, LoadLog, TimelinePng
+    from incapability.diagrams.outputs.io import WriteAtomically
+    from incapability.diagrams.outputs.plots import BodyPathsPng, TimelinePng
+    from incapability.diagrams.outputs.reaction_log import LoadLog
 
     log = LoadLog(args.log)
     out = Path(args.out)
@@ -326,12 +331,97 @@ def _Plot(args) -> int:
 
 
 def _Report(args) -> int:
-    from incapability.diagrams.report import MakeReport
+    from incapability.diagrams.studies.report import MakeReport
 
     path = MakeReport(
         Path(args.out), quick=args.quick, progress=print, robot=args.robot
     )
     print(f"wrote {path}")
+    return 0
+
+
+def _Size(text: str) -> tuple[int, int]:
+    try:
+        width, height = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise InputError(
+            f"--size {text!r}: expected WIDTHxHEIGHT, e.g. 1280x720"
+        ) from None
+    return width, height
+
+
+def _Video(args) -> int:
+    import dataclasses as dc
+
+    from incapability.diagrams.outputs.reaction_log import ReactionRunToJson
+    from incapability.diagrams.outputs.video import RenderRunVideo
+    from incapability.diagrams.reaction import ReactionOptions
+    from incapability.diagrams.reaction_run import RunReaction
+
+    scenario = LoadScenario(args.task, robot=args.robot)
+    size = _Size(args.size)
+    defaults = ReactionOptions()
+    if args.repetitions < 1:
+        raise ScenarioError("--repetitions: expected at least 1")
+
+    def Log(baseline):
+        options = dc.replace(
+            defaults,
+            sequencer=dc.replace(
+                defaults.sequencer,
+                repetitions=args.repetitions,
+                baseline=baseline,
+                attempt_speed=args.attempt_speed,
+                rewind_speed=args.rewind_speed,
+            ),
+        )
+        return ReactionRunToJson(
+            RunReaction(scenario, capable=args.capable, options=options)
+        )
+
+    log = Log(args.baseline)
+    baseline_log = Log("repeated-failure") if args.side_by_side else None
+    path = RenderRunVideo(
+        log=log,
+        scenario=scenario,
+        out=args.out,
+        fps=args.fps,
+        size=size,
+        caption=not args.no_caption,
+        markers=not args.no_markers,
+        baseline_log=baseline_log,
+    )
+    print(f"wrote {path}")
+    return 0
+
+
+def _StudyMake(args) -> int:
+    from incapability.diagrams.studies.materials import MakeStudyMaterials
+
+    page = MakeStudyMaterials(
+        tasks=args.tasks,
+        conditions=[c.strip() for c in args.conditions.split(",") if c],
+        out=Path(args.out),
+        robot=args.robot,
+        fps=args.fps,
+        size=_Size(args.size),
+        post_url=args.post_url,
+        progress=lambda message: print(message, flush=True),
+    )
+    print(f"wrote {page}; open it in a browser, add ?pid=1 for participant 1")
+    return 0
+
+
+def _StudyAnalyze(args) -> int:
+    from incapability.diagrams.studies.analysis import AnalyzeResponses
+    from incapability.diagrams.studies.results import WriteResults
+
+    results = AnalyzeResponses(
+        [Path(r) for r in args.responses], seed=args.seed
+    )
+    for path in WriteResults(results, Path(args.out)).values():
+        print(f"wrote {path}")
+    print((Path(args.out) / "RESULTS.md").read_text())
     return 0
 
 
@@ -461,8 +551,75 @@ def MakeParser() -> argparse.ArgumentParser:
         "--no-arrows", action="store_true", help="no body-point arrows"
     )
     p.add_argument("--no-ghost", action="store_true", help="no ghost at ξ_0")
+    p.add_argument(
+        "--options",
+        metavar="FILE",
+        help="ReactionOptions as YAML (plant, detector, timing, random_seed "
+        "…); the flags above override it",
+    )
     _AddRobotOption(p)
     p.set_defaults(run=_Simulate)
+
+    p = sub.add_parser(
+        "video", help="simulate a task and render the run as a video"
+    )
+    p.add_argument("task", help=task_help)
+    p.add_argument("--out", required=True, help="output .mp4 or .gif")
+    p.add_argument("--capable", action="store_true", help="the capable variant")
+    p.add_argument(
+        "--baseline",
+        choices=BASELINES,
+        default=None,
+        help="play the repeated-failure baseline instead of the attempt",
+    )
+    p.add_argument(
+        "--side-by-side",
+        action="store_true",
+        help="the attempt and the repeated-failure baseline side by side",
+    )
+    p.add_argument("--repetitions", type=int, default=3, help="repetitions N")
+    p.add_argument("--attempt-speed", choices=SPEED_NAMES, default="fast")
+    p.add_argument("--rewind-speed", choices=SPEED_NAMES, default="moderate")
+    p.add_argument("--fps", type=float, default=30.0, help="frames per second")
+    p.add_argument(
+        "--size", default="1280x720", help="WIDTHxHEIGHT (default 1280x720)"
+    )
+    p.add_argument("--no-caption", action="store_true", help="no phase text")
+    p.add_argument("--no-markers", action="store_true", help="no x_f, x_d")
+    _AddRobotOption(p)
+    p.set_defaults(run=_Video)
+
+    p = sub.add_parser("study", help="make or analyze a user study")
+    study = p.add_subparsers(dest="study_command", required=True)
+    q = study.add_parser(
+        "make", help="videos of every condition and a questionnaire page"
+    )
+    q.add_argument(
+        "--tasks", nargs="+", default=BuiltinTaskNames(), help=task_help
+    )
+    q.add_argument(
+        "--conditions",
+        default="expressive,repeated-failure",
+        help="comma-separated, of expressive and repeated-failure "
+        "(default: both; the first is the paper's attempt)",
+    )
+    q.add_argument("--out", required=True, help="output directory")
+    q.add_argument(
+        "--post-url", default=None, help="also POST the answers there"
+    )
+    q.add_argument("--fps", type=float, default=30.0, help="frames per second")
+    q.add_argument("--size", default="1280x720", help="WIDTHxHEIGHT")
+    _AddRobotOption(q)
+    q.set_defaults(run=_StudyMake)
+    q = study.add_parser(
+        "analyze", help="the paper-style results of downloaded answers"
+    )
+    q.add_argument("responses", nargs="+", help="CSV files or folders")
+    q.add_argument("--out", required=True, help="output directory")
+    q.add_argument(
+        "--seed", type=int, default=0, help="bootstrap seed (default 0)"
+    )
+    q.set_defaults(run=_StudyAnalyze)
 
     p = sub.add_parser(
         "report", help="reproduce the paper's results in simulation"

@@ -43,7 +43,10 @@ def JointStiffness(robot_model: RobotModel) -> np.ndarray:
     config = robot_model.config
     plant = robot_model.plant
     K = np.zeros(plant.num_velocities())
+    implicit = ImplicitPdJoints(config)
     for joint, actuator in robot_model.ActuatedJoints():
+        if joint.name() in implicit:
+            continue
         K[joint.velocity_start()] = config.gains.get(
             joint.name(), actuator.effort_limit() / config.gain_error
         )
@@ -66,6 +69,27 @@ def JointStiffness(robot_model: RobotModel) -> np.ndarray:
     return K
 
 
+def ImplicitPdJoints(config: RobotConfig) -> set[str]:
+    """The joints whose PD is SAP's implicit one on the actuator (the
+    gripper's, when the description gives it a stiffness); the explicit
+    controller leaves their stiffness at zero."""
+    return set(config.gripper.joints) if config.gripper.stiffness > 0 else set()
+
+
+def ActuatorStateSelector(robot_model: RobotModel) -> np.ndarray:
+    """S with [q_a; v_a] = S [q; v]: the robot's state at each actuator's
+    joint, in actuator order (the layout of the plant's desired-state input
+    for PD-controlled actuators)."""
+    plant = robot_model.plant
+    actuated = robot_model.ActuatedJoints()
+    n_a, n_q, n_v = len(actuated), plant.num_positions(), plant.num_velocities()
+    S = np.zeros((2 * n_a, n_q + n_v))
+    for i, (joint, _) in enumerate(actuated):
+        S[i, joint.position_start()] = 1.0
+        S[n_a + i, n_q + joint.velocity_start()] = 1.0
+    return S
+
+
 class RobotController(Diagram):
     """The robot's joint controller (see the module docstring).
 
@@ -79,12 +103,15 @@ class RobotController(Diagram):
         output_ports:
         - actuation
         - base_force
+        - actuator_desired_state
 
     ``estimated_state`` and ``desired_state`` are the robot's [q; v],
     ``desired_acceleration`` its v̇_d; ``actuation`` is for the robot's
     actuators (in the plant's actuator order), ``base_force`` the
     generalized force on each robot velocity that no actuator drives (the
-    base of a PlanarJoint robot; zero elsewhere).
+    base of a PlanarJoint robot; zero elsewhere), and
+    ``actuator_desired_state`` the desired state of the plant's
+    PD-controlled actuators (the gripper's, see ImplicitPdJoints).
 
     It owns its robot-only plant (the gravity model), which must live as
     long as the diagram.
@@ -110,6 +137,9 @@ class RobotController(Diagram):
 
     def get_base_force_output_port(self):
         return self.GetOutputPort("base_force")
+
+    def get_actuator_desired_state_output_port(self):
+        return self.GetOutputPort("actuator_desired_state")
 
 
 def MakeRobotController(
@@ -194,6 +224,14 @@ def MakeRobotController(
         "desired_acceleration",
     )
     builder.ExportInput(pid.get_input_port_desired_state(), "desired_state")
+    to_actuators = builder.AddNamedSystem(
+        "to_actuator_desired_state",
+        MatrixGain(ActuatorStateSelector(robot_model)),
+    )
+    builder.ConnectInput("desired_state", to_actuators.get_input_port())
+    builder.ExportOutput(
+        to_actuators.get_output_port(), "actuator_desired_state"
+    )
     builder.ExportOutput(saturation.get_output_port(), "actuation")
     builder.ExportOutput(base_saturation.get_output_port(), "base_force")
     return RobotController(plant, builder)

@@ -3,7 +3,7 @@
 import numpy as np
 from pydrake.math import RollPitchYaw
 
-from incapability.diagrams.io import FiniteOrNone
+from incapability.diagrams.outputs.io import FiniteOrNone
 from incapability.diagrams.scene import (
     MakePlanningScene,
     SolveTaskConfigurations,

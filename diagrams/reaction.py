@@ -1,59 +1,65 @@
 """The reaction diagram: the robot tries the task in physics, notices that
 it is stuck, plans an expressive attempt and performs it (paper Fig. 2).
 
-    sequencer ──desired_state──► controller ──actuation──► plant
-        ▲  ▲                                                 │
-     plan  stuck ◄── detector ◄── contact_results, state ────┤
-        │              │ x_f                                 │
+    sequencer ──desired_state──► controller ──actuation──► plant ◄── lock
+        ▲  ▲                                                 │         ▲
+     plan  stuck ◄── detector ◄── contact_results, state ────┤  release │
+        │              │ x_f                                 │  (input)
      planner ◄─────────┴──────────── robot state ◄───────────┘
 
-Everything the robot decides is a System in this Diagram. What the
-environment does is applied by ``SimulateReaction`` between steps: the grasp
-constraint holds the object while the closed gripper is at x_f (see
-AddTaskPlant), and an optional ``give_way_time`` unlocks the object (or
-makes the cup light).
+Everything is a System of this one Diagram: the grasp is contact and
+friction, the "stuck" object is held by its Lock, and the Diagram's default
+context is the experiment's start (the robot at q_s, the object's variant
+chosen at build time). ``Simulator(MakeReactionDiagram(scenario))
+.AdvanceTo(T)`` runs the same experiment as ``incapability simulate``; see
+diagrams/reaction_run.py for the run that stops when the reaction is done
+and for its record.
+
+The planner ↔ sequencer handshake, at the ports: when ``detector.stuck``
+rises, the planner plans from the measured configuration and publishes an
+AttemptPlan on ``plan`` (plan_id 1, repetition 1); the sequencer, in its
+``plan`` phase, adopts it (or, if ``fallback``, plays the repeated-failure
+motion instead). Before repetition k > 1 the sequencer raises
+``replan_request`` to k; the planner re-plans from the measured state,
+warm-started from the last successful plan's ξ_T, and answers with a plan
+whose ``repetition`` is k, success or not; the sequencer waits in
+``rewind_{k-1}``'s end for it and keeps the previous knots if it failed.
 """
 
 import dataclasses as dc
-import logging
 
 import numpy as np
+from pydrake.common.yaml import yaml_load_typed
 from pydrake.geometry import MeshcatVisualizer, MeshcatVisualizerParams, Role
 from pydrake.math import RollPitchYaw
-from pydrake.systems.analysis import Simulator
-from pydrake.systems.framework import DiagramBuilder
+from pydrake.multibody.plant import MultibodyPlantConfig
+from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
-from incapability.diagrams.io import FiniteOrNone
-from incapability.diagrams.scene import (
-    ApplyObjectVariant,
-    MakePlanningScene,
-    ObjectPose,
-)
+from incapability.diagrams.scene import MakePlanningScene, ObjectPose
 from incapability.diagrams.task_execution import (
     AddRobotController,
     AddTaskPlant,
+    DefaultPlantConfig,
     MakeNominalTask,
 )
+from incapability.models import InputError
 from incapability.models.scenario import Scenario
+from incapability.models.yaml_input import LoadYamlText
 from incapability.systems.attempt_optimization import AttemptOptions
 from incapability.systems.expressive_attempt_planner import (
     ExpressiveAttemptPlanner,
 )
 from incapability.systems.stuck_detection import DetectorConfig, SensorNoise
-from incapability.systems.stuck_object_detector import (
-    DIAGNOSTICS,
-    StuckObjectDetector,
-)
+from incapability.systems.stuck_object_detector import StuckObjectDetector
 from incapability.systems.task_sequencer import TaskSequencer
 from incapability.systems.task_sequencing import NominalTask, SequencerOptions
-
-log = logging.getLogger(__name__)
 
 
 @dc.dataclass
 class ReactionOptions:
-    """Everything that shapes a reaction run (defaults: the paper's)."""
+    """Everything that shapes a reaction run (defaults: the paper's).
+    Loadable from YAML (``LoadReactionOptions``)."""
 
     # Timing, repetitions and baseline.
     sequencer: SequencerOptions = dc.field(default_factory=SequencerOptions)
@@ -68,9 +74,13 @@ class ReactionOptions:
     attempt: AttemptOptions = dc.field(
         default_factory=lambda: AttemptOptions(orientation_tolerance=0.1)
     )
+    # The simulated plant: time step, contact model, contact solver.
+    plant: MultibodyPlantConfig = dc.field(default_factory=DefaultPlantConfig)
+    # The seed of every random draw of the run (sensor noise, IK seeds).
+    random_seed: int = 0
     # How far beyond x_f the attempt keeps pressing toward x_d, m.
     press_distance: float = 0.015
-    # When the object gives way (unlocks, or the cup turns light), s.
+    # When the object's lock gives way by itself, s (None: never).
     give_way_time: float | None = None
     # How long to simulate after the reaction (or the task) is done, s.
     settle_time: float = 1.0
@@ -80,28 +90,79 @@ class ReactionOptions:
     log_period: float = 0.02
 
 
-@dc.dataclass
-class Reaction:
-    """The built diagram and the handles a driver needs."""
+class ReactionDiagram(Diagram):
+    """The reaction diagram (see the module docstring).
 
-    diagram: object
-    plant: object
-    scene_graph: object
-    task_plant: object
-    planning_scene: object
-    nominal: NominalTask
-    sequencer: TaskSequencer
-    detector: StuckObjectDetector
-    planner: ExpressiveAttemptPlanner
-    state_logger: object
-    command_logger: object
-    diagnostics_logger: object
-    stuck_logger: object
-    visualizer: object | None
-    X_WO: object
-    # The options the diagram was built with, and the variant.
-    options: ReactionOptions
-    capable: bool
+    .. pydrake_system::
+
+        name: ReactionDiagram
+        input_ports:
+        - lock.release (optional)
+        output_ports:
+        - robot.state
+        - plant.state
+        - plant.contact_results
+        - sequencer.desired_state
+        - sequencer.phase
+        - detector.stuck
+        - detector.x_f
+        - detector.diagnostics
+        - planner.plan
+        - lock.engaged
+
+    ``lock.release`` (a jointed object only) releases the object's lock
+    when above 0.5; leave it unconnected for none. The task's data (the
+    scenario, its nominal configurations, the options) are attributes, and
+    the subsystems have accessors, for readers of a run's context.
+    """
+
+    def __init__(self, builder: DiagramBuilder, *, parts: dict, info: dict):
+        Diagram.__init__(self)
+        builder.BuildInto(self)
+        self._parts = parts
+        self.scenario: Scenario = info["scenario"]
+        self.capable: bool = info["capable"]
+        self.options: ReactionOptions = info["options"]
+        self.nominal: NominalTask = info["nominal"]
+        self.planning_scene = info["planning_scene"]
+        self.task_plant = info["task_plant"]
+        self.X_WO = info["X_WO"]
+
+    def plant(self):
+        return self._parts["plant"]
+
+    def sequencer(self) -> TaskSequencer:
+        return self._parts["sequencer"]
+
+    def detector(self) -> StuckObjectDetector:
+        return self._parts["detector"]
+
+    def planner(self) -> ExpressiveAttemptPlanner:
+        return self._parts["planner"]
+
+    def lock(self):
+        """The object's Lock, or None for a free object."""
+        return self._parts["lock"]
+
+    def logger(self, name: str):
+        """The VectorLogSink of ``state``, ``command``, ``diagnostics`` or
+        ``stuck``."""
+        return self._parts["loggers"][name]
+
+    def visualizer(self):
+        return self._parts["visualizer"]
+
+
+def _RobotVelocityLimits(plant, robot) -> np.ndarray:
+    limits = plant.GetVelocityUpperLimits()
+    mask = np.zeros(plant.num_velocities(), dtype=bool)
+    for index in plant.GetJointIndices(robot):
+        joint = plant.get_joint(index)
+        mask[
+            joint.velocity_start() : joint.velocity_start()
+            + joint.num_velocities()
+        ] = True
+    return limits[mask]
 
 
 def MakeReactionDiagram(
@@ -113,7 +174,7 @@ def MakeReactionDiagram(
     meshcat=None,
     visualizer_prefix: str = "visualizer",
     plan_function=None,
-) -> Reaction:
+) -> ReactionDiagram:
     """Builds the reaction diagram for ``scenario``.
 
     Args:
@@ -128,14 +189,31 @@ def MakeReactionDiagram(
         options = dc.replace(
             options, sequencer=dc.replace(options.sequencer, baseline=baseline)
         )
+    if (
+        options.give_way_time is not None
+        and scenario.task_object.joint == "free"
+    ):
+        raise InputError(
+            f"give-way: the {scenario.task_object.body!r} of task "
+            f"{scenario.name!r} is free and has no lock to give way (its "
+            "capable variant is a different object: --capable)"
+        )
     planning_scene = MakePlanningScene(scenario)
     nominal = MakeNominalTask(planning_scene, scenario)
     X_WO = ObjectPose(planning_scene, scenario)
 
     builder = DiagramBuilder()
-    task_plant = AddTaskPlant(builder, scenario, capable=capable, X_WO=X_WO)
+    task_plant = AddTaskPlant(
+        builder,
+        scenario,
+        capable=capable,
+        plant_config=options.plant,
+        give_way_time=options.give_way_time,
+    )
     plant, handles = task_plant.plant, task_plant.handles
     robot = handles.robot
+    # The experiment starts at q_s with the gripper open.
+    plant.SetDefaultPositions(robot, nominal.Opened(nominal.q_s))
     controller = AddRobotController(builder, plant, handles, nominal.q_s)
     sequencer = builder.AddNamedSystem(
         "sequencer",
@@ -156,7 +234,7 @@ def MakeReactionDiagram(
             x_f=scenario.x_f,
             x_d=scenario.x_d,
             config=options.detector,
-            noise=options.noise,
+            noise=dc.replace(options.noise, seed=options.random_seed),
         ),
     )
     planner_kwargs = {}
@@ -168,58 +246,76 @@ def MakeReactionDiagram(
             planning_scene=planning_scene,
             x_d=scenario.x_d,
             base_free=scenario.base_free,
-            options=options.attempt,
+            options=dc.replace(
+                options.attempt, random_seed=options.random_seed
+            ),
             press_distance=options.press_distance,
             R_WT=RollPitchYaw(scenario.rpy_f).ToRotationMatrix(),
             **planner_kwargs,
         ),
     )
     robot_state = plant.get_state_output_port(robot)
-    desired = sequencer.GetOutputPort("desired_state")
-    builder.Connect(desired, controller.GetInputPort("desired_state"))
+    desired = sequencer.get_desired_state_output_port()
+    stuck = detector.get_stuck_output_port()
+    builder.Connect(desired, controller.get_desired_state_input_port())
     builder.Connect(
-        sequencer.GetOutputPort("desired_acceleration"),
-        controller.GetInputPort("desired_acceleration"),
+        sequencer.get_desired_acceleration_output_port(),
+        controller.get_desired_acceleration_input_port(),
     )
-    builder.Connect(robot_state, sequencer.GetInputPort("robot_state"))
-    builder.Connect(robot_state, planner.GetInputPort("robot_state"))
+    builder.Connect(robot_state, sequencer.get_robot_state_input_port())
+    builder.Connect(robot_state, planner.get_robot_state_input_port())
     builder.Connect(
         plant.get_contact_results_output_port(),
-        detector.GetInputPort("contact_results"),
+        detector.get_contact_results_input_port(),
     )
     builder.Connect(
-        plant.get_state_output_port(), detector.GetInputPort("plant_state")
+        plant.get_state_output_port(), detector.get_plant_state_input_port()
     )
-    builder.Connect(desired, detector.GetInputPort("commanded_state"))
-    stuck = detector.GetOutputPort("stuck")
-    builder.Connect(stuck, planner.GetInputPort("stuck"))
-    builder.Connect(stuck, sequencer.GetInputPort("stuck"))
-    builder.Connect(detector.GetOutputPort("x_f"), planner.GetInputPort("x_f"))
+    builder.Connect(desired, detector.get_commanded_state_input_port())
+    builder.Connect(stuck, planner.get_stuck_input_port())
+    builder.Connect(stuck, sequencer.get_stuck_input_port())
     builder.Connect(
-        sequencer.GetOutputPort("replan_request"),
-        planner.GetInputPort("replan_request"),
+        detector.get_x_f_output_port(), planner.get_x_f_input_port()
     )
     builder.Connect(
-        planner.GetOutputPort("plan"), sequencer.GetInputPort("plan")
+        sequencer.get_replan_request_output_port(),
+        planner.get_replan_request_input_port(),
+    )
+    builder.Connect(
+        planner.get_plan_output_port(), sequencer.get_plan_input_port()
     )
 
     builder.ExportOutput(robot_state, "robot.state")
     builder.ExportOutput(plant.get_state_output_port(), "plant.state")
+    builder.ExportOutput(
+        plant.get_contact_results_output_port(), "plant.contact_results"
+    )
     builder.ExportOutput(desired, "sequencer.desired_state")
-    builder.ExportOutput(sequencer.GetOutputPort("phase"), "sequencer.phase")
+    builder.ExportOutput(sequencer.get_phase_output_port(), "sequencer.phase")
     builder.ExportOutput(stuck, "detector.stuck")
-    builder.ExportOutput(detector.GetOutputPort("x_f"), "detector.x_f")
-    builder.ExportOutput(planner.GetOutputPort("plan"), "planner.plan")
+    builder.ExportOutput(detector.get_x_f_output_port(), "detector.x_f")
+    builder.ExportOutput(
+        detector.get_diagnostics_output_port(), "detector.diagnostics"
+    )
+    builder.ExportOutput(planner.get_plan_output_port(), "planner.plan")
+    lock = task_plant.lock
+    if lock is not None:
+        builder.ExportInput(lock.get_release_input_port(), "lock.release")
+        builder.ExportOutput(lock.get_engaged_output_port(), "lock.engaged")
 
     period = options.log_period
-    state_logger = LogVectorOutput(
-        plant.get_state_output_port(), builder, period
-    )
-    command_logger = LogVectorOutput(desired, builder, period)
-    diagnostics_logger = LogVectorOutput(
-        detector.GetOutputPort("diagnostics"), builder, period
-    )
-    stuck_logger = LogVectorOutput(stuck, builder, period)
+    loggers = {
+        "state": LogVectorOutput(
+            plant.get_state_output_port(), builder, period
+        ),
+        "command": LogVectorOutput(desired, builder, period),
+        "diagnostics": LogVectorOutput(
+            detector.get_diagnostics_output_port(), builder, period
+        ),
+        "stuck": LogVectorOutput(stuck, builder, period),
+    }
+    for name, logger in loggers.items():
+        logger.set_name(f"log_{name}")
     visualizer = None
     if meshcat is not None:
         visualizer = MeshcatVisualizer.AddToBuilder(
@@ -230,296 +326,39 @@ def MakeReactionDiagram(
                 role=Role.kIllustration, prefix=visualizer_prefix
             ),
         )
-    diagram = builder.Build()
+    diagram = ReactionDiagram(
+        builder,
+        parts=dict(
+            plant=plant,
+            sequencer=sequencer,
+            detector=detector,
+            planner=planner,
+            lock=lock,
+            loggers=loggers,
+            visualizer=visualizer,
+        ),
+        info=dict(
+            scenario=scenario,
+            capable=capable,
+            options=options,
+            nominal=nominal,
+            planning_scene=planning_scene,
+            task_plant=task_plant,
+            X_WO=X_WO,
+        ),
+    )
     diagram.set_name(f"reaction_{scenario.name}")
-    return Reaction(
-        diagram=diagram,
-        plant=plant,
-        scene_graph=task_plant.scene_graph,
-        task_plant=task_plant,
-        planning_scene=planning_scene,
-        nominal=nominal,
-        sequencer=sequencer,
-        detector=detector,
-        planner=planner,
-        state_logger=state_logger,
-        command_logger=command_logger,
-        diagnostics_logger=diagnostics_logger,
-        stuck_logger=stuck_logger,
-        visualizer=visualizer,
-        X_WO=X_WO,
-        options=options,
-        capable=capable,
-    )
+    return diagram
 
 
-def _RobotVelocityLimits(plant, robot) -> np.ndarray:
-    limits = plant.GetVelocityUpperLimits()
-    mask = np.zeros(plant.num_velocities(), dtype=bool)
-    for index in plant.GetJointIndices(robot):
-        joint = plant.get_joint(index)
-        mask[
-            joint.velocity_start() : joint.velocity_start()
-            + joint.num_velocities()
-        ] = True
-    return limits[mask]
-
-
-# Version of the JSON written by `incapability simulate --log`; see README.
-LOG_SCHEMA_VERSION = 1
-# The grasp holds while the closed gripper's tool frame is this close to
-# the object's grasp point, m.
-_GRASP_RADIUS = 0.008
-
-
-class _Environment:
-    """What the world does between steps: the grasp constraint and the
-    object giving way."""
-
-    def __init__(self, reaction: Reaction, scenario, capable, options):
-        self._r = reaction
-        self._scenario = scenario
-        self._variant = scenario.variant(capable)
-        self._give_way_time = options.give_way_time
-        self._gave_way = False
-        self._grasp_active = False
-        plant = reaction.plant
-        handles = reaction.task_plant.handles
-        self._tool = handles.robot_model.ee_frame
-        self._object = plant.GetBodyByName(
-            handles.object_body_name, handles.scene
+def LoadReactionOptions(filename: str) -> ReactionOptions:
+    """ReactionOptions from a YAML file (any subset of the fields; the rest
+    keep their defaults), e.g. ``plant: {time_step: 0.002}`` or
+    ``random_seed: 3``. Errors name the file."""
+    text = LoadYamlText(filename)
+    try:
+        return yaml_load_typed(
+            schema=ReactionOptions, data=text, defaults=ReactionOptions()
         )
-        self._p_BG = reaction.X_WO.inverse() @ np.asarray(scenario.x_f)
-        self.grasp_changes: list[tuple[float, bool]] = []
-        self.give_way_at: float | None = None
-        self._approach_end = reaction.sequencer.initial_trajectory().end_time()
-
-    def Start(self, context):
-        r = self._r
-        plant_context = r.plant.GetMyMutableContextFromRoot(context)
-        r.plant.SetPositions(
-            plant_context,
-            r.task_plant.handles.robot,
-            r.nominal.Opened(r.nominal.q_s),
-        )
-        ApplyObjectVariant(
-            r.plant, plant_context, r.task_plant.handles, self._variant
-        )
-        if r.task_plant.grasp_constraint is not None:
-            r.plant.SetConstraintActiveStatus(
-                plant_context, r.task_plant.grasp_constraint, False
-            )
-
-    def Step(self, context):
-        r = self._r
-        t = context.get_time()
-        plant_context = r.plant.GetMyMutableContextFromRoot(context)
-        if r.task_plant.grasp_constraint is not None:
-            phase = r.diagram.GetOutputPort("sequencer.phase").Eval(context)
-            q_cmd = r.diagram.GetOutputPort("sequencer.desired_state").Eval(
-                context
-            )
-            closed = np.all(
-                np.abs(q_cmd[r.nominal.fingers] - r.nominal.gripper_command)
-                < 1e-3
-            )
-            p_WT = self._tool.CalcPoseInWorld(plant_context).translation()
-            p_WG = self._object.EvalPoseInWorld(plant_context) @ self._p_BG
-            near = np.linalg.norm(p_WT - p_WG) < _GRASP_RADIUS
-            active = phase != "approach" and closed and near
-            if phase == "approach" and closed and near:
-                # The gripper has closed at x_f: the grasp holds from here.
-                active = t >= self._approach_end - 1e-9
-            if active != self._grasp_active:
-                r.plant.SetConstraintActiveStatus(
-                    plant_context, r.task_plant.grasp_constraint, active
-                )
-                self._grasp_active = active
-                self.grasp_changes.append((t, active))
-        if (
-            self._give_way_time is not None
-            and not self._gave_way
-            and t >= self._give_way_time
-        ):
-            self._gave_way = True
-            self.give_way_at = t
-            handles = r.task_plant.handles
-            if handles.object_joint_name is not None:
-                r.plant.GetJointByName(handles.object_joint_name).Unlock(
-                    plant_context
-                )
-            if self._scenario.capable.mass is not None:
-                self._object.SetMass(plant_context, self._scenario.capable.mass)
-            log.info(
-                "t = %.3f s: the %s gives way", t, handles.object_body_name
-            )
-
-
-def SimulateReaction(
-    scenario: Scenario,
-    *,
-    capable: bool = False,
-    options: ReactionOptions | None = None,
-    baseline: str | None = None,
-    meshcat=None,
-    visualizer_prefix: str = "visualizer",
-    plan_function=None,
-    step: float = 0.01,
-    realtime_rate: float = 0.0,
-    should_stop=None,
-):
-    """Builds and runs the reaction diagram until the reaction (or the task)
-    is done and ``settle_time`` has passed. Returns (reaction, context,
-    environment). With ``meshcat``, the run is shown there (and recorded if
-    the Meshcat is recording, see diagrams/recording.py); ``realtime_rate``
-    paces the simulation for live viewing (0: as fast as possible).
-    ``should_stop()`` is polled between steps; when it returns True the run
-    ends with KeyboardInterrupt (a Ctrl-C that lands inside a solver could
-    otherwise be taken for a solver failure)."""
-    options = options or ReactionOptions()
-    reaction = MakeReactionDiagram(
-        scenario,
-        capable=capable,
-        options=options,
-        baseline=baseline,
-        meshcat=meshcat,
-        visualizer_prefix=visualizer_prefix,
-        plan_function=plan_function,
-    )
-    simulator = Simulator(reaction.diagram)
-    simulator.set_target_realtime_rate(realtime_rate)
-    context = simulator.get_mutable_context()
-    environment = _Environment(reaction, scenario, capable, reaction.options)
-    environment.Start(context)
-    simulator.Initialize()
-    sequencer_context = reaction.sequencer.GetMyContextFromRoot(context)
-    t = 0.0
-    while t < options.max_duration:
-        if should_stop is not None and should_stop():
-            raise KeyboardInterrupt
-        t = min(t + step, options.max_duration)
-        simulator.AdvanceTo(t)
-        environment.Step(context)
-        s = reaction.sequencer.sequencer_state(sequencer_context)
-        done_at = s.log[-1].start
-        if s.phase == "resumed":
-            done_at = s.trajectory.end_time()
-        if (
-            s.phase in ("hold", "resumed")
-            and t >= done_at + options.settle_time
-        ):
-            break
-    return reaction, context, environment
-
-
-def ReactionLog(
-    scenario: Scenario, reaction: Reaction, context, environment: _Environment
-) -> dict:
-    """The documented JSON of a reaction run (schema in the README)."""
-    plant = reaction.plant
-    handles = reaction.task_plant.handles
-    robot = handles.robot
-    states = reaction.state_logger.FindLog(context)
-    commands = reaction.command_logger.FindLog(context)
-    diagnostics = reaction.diagnostics_logger.FindLog(context)
-    times = states.sample_times()
-    scratch = plant.CreateDefaultContext()
-    body = plant.GetBodyByName(handles.object_body_name, handles.scene)
-    tool = handles.robot_model.ee_frame
-    plant.SetPositionsAndVelocities(scratch, states.data()[:, 0])
-    p_BG = body.EvalPoseInWorld(scratch).inverse() @ np.asarray(scenario.x_f)
-    positions, object_positions, tool_positions = [], [], []
-    for i in range(len(times)):
-        plant.SetPositionsAndVelocities(scratch, states.data()[:, i])
-        positions.append(plant.GetPositions(scratch, robot))
-        object_positions.append(body.EvalPoseInWorld(scratch) @ p_BG)
-        tool_positions.append(tool.CalcPoseInWorld(scratch).translation())
-    object_positions = np.array(object_positions)
-    tool_positions = np.array(tool_positions)
-    sequencer = reaction.sequencer.sequencer_state(
-        reaction.sequencer.GetMyContextFromRoot(context)
-    )
-    memory = reaction.detector.memory(
-        reaction.detector.GetMyContextFromRoot(context)
-    )
-    plans = reaction.planner.plans(
-        reaction.planner.GetMyContextFromRoot(context)
-    )[1:]
-    end = context.get_time()
-    phases = [
-        {
-            "name": p.name,
-            "start": p.start,
-            "end": end if p.end is None else p.end,
-        }
-        for p in sequencer.log
-    ]
-    reacting = np.zeros(len(times), dtype=bool)
-    for p in phases:
-        if p["name"].startswith(("attempt", "rewind")):
-            reacting |= (times >= p["start"]) & (times <= p["end"])
-    x_f = memory.x_f
-    drift = None
-    if x_f is not None and reacting.any():
-        drift = float(
-            np.max(np.linalg.norm(tool_positions[reacting] - x_f, axis=1))
-        )
-    return {
-        "schema_version": LOG_SCHEMA_VERSION,
-        "task": scenario.name,
-        "variant": "capable" if reaction.capable else "incapable",
-        "baseline": reaction.options.sequencer.baseline,
-        **reaction.planning_scene.robot.LogFields(),
-        "object_body": handles.object_body_name,
-        "times": [float(t) for t in times],
-        "positions": [[float(v) for v in q] for q in positions],
-        "commanded_positions": [
-            [float(v) for v in x[: plant.num_positions(robot)]]
-            for x in commands.data().T
-        ],
-        "object_positions": [[float(v) for v in p] for p in object_positions],
-        "ee_positions": [[float(v) for v in p] for p in tool_positions],
-        "detector": {
-            "names": list(DIAGNOSTICS),
-            "values": [[float(v) for v in d] for d in diagnostics.data().T],
-            "stuck": [
-                bool(v > 0.5)
-                for v in reaction.stuck_logger.FindLog(context).data()[0]
-            ],
-        },
-        "detection_time": FiniteOrNone(memory.detection_time),
-        "release_time": FiniteOrNone(memory.release_time),
-        "x_f": None if x_f is None else [float(v) for v in x_f],
-        "x_f_scenario": [float(v) for v in scenario.x_f],
-        "x_d": [float(v) for v in scenario.x_d],
-        "plans": [
-            {
-                "plan_id": p.plan_id,
-                "repetition": p.repetition,
-                "success": p.success,
-                "fallback": p.fallback,
-                "status": p.status,
-                "xi_0_source": p.xi_0_source,
-                "planning_time_s": p.planning_time_s,
-                "knots": [[float(v) for v in q] for q in p.knots],
-            }
-            for p in plans
-        ],
-        "phases": phases,
-        "give_way_time": FiniteOrNone(
-            np.nan
-            if environment.give_way_at is None
-            else environment.give_way_at
-        ),
-        "grasp_changes": [[t, bool(a)] for t, a in environment.grasp_changes],
-        "max_ee_drift_attempt": drift,
-        "max_object_displacement": float(
-            np.max(
-                np.linalg.norm(object_positions - object_positions[0], axis=1)
-            )
-        ),
-        "final_ee_error": float(
-            np.linalg.norm(tool_positions[-1] - scenario.x_d)
-        ),
-        "sim_time": end,
-    }
+    except (RuntimeError, ValueError, TypeError) as e:
+        raise InputError(f"{filename}: {e}") from None

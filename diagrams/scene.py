@@ -8,6 +8,7 @@ positions only.
 """
 
 import dataclasses as dc
+from xml.etree import ElementTree
 
 import numpy as np
 from pydrake.geometry import (
@@ -36,6 +37,7 @@ from incapability.systems.kinematics import (
     MaxToolForce,
     SolveIkFromSeeds,
 )
+from incapability.systems.lock import LockParameters, LockParametersFor
 from incapability.systems.robot_model import AddRobot, RobotModel
 
 OBJECT_JOINT_NAME = "task_object_joint"
@@ -54,6 +56,8 @@ class TaskHandles:
     # the plant.
     robot_config: RobotConfig
     robot_model: RobotModel | None = None
+    # The latch of a jointed object (None for a free or welded one).
+    lock: "LockHandles | None" = None
 
 
 def MakeParser(plant: MultibodyPlant) -> Parser:
@@ -106,28 +110,32 @@ def AddRobotAndScene(
     *,
     variant: ObjectVariant | None = None,
     weld_object: bool = False,
+    give_way_time: float | None = None,
 ) -> TaskHandles:
     """Adds the robot, the scene and the task object's joint (unfinalized).
 
     Args:
         plant: an unfinalized plant registered with a SceneGraph.
         scenario: the task.
-        variant: the object's variant; its damping and spring are set here
-            (locking and mass are context values, see ApplyObjectVariant).
+        variant: the object's variant: its mass is set here (the scene's
+            inertia scaled to it), and a jointed object gets its damping,
+            spring and the latch of its lock (see systems/lock.py; engaged
+            when the variant is locked). None: the scene as it is.
         weld_object: weld the object where the scene puts it (planning).
+        give_way_time: when the lock gives way by itself, s.
     """
     robot_config = LoadRobotConfig(scenario.robot)
     robot = AddRobot(plant, robot_config)
-    (scene,) = MakeParser(plant).AddModels(ResolveUrl(scenario.scene))
     obj = scenario.task_object
     where = f"scenario {scenario.name!r}"
+    scene = _AddScene(plant, scenario, variant)
     if not plant.HasBodyNamed(obj.body, scene):
         raise ScenarioError(
             f"{where}: field 'task_object.body': no body {obj.body!r} in "
             f"{scenario.scene}"
         )
     body = plant.GetBodyByName(obj.body, scene)
-    joint_name = None
+    joint_name, lock = None, None
     if obj.joint == "free":
         if weld_object:
             X_WB = plant.GetDefaultFloatingBaseBodyPose(body)
@@ -135,46 +143,149 @@ def AddRobotAndScene(
     else:
         parent = _Frame(plant, obj.parent_frame, scene, where)
         child = _Frame(plant, obj.child_frame, scene, where)
+        if plant.HasJointNamed(OBJECT_JOINT_NAME):
+            raise ScenarioError(
+                f"{where}: field 'scene': it already has a joint "
+                f"{OBJECT_JOINT_NAME!r}; the scenario adds the task "
+                "object's joint"
+            )
+        for i in plant.GetJointIndices(scene):
+            if plant.get_joint(i).child_body().index() == body.index():
+                raise ScenarioError(
+                    f"{where}: field 'scene': the object {obj.body!r} "
+                    f"already has a joint ({plant.get_joint(i).name()!r}) "
+                    "in the scene; the scenario adds the task object's "
+                    "joint (field 'task_object'), so remove it from the file"
+                )
         if weld_object:
             plant.AddJoint(
                 WeldJoint(OBJECT_JOINT_NAME, parent, child, RigidTransform())
             )
         else:
-            axis = np.asarray(obj.axis, dtype=float)
-            axis /= np.linalg.norm(axis)
-            lower, upper = obj.limits or [-np.inf, np.inf]
-            damping = variant.damping if variant else 0.0
-            prismatic = obj.joint == "prismatic"
-            cls = PrismaticJoint if prismatic else RevoluteJoint
-            joint = plant.AddJoint(
-                cls(
-                    OBJECT_JOINT_NAME,
-                    parent,
-                    child,
-                    axis,
-                    lower,
-                    upper,
-                    damping,
-                )
-            )
-            if variant is not None and variant.stiffness > 0:
-                spring = PrismaticSpring if prismatic else RevoluteSpring
-                plant.AddForceElement(spring(joint, 0.0, variant.stiffness))
             joint_name = OBJECT_JOINT_NAME
-    return TaskHandles(robot, scene, obj.body, joint_name, robot_config)
+            lock = _AddJointAndLock(
+                plant, scenario, variant, parent, child, give_way_time
+            )
+    return TaskHandles(
+        robot, scene, obj.body, joint_name, robot_config, lock=lock
+    )
 
 
-def ApplyObjectVariant(plant, plant_context, handles, variant):
-    """Sets the object's mass and locks its joint as the variant says."""
-    body = plant.GetBodyByName(handles.object_body_name, handles.scene)
-    if variant.mass is not None:
-        body.SetMass(plant_context, variant.mass)
-    if handles.object_joint_name is not None:
-        joint = plant.GetJointByName(handles.object_joint_name)
-        if variant.locked:
-            joint.Lock(plant_context)
+def _AddScene(plant, scenario: Scenario, variant: ObjectVariant | None):
+    """Parses the scene; with a variant's mass, the object's inertia in the
+    file is scaled to it first (the mass is a choice made before the run,
+    not a change of the context)."""
+    path = ResolveUrl(scenario.scene)
+    where = f"scenario {scenario.name!r}: field 'scene'"
+    try:
+        if variant is None or variant.mass is None:
+            (scene,) = MakeParser(plant).AddModels(path)
         else:
-            joint.Unlock(plant_context)
+            text = SceneWithMass(
+                path, scenario.task_object.body, variant.mass, where
+            )
+            (scene,) = MakeParser(plant).AddModelsFromString(text, "sdf")
+    except (RuntimeError, ValueError) as e:
+        raise ScenarioError(
+            f"{where}: {path} is not a loadable SDFormat model with one "
+            f"model: {str(e).splitlines()[0] if str(e) else type(e).__name__}"
+        ) from None
+    return scene
+
+
+def SceneWithMass(path: str, body: str, mass: float, where: str) -> str:
+    """The scene file's text with ``body``'s mass set to ``mass`` and its
+    rotational inertia scaled by the same factor."""
+    ElementTree.register_namespace("drake", "http://drake.mit.edu")
+    try:
+        tree = ElementTree.parse(path)
+    except (ElementTree.ParseError, OSError) as e:
+        raise ScenarioError(f"{where}: {path}: {e}") from None
+    links = [
+        link
+        for link in tree.getroot().iter("link")
+        if link.attrib.get("name") == body
+    ]
+    inertial = links[0].find("inertial") if links else None
+    element = inertial.find("mass") if inertial is not None else None
+    if element is None:
+        raise ScenarioError(
+            f"{where}: {path} has no <link name={body!r}> with an "
+            "<inertial><mass> to change for the variant's mass"
+        )
+    factor = mass / float(element.text)
+    element.text = repr(float(mass))
+    inertia = inertial.find("inertia")
+    if inertia is not None:
+        for entry in inertia:
+            entry.text = repr(float(entry.text) * factor)
+    return ElementTree.tostring(tree.getroot(), encoding="unicode")
+
+
+@dc.dataclass
+class LockHandles:
+    """The latch of a jointed task object (systems/lock.py)."""
+
+    actuator_name: str
+    parameters: LockParameters
+
+
+LOCK_ACTUATOR_NAME = "task_object_lock"
+
+
+def _AddJointAndLock(plant, scenario, variant, parent, child, give_way_time):
+    """Adds the object's prismatic or revolute joint, its damping and
+    spring, and the actuator its latch acts through."""
+    obj = scenario.task_object
+    variant = variant or ObjectVariant()
+    axis = np.asarray(obj.axis, dtype=float)
+    axis /= np.linalg.norm(axis)
+    lower, upper = obj.limits or [-np.inf, np.inf]
+    prismatic = obj.joint == "prismatic"
+    cls = PrismaticJoint if prismatic else RevoluteJoint
+    joint = plant.AddJoint(
+        cls(
+            OBJECT_JOINT_NAME,
+            parent,
+            child,
+            axis,
+            lower,
+            upper,
+            variant.damping,
+        )
+    )
+    if variant.stiffness > 0:
+        spring = PrismaticSpring if prismatic else RevoluteSpring
+        plant.AddForceElement(spring(joint, 0.0, variant.stiffness))
+    parameters, added = LockParametersFor(
+        holding=obj.lock_strength,
+        deflection=obj.lock_deflection,
+        inertia=_JointInertia(child, axis, prismatic),
+        time_step=plant.time_step() or 1e-3,
+        engaged=variant.locked,
+        give_way_time=give_way_time,
+    )
+    actuator = plant.AddJointActuator(
+        LOCK_ACTUATOR_NAME, joint, effort_limit=obj.lock_strength
+    )
+    actuator.set_default_rotor_inertia(added)
+    return LockHandles(LOCK_ACTUATOR_NAME, parameters)
+
+
+def _JointInertia(child_frame, axis_C, prismatic: bool) -> float:
+    """The object's inertia along its joint: its mass for a prismatic joint,
+    its moment of inertia about the axis through the child frame's origin
+    for a revolute one."""
+    body = child_frame.body()
+    M_BBo_B = body.default_spatial_inertia()
+    if prismatic:
+        return float(M_BBo_B.get_mass())
+    X_BC = child_frame.GetFixedPoseInBodyFrame()
+    M_BCo_C = M_BBo_B.Shift(X_BC.translation()).ReExpress(
+        X_BC.rotation().inverse()
+    )
+    I_C = M_BCo_C.CalcRotationalInertia().CopyToFullMatrix3()
+    return float(axis_C @ I_C @ axis_C)
 
 
 def DefaultRobotPositions(

@@ -9,12 +9,13 @@ decided by physics.
 import dataclasses as dc
 
 import numpy as np
-from pydrake.math import RigidTransform, RollPitchYaw
+from pydrake.math import RollPitchYaw
 from pydrake.multibody.plant import (
     AddMultibodyPlant,
     MultibodyPlant,
     MultibodyPlantConfig,
 )
+from pydrake.multibody.tree import JointActuatorIndex, PdControllerGains
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import (
@@ -24,23 +25,21 @@ from pydrake.systems.primitives import (
 )
 from pydrake.trajectories import PiecewisePolynomial
 
-from incapability.diagrams.controller import MakeRobotController
+from incapability.diagrams.controller import (
+    ImplicitPdJoints,
+    MakeRobotController,
+)
 from incapability.diagrams.scene import (
     AddRobotAndScene,
-    ApplyObjectVariant,
     FinalizeTaskPlant,
     MakePlanningScene,
-    ObjectPose,
     SolveTaskConfigurations,
     TaskHandles,
 )
 from incapability.models.scenario import Scenario, ScenarioError
 from incapability.systems.kinematics import IkProblem, SolveIkFromSeeds
-from incapability.systems.robot_model import EndEffectorFrameName
+from incapability.systems.lock import Lock
 from incapability.systems.task_sequencing import NominalTask
-
-# Time step of the simulated plant, s.
-TIME_STEP = 1e-3
 
 
 def AddRobotController(
@@ -65,6 +64,11 @@ def AddRobotController(
         controller.get_actuation_output_port(),
         plant.get_actuation_input_port(robot),
     )
+    if ImplicitPdJoints(handles.robot_config):
+        builder.Connect(
+            controller.get_actuator_desired_state_output_port(),
+            plant.get_desired_state_input_port(robot),
+        )
     # The controller's base force is over the robot's velocities; the
     # plant's port is over all of them.
     robot_model = handles.robot_model
@@ -97,57 +101,95 @@ class TaskPlant:
     plant: MultibodyPlant
     scene_graph: object
     handles: TaskHandles
-    # The grasp's constraint (inactive by default), or None.
-    grasp_constraint: object | None
+    # The latch of a jointed task object (systems/lock.py), or None.
+    lock: Lock | None
+
+
+def DefaultPlantConfig() -> MultibodyPlantConfig:
+    """The simulated plant: 1 ms discrete steps with SAP, hydroelastic
+    contact where both geometries have hydroelastic properties (the finger
+    pads on a handle) and point contact elsewhere."""
+    return MultibodyPlantConfig(
+        time_step=1e-3,
+        discrete_contact_approximation="sap",
+        contact_model="hydroelastic_with_fallback",
+    )
 
 
 def AddTaskPlant(
-    builder, scenario: Scenario, *, capable: bool, X_WO: RigidTransform
+    builder,
+    scenario: Scenario,
+    *,
+    capable: bool,
+    plant_config: MultibodyPlantConfig | None = None,
+    give_way_time: float | None = None,
 ) -> TaskPlant:
-    """Adds the discrete plant with robot and scene.
-
-    The variant's mass and lock are context values: apply them with
-    ``ApplyObjectVariant`` on the plant's context. When the scenario grasps,
-    a ball constraint (or a weld) joins the tool frame to the object at x_f.
-    It starts inactive (``SetConstraintActiveStatus`` turns it on once the
-    fingers have closed): a friction grasp of compliant point contacts did
-    not hold under saturated joints in a prototype, and the grasp's strength
-    is not what these tasks are about.
+    """Adds the discrete plant with robot and scene, and the latch of a
+    jointed object (engaged in the incapable variant, see systems/lock.py),
+    wired to the object's joint. The grasp is contact and friction: nothing
+    joins the hand to the object. The gripper's actuators get SAP's
+    implicit PD when the robot's description asks for it (a stiff grip is
+    unstable as an explicit PD at 1 ms).
 
     Args:
-        X_WO: the task object's pose in the scene (from the planning scene),
-            used to express the grasp in the object's frame.
+        plant_config: see DefaultPlantConfig.
+        give_way_time: when the lock gives way by itself, s (None: never).
     """
-    config = MultibodyPlantConfig(
-        time_step=TIME_STEP,
-        # SAP supports joint locking (the locked door, handle, shelf) and
-        # the grasp's weld constraint.
-        discrete_contact_approximation="sap",
-    )
+    config = plant_config or DefaultPlantConfig()
+    if config.time_step <= 0:
+        raise ScenarioError(
+            "plant.time_step: the task plant is discrete (SAP); expected a "
+            f"time step > 0, got {config.time_step}"
+        )
     plant, scene_graph = AddMultibodyPlant(config, builder)
     handles = AddRobotAndScene(
-        plant, scenario, variant=scenario.variant(capable)
+        plant,
+        scenario,
+        variant=scenario.variant(capable),
+        give_way_time=give_way_time,
     )
-    grasp = None
-    tool = plant.GetFrameByName(
-        EndEffectorFrameName(handles.robot_config), handles.robot
-    )
-    obj = plant.GetBodyByName(handles.object_body_name, handles.scene)
-    X_BT = tool.GetFixedPoseInBodyFrame()
-    if scenario.grasp == "ball":
-        grasp = plant.AddBallConstraint(
-            tool.body(),
-            X_BT.translation(),
-            obj,
-            X_WO.inverse() @ np.asarray(scenario.x_f),
-        )
-    elif scenario.grasp == "weld":
-        X_WT = RigidTransform(RollPitchYaw(scenario.rpy_f), scenario.x_f)
-        grasp = plant.AddWeldConstraint(
-            tool.body(), X_BT, obj, X_WO.inverse() @ X_WT
-        )
+    _SetGripperPdGains(plant, handles)
     FinalizeTaskPlant(plant, scene_graph, handles)
-    return TaskPlant(plant, scene_graph, handles, grasp)
+    lock = None
+    if handles.lock is not None:
+        lock = builder.AddNamedSystem(
+            "lock", Lock(parameters=handles.lock.parameters)
+        )
+        joint = plant.GetJointByName(handles.object_joint_name)
+        S = np.zeros((2, plant.num_multibody_states()))
+        S[0, joint.position_start()] = 1.0
+        S[1, plant.num_positions() + joint.velocity_start()] = 1.0
+        select = builder.AddNamedSystem("lock_joint_state", MatrixGain(S))
+        builder.Connect(plant.get_state_output_port(), select.get_input_port())
+        builder.Connect(
+            select.get_output_port(), lock.get_joint_state_input_port()
+        )
+        builder.Connect(
+            lock.get_actuation_output_port(),
+            plant.get_actuation_input_port(handles.scene),
+        )
+    return TaskPlant(plant, scene_graph, handles, lock)
+
+
+def _SetGripperPdGains(plant, handles: TaskHandles):
+    """SAP's implicit PD on the gripper's actuators, critically damped for
+    each finger's mass (see RobotConfig.gripper.stiffness)."""
+    config = handles.robot_config
+    K = config.gripper.stiffness
+    if K <= 0:
+        return
+    # (GetJointActuatorIndices is empty before Finalize.)
+    for i in range(plant.num_actuators()):
+        actuator = plant.get_joint_actuator(JointActuatorIndex(i))
+        joint = actuator.joint()
+        if (
+            actuator.model_instance() == handles.robot
+            and joint.name() in config.gripper.joints
+        ):
+            m = joint.child_body().default_mass()
+            actuator.set_controller_gains(
+                PdControllerGains(p=K, d=2.0 * np.sqrt(K * m))
+            )
 
 
 def ObjectPointTracker(plant, handles: TaskHandles, p_W0: np.ndarray):
@@ -178,6 +220,9 @@ class NominalTaskResult:
     tool_displacement: np.ndarray
     # The tool target the command went to (x_d).
     target: np.ndarray
+    # Largest motion of the tool point in the object's frame from the
+    # closed grasp on, m (how far the hand slipped on the object).
+    slip: float = 0.0
 
 
 def MakeNominalTask(planning_scene, scenario: Scenario) -> NominalTask:
@@ -247,15 +292,15 @@ def SimulateNominalTask(
     commands the nominal task motion and holds it, at its effort limits.
 
     This is the physical ground truth of a task: the incapable variant's
-    object must stay put, the capable variant's must follow.
+    object must stay put, the capable variant's must follow, and a grasped
+    object must not slip in the hand.
     """
     planning_scene = MakePlanningScene(scenario)
     nominal = MakeNominalTask(planning_scene, scenario)
     q_f, q_goal, target = nominal.q_f, nominal.q_goal, scenario.x_d
-    X_WO = ObjectPose(planning_scene, scenario)
 
     builder = DiagramBuilder()
-    task_plant = AddTaskPlant(builder, scenario, capable=capable, X_WO=X_WO)
+    task_plant = AddTaskPlant(builder, scenario, capable=capable)
     plant, handles = task_plant.plant, task_plant.handles
     controller = AddRobotController(builder, plant, handles, q_f)
     q_grip = nominal.Closed(q_f)
@@ -288,23 +333,26 @@ def SimulateNominalTask(
         simulator.get_mutable_context()
     )
     plant.SetPositions(plant_context, handles.robot, q_f)
-    ApplyObjectVariant(plant, plant_context, handles, scenario.variant(capable))
     track = ObjectPointTracker(plant, handles, scenario.x_f)(plant_context)
-    if task_plant.grasp_constraint is not None:
-        plant.SetConstraintActiveStatus(
-            plant_context, task_plant.grasp_constraint, False
-        )
-    simulator.AdvanceTo(close_time)
-    if task_plant.grasp_constraint is not None:
-        plant.SetConstraintActiveStatus(
-            plant_context, task_plant.grasp_constraint, True
-        )
-    simulator.AdvanceTo(t_move + move_time + hold_time)
-    p_WT = handles.robot_model.ee_frame.CalcPoseInWorld(
-        plant_context
-    ).translation()
+    simulator.AdvanceTo(t_move)
+    tool = handles.robot_model.ee_frame
+    body = plant.GetBodyByName(handles.object_body_name, handles.scene)
+
+    def ToolInObject():
+        X_WB = body.EvalPoseInWorld(plant_context)
+        p_WT = tool.CalcPoseInWorld(plant_context).translation()
+        return X_WB.inverse() @ p_WT
+
+    p_BT0 = ToolInObject()
+    slip = 0.0
+    t_end = t_move + move_time + hold_time
+    for t in np.arange(t_move, t_end, 0.01) + 0.01:
+        simulator.AdvanceTo(t)
+        slip = max(slip, float(np.linalg.norm(ToolInObject() - p_BT0)))
+    p_WT = tool.CalcPoseInWorld(plant_context).translation()
     return NominalTaskResult(
         object_displacement=track(plant_context) - scenario.x_f,
         tool_displacement=p_WT - scenario.x_f,
         target=target,
+        slip=slip,
     )

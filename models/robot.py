@@ -85,6 +85,13 @@ class GripperSpec:
     squeeze: float = 0.0
     # Bodies that may touch the task object on purpose (fingers, palm).
     bodies: list[str] = dc.field(default_factory=list)
+    # Stiffness of SAP's implicit PD on the driving joints' actuators
+    # (Drake's PD-controlled actuators, critically damped for the finger's
+    # mass), N/m or N·m/rad; 0 leaves the gripper to the controller's
+    # explicit PD. A grip that holds a load by friction needs a stiff one:
+    # an explicit PD much stiffer than 5000 N/m on a 0.1 kg finger is
+    # unstable at a 1 ms time step.
+    stiffness: float = 0.0
 
 
 @dc.dataclass
@@ -195,6 +202,11 @@ def ValidateRobotConfig(config: RobotConfig, where: str = "<robot>"):
     for name in ("open", "closed", "squeeze"):
         if not math.isfinite(getattr(config.gripper, name)):
             _Fail(where, f"gripper.{name}", "expected a finite number")
+    if not (
+        math.isfinite(config.gripper.stiffness)
+        and config.gripper.stiffness >= 0
+    ):
+        _Fail(where, "gripper.stiffness", "expected a finite stiffness >= 0")
     for table in ("held_positions", "start_positions", "gains"):
         for joint, value in getattr(config, table).items():
             if not math.isfinite(value):

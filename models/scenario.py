@@ -28,7 +28,6 @@ from incapability.models.robot import (
 from incapability.models.yaml_input import LoadYamlText
 
 JOINT_TYPES = ("free", "prismatic", "revolute")
-GRASP_TYPES = ("none", "ball", "weld")
 
 
 class ScenarioError(InputError):
@@ -41,7 +40,8 @@ class ObjectVariant:
 
     # The object's mass in kg; None keeps the mass in the scene file.
     mass: float | None = None
-    # Whether the object's joint is locked (Drake joint locking).
+    # Whether the object's lock holds it (systems/lock.py: a latch on the
+    # joint that gives way at a time or on request).
     locked: bool = False
     # Viscous damping of the object's joint, N·s/m or N·m·s/rad.
     damping: float = 0.0
@@ -66,6 +66,10 @@ class TaskObject:
     axis: list[float] = dc.field(default_factory=lambda: [0.0, 0.0, 1.0])
     # Joint position limits [lower, upper] (m or rad); empty: unlimited.
     limits: list[float] = dc.field(default_factory=list)
+    # The lock's holding strength (N or N·m): the largest force it resists.
+    lock_strength: float = 1000.0
+    # How far the lock gives under its holding strength (m or rad).
+    lock_deflection: float = 0.002
 
 
 @dc.dataclass
@@ -145,10 +149,6 @@ class Scenario:
     # the object squeezes it (the finger PD then acts as a stiff spring);
     # None: the robot's gripper.squeeze.
     gripper_command: float | None = None
-    # How the closed gripper holds the object: "none" (it only pushes),
-    # "ball" (a ball constraint at the tool point) or "weld" (a weld of the
-    # tool frame), made active once the fingers have closed.
-    grasp: str = "weld"
     # Where the tool approaches from: offset from x_f in the world, m.
     approach_offset: list[float] = dc.field(
         default_factory=lambda: [-0.12, 0.0, 0.0]
@@ -193,12 +193,6 @@ def ValidateScenario(scenario: Scenario, where: str = "<scenario>"):
         "displacement",
         "a motion of at least 1 mm (x_d must differ from x_f)",
     )
-    _Check(
-        scenario.grasp in GRASP_TYPES,
-        where,
-        "grasp",
-        f"one of {', '.join(GRASP_TYPES)}, got {scenario.grasp!r}",
-    )
     obj = scenario.task_object
     _Check(
         obj.joint in JOINT_TYPES,
@@ -223,6 +217,14 @@ def ValidateScenario(scenario: Scenario, where: str = "<scenario>"):
             )
     if obj.limits:
         _CheckVector(obj.limits, 2, where, "task_object.limits")
+    for name in ("lock_strength", "lock_deflection"):
+        value = getattr(obj, name)
+        _Check(
+            math.isfinite(value) and value > 0,
+            where,
+            f"task_object.{name}",
+            f"a finite value > 0, got {value!r}",
+        )
     for name in ("gripper_open", "gripper_command"):
         value = getattr(scenario, name)
         _Check(

@@ -17,7 +17,6 @@ lift:
   rpy_f: [0.0, 0.0, 0.0]
   displacement: [0.0, 0.0, 0.2]
   base_free: false
-  grasp: ball
   approach_offset: [-0.08, 0.0, 0.0]
   per_robot:
     pr2_like:
@@ -33,13 +32,13 @@ lift:
         r_gripper_l_finger: 0.045
         r_gripper_r_finger: 0.045
       gripper_open: 0.045
-      gripper_command: 0.025
+      # SAP finger PD (1e5 N/m): 2 mm inside the object.
+      gripper_command: 0.033
     mobile_ur:
       gripper_open: 0.045
-      gripper_command: 0.025
-      # A UR-style arm has no upper-arm roll: with the hand level at x_f
-      # the elbow can rise only ~2 cm; tilted 0.3 rad down, ~7 cm.
-      rpy_f: [0.0, 0.3, 0.0]
+      gripper_command: 0.033
+      # A UR-style arm has no upper-arm roll: with the hand at x_f its
+      # elbow can rise only ~2 cm (README, "Your own robot").
 
 push:
   name: push
@@ -53,13 +52,15 @@ push:
     child_frame: slide_on_shelf
     axis: [1.0, 0.0, 0.0]
     limits: [0.0, 0.5]
+    # Bolted: stronger than the robot's base (2000 N) and arm together.
+    lock_strength: 5000.0
+    lock_deflection: 0.001
   incapable: {locked: true}
   capable: {damping: 20.0}
   x_f: [0.78, -0.20, 0.95]
   rpy_f: [0.0, 0.0, 0.0]
   displacement: [0.2, 0.0, 0.0]
   base_free: true
-  grasp: none
   approach_offset: [-0.12, 0.0, 0.0]
   per_robot:
     pr2_like:
@@ -90,6 +91,9 @@ pull:
     child_frame: hinge_on_door
     axis: [0.0, 0.0, 1.0]
     limits: [-1.6, 0.0]
+    # N·m about the hinge (the handle is 0.53 m from it); rad.
+    lock_strength: 1000.0
+    lock_deflection: 0.004
   incapable: {locked: true}
   capable: {damping: 1.0}
   x_f: [0.73, -0.38, 0.90]
@@ -97,7 +101,6 @@ pull:
   # 0.2 m toward the robot along the handle's arc about the hinge.
   displacement: [-0.2, 0.064, 0.0]
   base_free: true
-  grasp: ball
   approach_offset: [-0.08, 0.0, 0.0]
   per_robot:
     pr2_like:
@@ -113,10 +116,11 @@ pull:
         r_gripper_l_finger: 0.045
         r_gripper_r_finger: 0.045
       gripper_open: 0.04
-      gripper_command: -0.008
+      # SAP finger PD (1e5 N/m): 5 mm inside the object.
+      gripper_command: 0.007
     mobile_ur:
       gripper_open: 0.04
-      gripper_command: -0.008
+      gripper_command: 0.007
 
 pull_down:
   name: pull_down
@@ -130,6 +134,9 @@ pull_down:
     child_frame: pivot_on_lever
     axis: [1.0, 0.0, 0.0]
     limits: [0.0, 1.2]
+    # N·m about the pivot (the hand is 0.12 m from it); rad.
+    lock_strength: 100.0
+    lock_deflection: 0.01
   incapable: {locked: true}
   capable: {damping: 0.2, stiffness: 3.0}
   x_f: [0.74, -0.22, 0.95]
@@ -139,7 +146,6 @@ pull_down:
   displacement: [0.0, 0.054, -0.1]
   rpy_d: [2.556, 0.0, 0.0]
   base_free: false
-  grasp: ball
   approach_offset: [-0.12, 0.0, 0.0]
   per_robot:
     pr2_like:
@@ -155,10 +161,11 @@ pull_down:
         r_gripper_l_finger: 0.045
         r_gripper_r_finger: 0.045
       gripper_open: 0.04
-      gripper_command: -0.009
+      # SAP finger PD (1e5 N/m): 2 mm inside the object.
+      gripper_command: 0.009
     mobile_ur:
       gripper_open: 0.04
-      gripper_command: -0.009
+      gripper_command: 0.009
       # With the base still, the optimizer finds no motion of the elbow
       # from this grasp (the UR-style arm has no upper-arm roll).
       base_free: true
@@ -175,13 +182,14 @@ push_sideways:
     child_frame: slide_on_shelf
     axis: [0.0, 1.0, 0.0]
     limits: [0.0, 0.5]
+    lock_strength: 5000.0
+    lock_deflection: 0.001
   incapable: {locked: true}
   capable: {damping: 20.0}
   x_f: [0.62, 0.02, 0.95]
   rpy_f: [0.0, 0.0, 1.5708]
   displacement: [0.0, 0.2, 0.0]
   base_free: true
-  grasp: none
   approach_offset: [0.0, -0.12, 0.0]
   per_robot:
     pr2_like:

@@ -149,6 +149,11 @@ class AttemptProblem:
     # Initial guess of ξ_T (e.g. the previous plan's), for every candidate;
     # None starts from a step along the tool's null space.
     xi_T_guess: np.ndarray | None = None
+    # IK candidates farther than this from q_reference in any joint (rad or
+    # m) are not used: a robot that is at q_reference would need a long
+    # transition to reach them (a wrist flipped to another IK branch).
+    # None: no limit.
+    max_candidate_distance: float | None = None
 
 
 @dc.dataclass
@@ -435,8 +440,10 @@ def _Candidates(ctx: _Context):
             ),
         )
 
+    robot = problem.planning_scene.robot
     for i, q in enumerate(problem.initial_configurations):
         q = np.clip(np.asarray(q, dtype=float), ctx.lower, ctx.upper)
+        q = robot.FollowMimics(q)
         if _ToolDrift(ctx, q, x_f) > 0.5 * options.position_tolerance:
             result = Ik(q, q, None)
             if not result.success:
@@ -446,8 +453,8 @@ def _Candidates(ctx: _Context):
         found.append(q)
         yield f"supplied_{i}", q
     rng = np.random.default_rng(options.random_seed)
-    q_ref = np.clip(
-        np.asarray(problem.q_reference, float), ctx.lower, ctx.upper
+    q_ref = robot.FollowMimics(
+        np.clip(np.asarray(problem.q_reference, float), ctx.lower, ctx.upper)
     )
     for i in range(options.num_seeds):
         seed = q_ref.copy()
@@ -463,6 +470,12 @@ def _Candidates(ctx: _Context):
         if not result.success:
             continue
         if any(np.linalg.norm(result.q - q) < 1e-3 for q in found):
+            continue
+        limit = problem.max_candidate_distance
+        if limit is not None and np.max(np.abs(result.q - q_ref)) > limit:
+            log.info(
+                "IK candidate %d: more than %.2f from q_reference", i, limit
+            )
             continue
         found.append(result.q)
         yield f"ik_{i}", result.q

@@ -66,23 +66,44 @@ class ExpressiveAttemptPlanner(LeafSystem):
         self._R_WT = R_WT
         self._plan_function = plan_function
         n = planning_scene.plant.num_positions()
-        self._stuck_port = self.DeclareVectorInputPort("stuck", 1)
-        self._x_f_port = self.DeclareVectorInputPort("x_f", 3)
+        self._stuck_port = self.DeclareVectorInputPort(name="stuck", size=1)
+        self._x_f_port = self.DeclareVectorInputPort(name="x_f", size=3)
         self._robot_state_port = self.DeclareVectorInputPort(
-            "robot_state", 2 * n
+            name="robot_state", size=2 * n
         )
-        self._replan_port = self.DeclareVectorInputPort("replan_request", 1)
+        self._replan_port = self.DeclareVectorInputPort(
+            name="replan_request", size=1
+        )
         # All plans so far (the last is the current one).
-        self._plans_index = self.DeclareAbstractState(Value([AttemptPlan()]))
-        self.DeclarePeriodicUnrestrictedUpdateEvent(period, 0.0, self._Update)
-        self.DeclareAbstractOutputPort(
-            "plan",
-            lambda: Value(AttemptPlan()),
-            self._CalcPlan,
+        self._plans_index = self.DeclareAbstractState(
+            model_value=Value([AttemptPlan()])
+        )
+        self.DeclarePeriodicUnrestrictedUpdateEvent(
+            period_sec=period, offset_sec=0.0, update=self._Update
+        )
+        self._plan_port = self.DeclareAbstractOutputPort(
+            name="plan",
+            alloc=lambda: Value(AttemptPlan()),
+            calc=self._CalcPlan,
             prerequisites_of_calc={
                 self.abstract_state_ticket(self._plans_index)
             },
         )
+
+    def get_stuck_input_port(self):
+        return self._stuck_port
+
+    def get_x_f_input_port(self):
+        return self._x_f_port
+
+    def get_robot_state_input_port(self):
+        return self._robot_state_port
+
+    def get_replan_request_input_port(self):
+        return self._replan_port
+
+    def get_plan_output_port(self):
+        return self._plan_port
 
     def plans(self, context) -> list[AttemptPlan]:
         """Every plan made so far, in order (the first is an empty plan)."""

@@ -75,7 +75,11 @@ def SolveIk(planning_scene, context, problem: IkProblem) -> IkResult:
         ik.AddMinimumDistanceLowerBoundConstraint(
             problem.min_distance, 0.05
         ).evaluator().set_description("collision-free")
-    q_nominal = np.asarray(problem.q_nominal, dtype=float)
+    # Mimic joints where their drivers put them: InverseKinematics keeps
+    # the plant's coupler constraints, which a measured configuration (SAP
+    # couples them compliantly) violates by a little.
+    robot = planning_scene.robot
+    q_nominal = robot.FollowMimics(np.asarray(problem.q_nominal, dtype=float))
     if problem.free is not None:
         fixed = ~np.asarray(problem.free, dtype=bool)
         prog.AddBoundingBoxConstraint(
@@ -85,6 +89,7 @@ def SolveIk(planning_scene, context, problem: IkProblem) -> IkResult:
         np.eye(len(q)), q_nominal, q
     ).evaluator().set_description("distance to nominal")
     seed = q_nominal if problem.q_seed is None else problem.q_seed
+    seed = robot.FollowMimics(seed)
     lower = plant.GetPositionLowerLimits()
     upper = plant.GetPositionUpperLimits()
     prog.SetInitialGuess(q, np.clip(seed, lower, upper))

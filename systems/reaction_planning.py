@@ -25,6 +25,11 @@ from incapability.systems.kinematics import IkProblem, SolveIk
 
 log = logging.getLogger(__name__)
 
+# The robot is at the measured configuration: an IK candidate for ξ_0 more
+# than this from it in any joint (rad or m) needs a long transition first
+# (a UR-style wrist flipped to another IK branch moved 3.2 rad in 11 s).
+MAX_CANDIDATE_DISTANCE = 1.5
+
 
 @dc.dataclass
 class AttemptPlan:
@@ -114,6 +119,7 @@ def PlanReaction(
         R_WT=R_WT,
         initial_configurations=[np.asarray(q_measured, dtype=float)],
         xi_T_guess=None if warm_start is None else warm_start.knots[-1],
+        max_candidate_distance=MAX_CANDIDATE_DISTANCE,
     )
     plan = AttemptPlan(
         plan_id=plan_id, repetition=repetition, x_f=x_f, target=target

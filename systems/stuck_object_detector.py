@@ -1,6 +1,7 @@
 """StuckObjectDetector: notices that the task object will not move."""
 
 import numpy as np
+from pydrake.common.containers import namedview
 from pydrake.common.value import Value
 from pydrake.multibody.plant import ContactResults
 from pydrake.systems.framework import BasicVector, LeafSystem
@@ -16,6 +17,8 @@ from incapability.systems.stuck_detection import (
 
 # Order of the ``diagnostics`` output.
 DIAGNOSTICS = ("contact_force", "lead", "object_speed", "object_motion")
+# The diagnostics as a named vector: Diagnostics(x).lead, .object_speed, …
+Diagnostics = namedview("Diagnostics", DIAGNOSTICS)
 
 
 class StuckObjectDetector(LeafSystem):
@@ -86,37 +89,67 @@ class StuckObjectDetector(LeafSystem):
         n_robot = plant.num_multibody_states(robot)
 
         self._contact_results_port = self.DeclareAbstractInputPort(
-            "contact_results", Value(ContactResults())
+            name="contact_results", model_value=Value(ContactResults())
         )
         self._plant_state_port = self.DeclareVectorInputPort(
-            "plant_state", plant.num_multibody_states()
+            name="plant_state", size=plant.num_multibody_states()
         )
         self._commanded_state_port = self.DeclareVectorInputPort(
-            "commanded_state", n_robot
+            name="commanded_state", size=n_robot
         )
-        self._memory_index = self.DeclareAbstractState(Value(DetectorMemory()))
+        self._memory_index = self.DeclareAbstractState(
+            model_value=Value(DetectorMemory())
+        )
         self.DeclarePeriodicUnrestrictedUpdateEvent(
-            self._config.period, 0.0, self._Update
+            period_sec=self._config.period, offset_sec=0.0, update=self._Update
         )
         memory = {self.abstract_state_ticket(self._memory_index)}
-        self.DeclareVectorOutputPort(
-            "stuck", 1, self._CalcStuck, prerequisites_of_calc=memory
-        )
-        self.DeclareVectorOutputPort(
-            "x_f", 3, self._CalcXf, prerequisites_of_calc=memory
-        )
-        self.DeclareVectorOutputPort(
-            "detection_time",
-            1,
-            self._CalcDetectionTime,
+        self._stuck_port = self.DeclareVectorOutputPort(
+            name="stuck",
+            size=1,
+            calc=self._CalcStuck,
             prerequisites_of_calc=memory,
         )
-        self.DeclareVectorOutputPort(
-            "diagnostics",
-            len(DIAGNOSTICS),
-            self._CalcDiagnostics,
+        self._x_f_port = self.DeclareVectorOutputPort(
+            name="x_f", size=3, calc=self._CalcXf, prerequisites_of_calc=memory
+        )
+        self._detection_time_port = self.DeclareVectorOutputPort(
+            name="detection_time",
+            size=1,
+            calc=self._CalcDetectionTime,
             prerequisites_of_calc=memory,
         )
+        self._diagnostics_port = self.DeclareVectorOutputPort(
+            name="diagnostics",
+            size=len(DIAGNOSTICS),
+            calc=self._CalcDiagnostics,
+            prerequisites_of_calc=memory,
+        )
+
+    def get_contact_results_input_port(self):
+        return self._contact_results_port
+
+    def get_plant_state_input_port(self):
+        return self._plant_state_port
+
+    def get_commanded_state_input_port(self):
+        return self._commanded_state_port
+
+    def get_stuck_output_port(self):
+        return self._stuck_port
+
+    def get_x_f_output_port(self):
+        return self._x_f_port
+
+    def get_detection_time_output_port(self):
+        return self._detection_time_port
+
+    def get_diagnostics_output_port(self):
+        return self._diagnostics_port
+
+    def diagnostic_names(self) -> tuple[str, ...]:
+        """The names of the ``diagnostics`` output's entries."""
+        return DIAGNOSTICS
 
     def config(self) -> DetectorConfig:
         return self._config
@@ -193,4 +226,7 @@ class StuckObjectDetector(LeafSystem):
 
     def _CalcDiagnostics(self, context, output: BasicVector):
         m = self.memory(context)
-        output.SetFromVector([getattr(m, name) for name in DIAGNOSTICS])
+        values = Diagnostics.Zero()
+        for name in DIAGNOSTICS:
+            setattr(values, name, getattr(m, name))
+        output.SetFromVector(values[:])

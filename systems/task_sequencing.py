@@ -8,12 +8,15 @@ and moves to ξ_0 again at Fast, N times. If the object gives way, the robot
 resumes the task.
 """
 
+import copy
 import dataclasses as dc
 
 import numpy as np
+from pydrake.trajectories import PiecewisePolynomial
 
 from incapability.models import InputError
-from incapability.systems.timing import SpeedSettings
+from incapability.systems.reaction_planning import AttemptPlan
+from incapability.systems.timing import Hold, SpeedSettings, TimeScaledPath
 
 BASELINES = ("repeated-failure",)
 
@@ -115,3 +118,208 @@ def ValidateSequencerOptions(options: SequencerOptions):
                 f"speeds.{name}: expected a fraction of the velocity limits "
                 f"in (0, 1], got {value}"
             )
+
+
+# --- The sequencer's state machine, as a pure function ----------------------
+
+
+@dc.dataclass
+class SequencerState:
+    """The sequencer's abstract state."""
+
+    phase: str
+    # The current command, in absolute time.
+    trajectory: PiecewisePolynomial
+    # Repetition k of attempt_k / rewind_k (0 before the first).
+    repetition: int = 0
+    # The plan being played and its knots (None before any).
+    plan: AttemptPlan | None = None
+    knots: np.ndarray | None = None
+    # What the sequencer asks the planner for (a repetition number).
+    replan_request: int = 0
+    # Phase to start when the current trajectory ends (after a transition).
+    next_phase: str | None = None
+    # Whether the reaction plays the repeated-failure baseline.
+    baseline: bool = False
+    log: list[PhaseRecord] = dc.field(default_factory=list)
+
+
+@dc.dataclass
+class SequencerInputs:
+    """What the sequencer reads at an update."""
+
+    time: float
+    # Whether the detector says the task is stuck.
+    stuck: bool
+    # The planner's latest plan (plan_id 0: none yet).
+    plan: AttemptPlan
+    # The measured robot configuration.
+    q: np.ndarray
+
+
+class Sequencing:
+    """The sequencer's fixed data: the task, the options and how a motion
+    through knots is timed (TimeScaledPath at a named speed)."""
+
+    def __init__(self, nominal: NominalTask, velocity_limits, options):
+        self.nominal = nominal
+        self.options = options
+        self._limits = np.asarray(velocity_limits, dtype=float)
+
+    def Path(self, knots, speed: str, t0: float) -> PiecewisePolynomial:
+        return TimeScaledPath(
+            knots,
+            self._limits,
+            self.options.speeds.fraction(speed),
+            t0=t0,
+            min_duration=self.options.min_duration,
+        )
+
+    def Closed(self, knots) -> np.ndarray:
+        """Plan knots with the gripper commanded closed (the planner keeps
+        the fingers where they were measured)."""
+        n = len(self.nominal.q_s)
+        return np.array([self.nominal.Closed(q) for q in knots]).reshape(-1, n)
+
+    def InitialState(self) -> SequencerState:
+        """The approach (q_s → q_pre → q_f), then the gripper closes."""
+        n = self.nominal
+        approach = self.Path(
+            [n.Opened(n.q_s), n.Opened(n.q_pre), n.Opened(n.q_f)],
+            "moderate",
+            0.0,
+        )
+        t = approach.end_time()
+        approach.ConcatenateInTime(
+            PiecewisePolynomial.FirstOrderHold(
+                [t, t + self.options.grasp_time],
+                np.stack([n.Opened(n.q_f), n.Closed(n.q_f)], axis=1),
+            )
+        )
+        return SequencerState(
+            phase="approach",
+            trajectory=approach,
+            log=[PhaseRecord("approach", 0.0)],
+        )
+
+
+def Commanded(s: SequencerState, t: float) -> np.ndarray:
+    """The commanded configuration at time t (clamped to the trajectory)."""
+    traj = s.trajectory
+    return traj.value(min(max(t, traj.start_time()), traj.end_time())).ravel()
+
+
+def _Enter(s: SequencerState, phase: str, trajectory, t: float):
+    s.log[-1].end = t
+    s.log.append(PhaseRecord(phase, t))
+    s.phase = phase
+    s.trajectory = trajectory
+
+
+def _StartMotion(s: SequencerState, kind: str, k: int, t: float, seq):
+    """attempt_k or rewind_k from wherever the command is (ξ_0, or the
+    previous ξ_0 when a re-plan moved it by the tracking error). The
+    expressive attempt plays ξ_0 → ξ_T fast and rewinds it moderately; the
+    baseline rewinds along the approach and returns to ξ_0."""
+    attempt = kind == "attempt"
+    if s.baseline:
+        knots = BaselineRewindKnots(seq.nominal, s.knots[0])
+        knots = knots[::-1] if attempt else knots
+    else:
+        knots = s.knots if attempt else s.knots[::-1]
+    knots = np.vstack([Commanded(s, t)[None, :], knots])
+    speed = seq.options.attempt_speed if attempt else seq.options.rewind_speed
+    s.repetition = k
+    _Enter(s, f"{kind}_{k}", seq.Path(knots, speed, t), t)
+
+
+def _Hold(s: SequencerState, t: float):
+    _Enter(s, "hold", Hold(Commanded(s, t), t), t)
+
+
+def _AdoptFirstPlan(s: SequencerState, x: SequencerInputs, seq):
+    """Moves to ξ_0 (through the plan's transition, if any) within the plan
+    phase; the first attempt (or, for the baseline, the first rewind) then
+    starts exactly at ξ_0."""
+    plan = x.plan
+    s.plan = plan
+    s.baseline = plan.fallback or seq.options.baseline is not None
+    s.knots = seq.Closed(np.array([x.q]) if plan.fallback else plan.knots)
+    n = len(seq.nominal.q_s)
+    transition = (
+        np.zeros((0, n))
+        if plan.fallback
+        else seq.Closed(plan.transition.reshape(-1, n))
+    )
+    knots = np.vstack([Commanded(s, x.time)[None, :], transition, s.knots[:1]])
+    s.trajectory = seq.Path(knots, "moderate", x.time)
+    s.next_phase = "rewind_1" if s.baseline else "attempt_1"
+
+
+def _AfterRewind(s: SequencerState, x: SequencerInputs, seq):
+    """The end of rewind_k: the baseline attempts again; the expressive
+    attempt holds after N, or asks for (and waits for) the re-plan of
+    repetition k + 1 and plays it (or the previous knots if it failed)."""
+    k, o, t = s.repetition, seq.options, x.time
+    if s.baseline:
+        _StartMotion(s, "attempt", k, t, seq)
+    elif k >= o.repetitions:
+        _Hold(s, t)
+    elif not o.replan:
+        _StartMotion(s, "attempt", k + 1, t, seq)
+    elif s.replan_request < k + 1:
+        s.replan_request = k + 1
+    elif x.plan.repetition == k + 1:
+        if x.plan.success:
+            s.plan, s.knots = x.plan, seq.Closed(x.plan.knots)
+        _StartMotion(s, "attempt", k + 1, t, seq)
+
+
+def NextSequencerState(
+    state: SequencerState, x: SequencerInputs, seq: Sequencing
+) -> SequencerState:
+    """One update of the sequencer: returns the next state (a copy; the
+    argument is not changed).
+
+    approach ─ended→ task ─stuck→ plan ─plan adopted, at ξ_0→ attempt_1
+    task ─ended, not stuck→ hold (the task succeeded); hold ─stuck, no plan
+    yet→ plan (the detector noticed after the command had arrived);
+    attempt_k ─ended→ rewind_k ─ended→ attempt_{k+1} … rewind_N → hold
+    (the baseline: rewind_k → attempt_k → rewind_{k+1}); and from plan,
+    attempt, rewind or a reaction's hold, once the object gives way
+    (stuck falls after a plan) → resumed.
+    """
+    s = copy.copy(state)
+    s.log = [copy.copy(r) for r in state.log]
+    t, n = x.time, seq.nominal
+    ended = t >= s.trajectory.end_time()
+    reacting = s.phase == "plan" or s.phase.startswith(("attempt", "rewind"))
+    if (reacting or s.phase == "hold") and not x.stuck and s.plan:
+        # The object gave way: abandon the attempt, resume the task.
+        knots = [n.Closed(x.q), n.Closed(n.q_goal)]
+        _Enter(s, "resumed", seq.Path(knots, "moderate", t), t)
+    elif s.phase == "approach" and ended:
+        task = seq.Path([n.Closed(n.q_f), n.Closed(n.q_goal)], "moderate", t)
+        _Enter(s, "task", task, t)
+    elif s.phase in ("task", "hold") and x.stuck and s.plan is None:
+        # Stop pushing: hold where the robot is, gripper still closed.
+        _Enter(s, "plan", Hold(n.Closed(x.q), t), t)
+    elif s.phase == "task" and ended:
+        _Enter(s, "hold", Hold(n.Closed(n.q_goal), t), t)
+    elif s.phase == "plan" and s.next_phase is None:
+        if x.plan.plan_id > 0:
+            _AdoptFirstPlan(s, x, seq)
+    elif s.phase == "plan" and ended:
+        s.next_phase = None
+        kind = "rewind" if s.baseline else "attempt"
+        _StartMotion(s, kind, 1, t, seq)
+    elif s.phase.startswith("attempt") and ended:
+        if not s.baseline:
+            _StartMotion(s, "rewind", s.repetition, t, seq)
+        elif s.repetition < seq.options.repetitions:
+            _StartMotion(s, "rewind", s.repetition + 1, t, seq)
+        else:
+            _Hold(s, t)
+    elif s.phase.startswith("rewind") and ended:
+        _AfterRewind(s, x, seq)
+    return s

@@ -86,11 +86,12 @@ def test_attempt_keeps_the_end_effector_at_x_f(robot, task, robot_results):
 
 
 # Known shortfalls, measured: the UR-style arm has no upper-arm roll, so
-# with the hand at x_f its elbow moves only with the wrist centre; its
-# attempts move the body points at cos 0.69 (lift) and 0.70 (pull_down) to
-# x_d − x_f, under the 0.7 asked for. Strict: a fix makes these fail.
+# with the hand at x_f its elbow moves only with the wrist centre. Its lift
+# attempt raises the elbow 1 cm (cos 0.49 to x_d − x_f); its pull_down
+# attempt (base free) moves the body points at cos 0.70, just under the 0.7
+# asked for. Strict: a fix makes these fail.
 _WEAK = {
-    ("mobile_ur", "lift"): "UR-style arm: body points at cos 0.69 to x_d",
+    ("mobile_ur", "lift"): "UR-style arm: the elbow rises 1 cm",
     ("mobile_ur", "pull_down"): "UR-style arm: body points at cos 0.70",
 }
 
@@ -223,3 +224,17 @@ def test_unreachable_x_f_is_a_failed_status(problems):
     assert not dut.success
     assert "x_f unreachable" in dut.status
     assert dut.knots.shape[0] == 0
+
+
+def test_far_candidates_are_not_used(problems):
+    """With max_candidate_distance, IK candidates farther from q_reference
+    than that (in any joint) are skipped: only the supplied one is left
+    when the limit is tiny, and every candidate is within a loose one."""
+    problem = dc.replace(problems["lift"], max_candidate_distance=1e-6)
+    dut = mut.PlanAttempt(problem)
+    assert dut.success and dut.seeds_tried == 1
+    assert dut.xi_0_source == "supplied_0"
+    loose = mut.PlanAttempt(
+        dc.replace(problems["lift"], max_candidate_distance=1.5)
+    )
+    assert np.max(np.abs(loose.xi_0 - problem.q_reference)) <= 1.5 + 1e-9

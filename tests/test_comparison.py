@@ -7,7 +7,7 @@ reproduce and why; these tests assert the ones it does.
 import numpy as np
 import pytest
 
-import incapability.diagrams.comparison as mut
+import incapability.diagrams.studies.comparison as mut
 from incapability.diagrams.planning import MakeAttemptProblem
 from incapability.models.scenario import LoadScenario
 

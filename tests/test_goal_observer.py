@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-import incapability.systems.goal_observer as mut
+import incapability.diagrams.studies.goal_observer as mut
 from incapability.diagrams.planning import MakeAttemptProblem
 from incapability.models.scenario import BuiltinTaskNames, LoadScenario
 from incapability.systems.attempt_optimization import PlanAttempt

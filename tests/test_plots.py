@@ -6,15 +6,19 @@ import matplotlib.image
 import numpy as np
 import pytest
 
-import incapability.diagrams.plots as mut
-from incapability.diagrams.reaction import ReactionLog, SimulateReaction
+import incapability.diagrams.outputs.plots as mut
+from incapability.diagrams.outputs.reaction_log import (
+    LoadLog,
+    ReactionRunToJson,
+)
+from incapability.diagrams.reaction_run import RunReaction
 from incapability.models.scenario import LoadScenario
 
 
 @pytest.fixture(scope="module")
 def log():
     scenario = LoadScenario("pull_down")
-    return ReactionLog(scenario, *SimulateReaction(scenario))
+    return ReactionRunToJson(RunReaction(scenario))
 
 
 def _Image(png: bytes, path):
@@ -40,6 +44,36 @@ def test_body_paths(log, tmp_path):
 
 def test_load_log_names_what_is_missing(tmp_path):
     path = tmp_path / "plan.json"
-    path.write_text(json.dumps({"task": "lift", "knots": []}))
-    with pytest.raises(ValueError, match="not a simulate log.*times"):
-        mut.LoadLog(path)
+    path.write_text(json.dumps({"schema_version": 2, "task": "lift"}))
+    with pytest.raises(ValueError, match="not a simulate log.*variant"):
+        LoadLog(path)
+    path.write_text(json.dumps({"schema_version": 7}))
+    with pytest.raises(ValueError, match="schema_version 7.*1, 2"):
+        LoadLog(path)
+
+
+def test_load_log_reads_both_versions(log, tmp_path):
+    assert LoadLog(_Write(tmp_path / "v2.json", log))["schema_version"] == 2
+    # A version 1 log (written before the run became one Diagram) has no
+    # robot description and is of the PR2-like robot.
+    v1 = {k: v for k, v in log.items() if not k.startswith("robot")}
+    v1["schema_version"] = 1
+    loaded = LoadLog(_Write(tmp_path / "v1.json", v1))
+    assert mut.BodyPaths(loaded, loaded["positions"][:2])["elbow"].shape == (
+        2,
+        3,
+    )
+
+
+def test_load_log_names_a_malformed_key(log, tmp_path):
+    bad = dict(log, times=log["times"][:-1])
+    with pytest.raises(ValueError, match="'object_positions' has"):
+        LoadLog(_Write(tmp_path / "bad.json", bad))
+    bad = dict(log, phases=[{"name": 3}])
+    with pytest.raises(ValueError, match="'phases' is malformed"):
+        LoadLog(_Write(tmp_path / "bad.json", bad))
+
+
+def _Write(path, log):
+    path.write_text(json.dumps(log))
+    return path

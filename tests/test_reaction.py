@@ -4,9 +4,16 @@ import logging
 
 import numpy as np
 import pytest
+from pydrake.systems.analysis import Simulator
 
 import incapability.diagrams.reaction as mut
+from incapability.diagrams.outputs.reaction_log import ReactionRunToJson
+from incapability.diagrams.reaction_run import (
+    MakeReactionRun,
+    RunReaction,
+)
 from incapability.diagrams.scene import MakePlanningScene
+from incapability.models.robot import BuiltinRobotNames
 from incapability.models.scenario import BuiltinTaskNames, LoadScenario
 from incapability.systems.attempt_optimization import AttemptOptions
 
@@ -20,16 +27,15 @@ EXPECTED_PHASES = [
 _RUNS = {}
 
 
-def Run(task, capable=False, **kwargs):
-    """Simulates once per (task, capable, kwargs) and keeps the log."""
-    key = (task, capable, repr(sorted(kwargs.items())))
+def Run(task, capable=False, robot=None, **kwargs):
+    """Simulates once per (task, capable, robot, kwargs), keeps the log."""
+    key = (task, capable, robot, repr(sorted(kwargs.items())))
     if key not in _RUNS:
-        scenario = LoadScenario(task)
+        scenario = LoadScenario(task, robot=robot)
         options = kwargs.pop("options", None) or mut.ReactionOptions()
-        reaction, context, environment = mut.SimulateReaction(
-            scenario, capable=capable, options=options, **kwargs
+        _RUNS[key] = ReactionRunToJson(
+            RunReaction(scenario, capable=capable, options=options, **kwargs)
         )
-        _RUNS[key] = mut.ReactionLog(scenario, reaction, context, environment)
     return _RUNS[key]
 
 
@@ -43,14 +49,77 @@ def _Samples(log, start, end):
 
 
 def test_smoke_diagram_builds_with_dotted_ports():
-    reaction = mut.MakeReactionDiagram(LoadScenario("lift"))
+    diagram = mut.MakeReactionDiagram(LoadScenario("pull"))
     names = [
-        reaction.diagram.get_output_port(i).get_name()
-        for i in range(reaction.diagram.num_output_ports())
+        diagram.get_output_port(i).get_name()
+        for i in range(diagram.num_output_ports())
     ]
-    for name in ("robot.state", "detector.stuck", "planner.plan"):
+    for name in (
+        "robot.state",
+        "sequencer.phase",
+        "detector.stuck",
+        "detector.diagnostics",
+        "planner.plan",
+        "lock.engaged",
+    ):
         assert name in names
-    assert reaction.diagram.get_name() == "reaction_lift"
+    assert diagram.get_input_port(0).get_name() == "lock.release"
+    assert diagram.get_name() == "reaction_pull"
+    # Nothing joins the hand to the object: the grasp is contact.
+    assert diagram.plant().num_constraints() == 0
+    context = diagram.CreateDefaultContext()
+    assert diagram.GetOutputPort("sequencer.phase").Eval(context) == "approach"
+    assert diagram.GetOutputPort("lock.engaged").Eval(context)[0] == 1.0
+
+
+def test_the_default_context_is_the_experiments_start():
+    """A bare Simulator starts where `simulate` does: the robot at q_s with
+    the gripper open, the object's variant chosen at build time."""
+    scenario = LoadScenario("lift")
+    diagram = mut.MakeReactionDiagram(scenario)
+    plant = diagram.plant()
+    context = diagram.CreateDefaultContext()
+    plant_context = plant.GetMyContextFromRoot(context)
+    q = plant.GetPositions(plant_context, diagram.task_plant.handles.robot)
+    np.testing.assert_allclose(q, diagram.nominal.Opened(diagram.nominal.q_s))
+    cup = plant.GetBodyByName(scenario.task_object.body)
+    assert cup.get_mass(plant_context) == scenario.incapable.mass
+    capable = mut.MakeReactionDiagram(scenario, capable=True)
+    cup = capable.plant().GetBodyByName(scenario.task_object.body)
+    assert (
+        cup.get_mass(
+            capable.plant().GetMyContextFromRoot(capable.CreateDefaultContext())
+        )
+        == scenario.capable.mass
+    )
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("task", TASKS)
+def test_a_plain_simulator_runs_the_same_experiment(task):
+    """Simulator(diagram).AdvanceTo(T) and nothing else: the same phases
+    and detection as `simulate` (SimulateReaction only stops it early)."""
+    log = Run(task)
+    diagram = mut.MakeReactionDiagram(LoadScenario(task))
+    simulator = Simulator(diagram)
+    simulator.AdvanceTo(log["sim_time"])
+    run = MakeReactionRun(diagram, simulator.get_context())
+    assert [p.name for p in run.phases] == EXPECTED_PHASES
+    assert [p.name for p in run.phases] == [p["name"] for p in log["phases"]]
+    assert run.detection_time == pytest.approx(log["detection_time"])
+    np.testing.assert_allclose(
+        run.ee_positions[-1], log["ee_positions"][-1], atol=1e-6
+    )
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("task", ["lift", "pull", "pull_down"])
+def test_the_grasp_holds_by_contact(task):
+    """The hand holds the cup or the handle by friction: it slips at most
+    3 mm on the object during the attempts, and the object stays put."""
+    log = Run(task)
+    assert log["max_slip_attempt"] <= 0.003
+    assert log["max_object_displacement_attempt"] <= 0.005
 
 
 @pytest.mark.slow
@@ -126,10 +195,33 @@ def test_object_giving_way_resumes_the_task():
     names = [p["name"] for p in log["phases"]]
     assert names[:4] == ["approach", "task", "plan", "attempt_1"]
     assert names[-1] == "resumed"
+    assert log["lock_release_time"] == pytest.approx(6.0)
     assert log["release_time"] is not None and log["release_time"] > 6.0
     # The door opens: the handle reaches x_d.
     assert log["final_ee_error"] <= 0.02
     assert log["max_object_displacement"] > 0.1
+
+
+@pytest.mark.slow
+def test_the_lock_gives_way_when_its_input_port_says_so():
+    """A user unlocks a live run (e.g. from a Meshcat button) through the
+    diagram's lock.release input: the robot resumes and reaches x_d."""
+    diagram = mut.MakeReactionDiagram(LoadScenario("push"))
+    simulator = Simulator(diagram)
+    context = simulator.get_mutable_context()
+    release = diagram.GetInputPort("lock.release").FixValue(context, [0.0])
+    simulator.AdvanceTo(6.0)
+    assert (
+        diagram.GetOutputPort("sequencer.phase")
+        .Eval(context)
+        .startswith(("attempt", "rewind"))
+    )
+    release.GetMutableData().set_value(np.array([1.0]))
+    simulator.AdvanceTo(12.0)
+    run = MakeReactionRun(diagram, context)
+    assert run.phases[-1].name == "resumed"
+    assert 6.0 <= run.lock_release_time <= 6.02
+    assert run.final_ee_error() <= 0.02
 
 
 @pytest.mark.slow
@@ -192,7 +284,7 @@ def test_infeasible_attempt_falls_back_to_repeated_failure():
 
 # The sensor noise of the robustness suite: on the measured positions (m),
 # the object's velocity (m/s) and the contact force (N).
-NOISE = dict(position_std=0.002, velocity_std=0.003, force_std=5.0, seed=7)
+NOISE = dict(position_std=0.002, velocity_std=0.003, force_std=5.0)
 
 
 @pytest.mark.slow
@@ -201,7 +293,7 @@ NOISE = dict(position_std=0.002, velocity_std=0.003, force_std=5.0, seed=7)
 def test_detection_under_sensor_noise(task, capable):
     from incapability.systems.stuck_detection import SensorNoise
 
-    options = mut.ReactionOptions(noise=SensorNoise(**NOISE))
+    options = mut.ReactionOptions(noise=SensorNoise(**NOISE), random_seed=7)
     log = Run(task, capable=capable, options=options)
     if capable:
         assert log["detection_time"] is None
@@ -210,3 +302,29 @@ def test_detection_under_sensor_noise(task, capable):
         assert log["detection_time"] is not None
         assert [p["name"] for p in log["phases"]][-1] == "hold"
         assert log["max_object_displacement"] < 0.005
+
+
+ROBOTS = BuiltinRobotNames()
+OTHER_ROBOTS = [r for r in ROBOTS if r != "pr2_like"]
+
+
+def _ExpressesAndSucceeds(robot, task):
+    log = Run(task, robot=robot)
+    assert [p["name"] for p in log["phases"]] == EXPECTED_PHASES, robot
+    assert log["max_object_displacement_attempt"] < 0.005
+    capable = Run(task, capable=True, robot=robot)
+    assert capable["detection_time"] is None
+    assert capable["final_ee_error"] <= 0.02
+
+
+@pytest.mark.parametrize("robot", OTHER_ROBOTS)
+@pytest.mark.parametrize("task", ["lift", "push"])
+def test_another_robot_expresses_and_succeeds(robot, task):
+    _ExpressesAndSucceeds(robot, task)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("robot", OTHER_ROBOTS)
+@pytest.mark.parametrize("task", ["pull", "pull_down", "push_sideways"])
+def test_another_robot_on_every_task(robot, task):
+    _ExpressesAndSucceeds(robot, task)

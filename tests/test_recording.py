@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from browser import Screenshot
 
-import incapability.diagrams.recording as mut
+import incapability.diagrams.outputs.recording as mut
 from incapability.models.scenario import LoadScenario
 
 # The PR2 blue of the joints in models/pr2_like.sdf (0.16, 0.32, 0.72).

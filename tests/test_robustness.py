@@ -18,7 +18,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-import incapability.diagrams.io as io
+import incapability.diagrams.outputs.io as io
 from incapability.diagrams.scene import MakePlanningScene
 from incapability.models.scenario import LoadScenario
 from incapability.systems.attempt_optimization import (
@@ -96,9 +96,9 @@ def _LiftYaml(tmp_path, replace=None, append=""):
             "field 'scene': expected an existing file",
         ),
         (
-            {"grasp: ball": "grasp: glue"},
+            {"{mass: 15.0}": "{mass: 15.0, locked: true}"},
             "",
-            "'grasp': expected one of none, ball, weld",
+            "'incapable.locked': expected no lock on a free object",
         ),
         (
             {"r_elbow_flex: -2.1": "r_elbow_fleks: -2.1"},
@@ -116,7 +116,7 @@ def _LiftYaml(tmp_path, replace=None, append=""):
         "unknown_body",
         "unknown_frame",
         "missing_scene",
-        "unknown_grasp",
+        "lock_on_free_object",
         "unknown_joint",
     ],  # fmt: skip
 )
@@ -209,7 +209,7 @@ def test_plan_attempt_succeeds_or_says_why(arm, direction, length):
 
 
 def test_busy_port_is_not_an_error():
-    from incapability.diagrams.recording import MakeMeshcat
+    from incapability.diagrams.outputs.recording import MakeMeshcat
 
     blocker = socket.socket()
     try:
@@ -305,11 +305,9 @@ def _End(log, name):
 
 @pytest.mark.slow
 def test_sixty_seconds_with_ten_repetitions():
-    from incapability.diagrams.reaction import (
-        ReactionLog,
-        ReactionOptions,
-        SimulateReaction,
-    )
+    from incapability.diagrams.outputs.reaction_log import ReactionRunToJson
+    from incapability.diagrams.reaction import ReactionOptions
+    from incapability.diagrams.reaction_run import RunReaction
     from incapability.systems.task_sequencing import SequencerOptions
 
     scenario = LoadScenario("lift")
@@ -319,7 +317,7 @@ def test_sixty_seconds_with_ten_repetitions():
         settle_time=60.0,
         max_duration=60.0,
     )
-    log = ReactionLog(scenario, *SimulateReaction(scenario, options=options))
+    log = ReactionRunToJson(RunReaction(scenario, options=options))
     names = [p["name"] for p in log["phases"]]
     assert names[-3:] == ["attempt_10", "rewind_10", "hold"]
     assert log["sim_time"] == pytest.approx(60.0)

@@ -40,7 +40,6 @@ displacement: [-0.3, 0.0, 0.0]
 base_free: true
 gripper_open: 0.03
 gripper_command: 0.01
-grasp: ball
 approach_offset: [-0.1, 0.0, 0.05]
 """
 
@@ -58,7 +57,7 @@ def test_one_of_everything():
     assert dut.task_object.limits == [-0.1, 0.4]
     assert dut.capable.damping == 5.0 and dut.incapable.locked
     assert dut.start_positions == {"torso_lift": 0.2, "r_elbow_flex": -1.0}
-    assert dut.grasp == "ball" and dut.base_free
+    assert dut.base_free
     np.testing.assert_allclose(dut.x_d, [0.4, -0.2, 0.9])
     assert dut.robot == "pr2_like"
     override = dut.per_robot["pr2_like"]
@@ -123,7 +122,6 @@ def test_load_from_file(tmp_path):
         ("x_f", [0.1, 0.2], "'x_f'"),
         ("displacement", [0.0, 0.0, 0.0], "x_d must differ from x_f"),
         ("rpy_f", [math.inf, 0, 0], "'rpy_f'"),
-        ("grasp", "glue", "one of none, ball, weld"),
         ("scene", "/no/such/scene.sdf", "an existing file"),
         ("gripper_open", math.nan, "'gripper_open'"),
         ("gripper_command", math.inf, "'gripper_command'"),

@@ -6,11 +6,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
 import incapability.systems.stuck_object_detector as mut
-from incapability.diagrams.scene import (
-    ApplyObjectVariant,
-    MakePlanningScene,
-    ObjectPose,
-)
+from incapability.diagrams.scene import MakePlanningScene
 from incapability.diagrams.task_execution import AddTaskPlant, MakeNominalTask
 from incapability.models.scenario import LoadScenario
 
@@ -20,9 +16,8 @@ def setup():
     scenario = LoadScenario("push")
     planning_scene = MakePlanningScene(scenario)
     nominal = MakeNominalTask(planning_scene, scenario)
-    X_WO = ObjectPose(planning_scene, scenario)
     builder = DiagramBuilder()
-    task_plant = AddTaskPlant(builder, scenario, capable=False, X_WO=X_WO)
+    task_plant = AddTaskPlant(builder, scenario, capable=False)
     diagram = builder.Build()
     return scenario, nominal, task_plant, diagram
 
@@ -35,9 +30,6 @@ def _Inputs(setup, *, q_robot, pressed):
     plant = task_plant.plant
     context = diagram.CreateDefaultContext()
     plant_context = plant.GetMyMutableContextFromRoot(context)
-    ApplyObjectVariant(
-        plant, plant_context, task_plant.handles, scenario.incapable
-    )
     q = np.array(q_robot)
     plant.SetPositions(plant_context, task_plant.handles.robot, q)
     if pressed:
@@ -46,8 +38,9 @@ def _Inputs(setup, *, q_robot, pressed):
             task_plant.handles.robot,
             q + np.r_[0.002, np.zeros(len(q) - 1)],
         )
-    plant.get_actuation_input_port(task_plant.handles.robot).FixValue(
-        plant_context, np.zeros(plant.num_actuators())
+    robot = task_plant.handles.robot
+    plant.get_actuation_input_port(robot).FixValue(
+        plant_context, np.zeros(plant.num_actuators(robot))
     )
     Simulator(diagram, context).AdvanceTo(plant.time_step())
     contacts = plant.get_contact_results_output_port().Eval(plant_context)
@@ -101,7 +94,8 @@ def test_pushing_a_locked_shelf_is_stuck(setup):
     assert np.linalg.norm(x_f - scenario.x_f) < 0.005
     force, lead, speed, motion = dut.GetOutputPort("diagnostics").Eval(context)
     assert force > 1.0 and lead == pytest.approx(0.03, abs=0.003)
-    assert speed == 0 and motion == 0
+    # The shelf's lock is a stiff latch (1 mm at 5 kN): it barely moves.
+    assert speed < 0.005 and motion < 0.0005
 
 
 def test_no_contact_or_no_lead_is_not_stuck(setup):

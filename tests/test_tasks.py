@@ -45,7 +45,8 @@ def test_configurations(task):
 @pytest.mark.parametrize("capable", [False, True], ids=["incapable", "capable"])
 def test_failure_is_physical(task, capable):
     """The robot holds x_f and commands the task motion at its effort
-    limits: the incapable object stays, the capable one follows."""
+    limits: the incapable object stays, the capable one follows, and a
+    grasped one does not slip out of the hand."""
     scenario = LoadScenario(task)
     result = SimulateNominalTask(scenario, capable=capable)
     moved = np.linalg.norm(result.object_displacement)
@@ -53,6 +54,11 @@ def test_failure_is_physical(task, capable):
         assert moved > 0.05
     else:
         assert moved < 0.005
+    grasped = scenario.gripper_command < scenario.gripper_open
+    if grasped:
+        # Held by friction alone: the hand slips at most 3 mm on the object
+        # while the arm pulls at its limits (or carries the light object).
+        assert result.slip <= 0.003, result.slip
 
 
 def test_max_tool_force_by_hand():

@@ -346,9 +346,23 @@ Collision geometry: primitives, except the forearm, which is a convex mesh
       <geometry><box size="0.09 0.02 0.04"/></geometry>
       <material name="ur_grey"/>
     </visual>
+    <!-- The inner half is a compliant hydroelastic pad (a contact patch
+         holds a bar or a cup by friction); the outer half point contact. -->
+    <collision name="finger_pad">
+      <origin xyz="0.045 0.005 0" rpy="0 0 0"/>
+      <geometry><box size="0.09 0.01 0.04"/></geometry>
+      <drake:proximity_properties>
+        <drake:compliant_hydroelastic/>
+        <drake:hydroelastic_modulus value="1e7"/>
+        <drake:hunt_crossley_dissipation value="5.0"/>
+        <drake:mesh_resolution_hint value="0.005"/>
+        <drake:mu_dynamic value="1.0"/>
+        <drake:mu_static value="1.0"/>
+      </drake:proximity_properties>
+    </collision>
     <collision name="finger">
-      <origin xyz="0.045 0.01 0" rpy="0 0 0"/>
-      <geometry><box size="0.09 0.02 0.04"/></geometry>
+      <origin xyz="0.045 0.015 0" rpy="0 0 0"/>
+      <geometry><box size="0.09 0.01 0.04"/></geometry>
       <drake:proximity_properties>
         <drake:mu_dynamic value="1.0"/>
         <drake:mu_static value="1.0"/>
@@ -362,7 +376,7 @@ Collision geometry: primitives, except the forearm, which is a convex mesh
     <child link="finger_left_link"/>
     <origin xyz="0.05 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-0.01" upper="0.045" effort="100" velocity="0.2"/>
+    <limit lower="-0.01" upper="0.045" effort="600" velocity="0.2"/>
     <dynamics damping="1"/>
   </joint>
 
@@ -377,9 +391,23 @@ Collision geometry: primitives, except the forearm, which is a convex mesh
       <geometry><box size="0.09 0.02 0.04"/></geometry>
       <material name="ur_grey"/>
     </visual>
+    <!-- The inner half is a compliant hydroelastic pad (a contact patch
+         holds a bar or a cup by friction); the outer half point contact. -->
+    <collision name="finger_pad">
+      <origin xyz="0.045 -0.005 0" rpy="0 0 0"/>
+      <geometry><box size="0.09 0.01 0.04"/></geometry>
+      <drake:proximity_properties>
+        <drake:compliant_hydroelastic/>
+        <drake:hydroelastic_modulus value="1e7"/>
+        <drake:hunt_crossley_dissipation value="5.0"/>
+        <drake:mesh_resolution_hint value="0.005"/>
+        <drake:mu_dynamic value="1.0"/>
+        <drake:mu_static value="1.0"/>
+      </drake:proximity_properties>
+    </collision>
     <collision name="finger">
-      <origin xyz="0.045 -0.01 0" rpy="0 0 0"/>
-      <geometry><box size="0.09 0.02 0.04"/></geometry>
+      <origin xyz="0.045 -0.015 0" rpy="0 0 0"/>
+      <geometry><box size="0.09 0.01 0.04"/></geometry>
       <drake:proximity_properties>
         <drake:mu_dynamic value="1.0"/>
         <drake:mu_static value="1.0"/>
@@ -391,7 +419,7 @@ Collision geometry: primitives, except the forearm, which is a convex mesh
     <child link="finger_right_link"/>
     <origin xyz="0.05 0 0" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="-0.01" upper="0.045" effort="100" velocity="0.2"/>
+    <limit lower="-0.01" upper="0.045" effort="600" velocity="0.2"/>
     <dynamics damping="1"/>
     <mimic joint="finger_left" multiplier="1" offset="0"/>
   </joint>

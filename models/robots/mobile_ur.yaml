@@ -42,6 +42,9 @@ gripper:
   closed: 0.0
   squeeze: -0.01
   bodies: [gripper_palm, finger_left_link, finger_right_link]
+  # SAP's implicit PD on finger_left_motor: 2 mm inside an object squeezes
+  # with 200 N (effort limit 600 N).
+  stiffness: 100000.0
 # Arm raised in front of the column, elbow up over the base, gripper
 # pointing forward (tool at about [0.47, -0.11, 0.90] in the world), open.
 # Collision-free (>= 0.03 m) in the five task scenes with the base at the
@@ -58,9 +61,7 @@ start_positions:
 # Joint stiffness, N/m or N·m/rad. Unlisted actuated joints get
 # effort / gain_error (shoulder_pan 560, shoulder_lift 700, elbow 400,
 # wrists 120 N·m/rad); the base gets base.effort / gain_error.
-gains:
-  # A command 2 cm inside an object squeezes with 70 N.
-  finger_left: 3500.0
+gains: {}
 # Adjacent links that overlap by construction are filtered in the URDF
 # (drake:collision_filter_group); nothing to add here.
 collision_filter_groups: []

@@ -30,6 +30,9 @@ gripper:
   closed: 0.0
   squeeze: 0.0
   bodies: [r_wrist_roll_link, r_gripper_l_finger_link, r_gripper_r_finger_link]
+  # SAP's implicit PD: a command 2 mm inside an object squeezes with 200 N
+  # per finger (the finger's effort limit is 600 N).
+  stiffness: 100000.0
 start_positions:
   torso_lift: 0.05
   r_shoulder_pan: -0.6
@@ -54,6 +57,3 @@ gains:
   r_forearm_roll: 150.0
   r_wrist_flex: 40.0
   r_wrist_roll: 40.0
-  # A command 2 cm inside an object squeezes with 70 N.
-  r_gripper_l_finger: 3500.0
-  r_gripper_r_finger: 3500.0

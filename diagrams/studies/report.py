@@ -12,28 +12,31 @@ from pathlib import Path
 
 import numpy as np
 
-from incapability.diagrams.comparison import RowsToMarkdown, RunComparison
-from incapability.diagrams.figures import AttemptGridPng
-from incapability.diagrams.io import WriteAtomically
-from incapability.diagrams.planning import MakeAttemptProblem
-from incapability.diagrams.plots import BodyPaths, BodyPathsPng, TimelinePng
-from incapability.diagrams.reaction import (
-    ReactionLog,
-    ReactionOptions,
-    SimulateReaction,
+from incapability.diagrams.outputs.figures import AttemptGridPng
+from incapability.diagrams.outputs.io import WriteAtomically
+from incapability.diagrams.outputs.plots import (
+    BodyPaths,
+    BodyPathsPng,
+    TimelinePng,
 )
+from incapability.diagrams.outputs.reaction_log import ReactionRunToJson
+from incapability.diagrams.planning import MakeAttemptProblem
+from incapability.diagrams.reaction import (
+    ReactionOptions,
+)
+from incapability.diagrams.reaction_run import RunReaction
+from incapability.diagrams.studies.analysis import PAPER
+from incapability.diagrams.studies.comparison import (
+    RowsToMarkdown,
+    RunComparison,
+)
+from incapability.diagrams.studies.goal_observer import CANDIDATES, InferGoal
 from incapability.models.scenario import BuiltinTaskNames, LoadScenario
 from incapability.systems.attempt_optimization import COSTS, PlanAttempt
-from incapability.systems.goal_observer import CANDIDATES, InferGoal
 from incapability.systems.similarity import DISTANCES
 from incapability.systems.task_sequencing import SequencerOptions
 
 # The paper's main study (Sec. 7), for comparison.
-PAPER = {
-    "top1": (0.95, 0.60),
-    "mean_rank": (1.05, 1.65),
-    "cause_rank": (1.98, 3.02),
-}
 
 
 def ObservedDisplacements(log: dict, prefix: str = "attempt") -> np.ndarray:
@@ -89,7 +92,7 @@ def MakeReport(
         + (" --quick" if quick else "")
         + "`. Every number is from simulation on this machine; the goal "
         "recognition is a computational observer "
-        "(`incapability.systems.goal_observer`), not people.\n",
+        "(`incapability.diagrams.studies.goal_observer`), not people.\n",
     ]
 
     # 1. Section 4.
@@ -152,9 +155,7 @@ def MakeReport(
         ):
             progress(f"goal recognition: {task}, {condition}")
             wall = time.perf_counter()
-            log = ReactionLog(
-                scenario, *SimulateReaction(scenario, baseline=baseline)
-            )
+            log = ReactionRunToJson(RunReaction(scenario, baseline=baseline))
             log["wall_s"] = time.perf_counter() - wall
             logs[task, condition] = log
             recognition[condition].append(Recognition(task, log))
@@ -191,9 +192,9 @@ def MakeReport(
             [
                 name,
                 f"{np.mean([x['correct_top'] for x in r]):.0%}",
-                f"{PAPER['top1'][index]:.0%}",
+                f"{PAPER['goal_top1'][index]:.0%}",
                 f"{np.mean([x['rank'] for x in r]):.2f}",
-                f"{PAPER['mean_rank'][index]:.2f}",
+                f"{PAPER['goal_rank'][index]:.2f}",
                 f"{np.mean([x['p_correct'] for x in r]):.2f}",
             ]
         )
@@ -244,9 +245,7 @@ def MakeReport(
                 attempt_speed=attempt, rewind_speed=rewind, repetitions=n
             )
         )
-        log = ReactionLog(
-            scenario, *SimulateReaction(scenario, options=options)
-        )
+        log = ReactionRunToJson(RunReaction(scenario, options=options))
         d = _Durations(log)
         r = Recognition("push", log)
         reaction = sum(

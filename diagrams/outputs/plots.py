@@ -2,8 +2,6 @@
 
 import functools
 import io
-import json
-from pathlib import Path
 
 import matplotlib
 
@@ -11,12 +9,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from incapability.diagrams.figures import ViewAxes  # noqa: E402
-from incapability.models import InputError  # noqa: E402
+from incapability.diagrams.outputs.figures import ViewAxes  # noqa: E402
 from incapability.models.robot import LoadRobotConfig  # noqa: E402
 from incapability.systems.robot_model import MakeRobotOnlyModel  # noqa: E402
 
-LOG_KEYS = ("times", "phases", "detector", "object_positions", "positions")
 _PHASE_COLOURS = {
     "approach": "0.92",
     "task": "#dbe9f6",
@@ -26,20 +22,6 @@ _PHASE_COLOURS = {
     "hold": "0.85",
     "resumed": "#e5d8f0",
 }
-
-
-def LoadLog(path) -> dict:
-    """Reads a simulate log, checking the keys the plots need."""
-    try:
-        log = json.loads(Path(path).read_text())
-    except json.JSONDecodeError as e:
-        raise InputError(f"{path}: not JSON ({e})") from None
-    missing = [k for k in LOG_KEYS if k not in log]
-    if missing:
-        raise InputError(
-            f"{path}: not a simulate log (missing {', '.join(missing)})"
-        )
-    return log
 
 
 def _Png(fig) -> bytes:

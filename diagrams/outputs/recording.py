@@ -34,12 +34,13 @@ from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import DiagramBuilder
 
-from incapability.diagrams.plots import BodyPaths
+from incapability.diagrams.outputs.camera import CameraPose
+from incapability.diagrams.outputs.plots import BodyPaths
+from incapability.diagrams.outputs.reaction_log import ReactionRunToJson
 from incapability.diagrams.reaction import (
-    ReactionLog,
     ReactionOptions,
-    SimulateReaction,
 )
+from incapability.diagrams.reaction_run import RunReaction
 from incapability.models.robot import LoadRobotConfig
 from incapability.models.scenario import Scenario
 from incapability.systems.robot_model import AddRobot
@@ -79,23 +80,6 @@ def MakeMeshcat(port: int | None = None) -> Meshcat:
     if port is not None:
         params.port = port
     return Meshcat(params)
-
-
-def CameraPose(scenario: Scenario, offset=(0.0, 0.0, 0.0), *, wide=False):
-    """Camera and target in the world: from the robot's right side and a
-    little above for motions along x or z, from behind and to the right for
-    motions along y (the paper's figures are side views)."""
-    target = 0.5 * np.asarray(scenario.x_f) + np.array([0.0, 0.0, 0.35])
-    target = target + np.asarray(offset)
-    d = np.abs(np.asarray(scenario.displacement))
-    eye = (
-        np.array([-1.7, -1.0, 0.8])
-        if d[1] > max(d[0], d[2])
-        else np.array([0.3, -1.9, 0.6])
-    )
-    if wide:
-        eye = 1.8 * eye
-    return target + eye, target
 
 
 def DrawArrow(meshcat, path, p_start, p_end, rgba, *, radius=0.012):
@@ -271,7 +255,7 @@ def RecordReaction(
     )
     logs = []
     for prefix, baseline, offset in runs:
-        reaction, context, environment = SimulateReaction(
+        run = RunReaction(
             scenario,
             capable=capable,
             options=options,
@@ -281,7 +265,7 @@ def RecordReaction(
             realtime_rate=1.0 if live else 0.0,
             should_stop=should_stop,
         )
-        log = ReactionLog(scenario, reaction, context, environment)
+        log = ReactionRunToJson(run)
         meshcat.SetTransform(f"/drake/{prefix}", RigidTransform(offset))
         # Aids are drawn in the world frame under /aids/prefix, which is
         # offset like the robot.

@@ -1,0 +1,187 @@
+"""The JSON log of a reaction run (``incapability simulate --log``).
+
+Schema version 2 (README, "The simulate log"): written from a ReactionRun.
+Version 1 logs (written before the run became one Diagram) are still read
+by ``LoadLog``; they lack the robot's description (they are of the
+PR2-like), the object's poses and the slip.
+"""
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from incapability.diagrams.reaction_run import ReactionRun
+from incapability.models import InputError
+
+LOG_SCHEMA_VERSION = 2
+READABLE_VERSIONS = (1, 2)
+
+
+def _List(a) -> list:
+    return np.asarray(a, dtype=float).tolist()
+
+
+def _OrNone(x):
+    return None if x is None or not math.isfinite(x) else float(x)
+
+
+def ReactionRunToJson(run: ReactionRun) -> dict:
+    """The documented JSON of a run (schema version 2)."""
+    return {
+        "schema_version": LOG_SCHEMA_VERSION,
+        "task": run.task,
+        "variant": run.variant,
+        "baseline": run.baseline,
+        **run.robot,
+        "times": _List(run.times),
+        "positions": _List(run.positions),
+        "commanded_positions": _List(run.commanded_positions),
+        "object_positions": _List(run.object_positions),
+        "object_poses": _List(run.object_poses),
+        "ee_positions": _List(run.ee_positions),
+        "detector": {
+            "names": list(run.diagnostic_names),
+            "values": _List(run.diagnostics),
+            "stuck": [bool(v) for v in run.stuck],
+        },
+        "detection_time": _OrNone(run.detection_time),
+        "release_time": _OrNone(run.release_time),
+        "x_f": None if run.x_f is None else _List(run.x_f),
+        "x_f_scenario": _List(run.x_f_scenario),
+        "x_d": _List(run.x_d),
+        "plans": [
+            {
+                "plan_id": p.plan_id,
+                "repetition": p.repetition,
+                "success": p.success,
+                "fallback": p.fallback,
+                "status": p.status,
+                "xi_0_source": p.xi_0_source,
+                "planning_time_s": p.planning_time_s,
+                "knots": _List(p.knots),
+            }
+            for p in run.plans
+        ],
+        "phases": [
+            {"name": p.name, "start": p.start, "end": p.end} for p in run.phases
+        ],
+        "lock_release_time": _OrNone(run.lock_release_time),
+        "max_ee_drift_attempt": _OrNone(run.max_ee_drift_attempt()),
+        "max_slip_attempt": _OrNone(run.max_slip_attempt()),
+        "max_object_displacement": run.max_object_displacement(),
+        "max_object_displacement_attempt": run.max_object_displacement(
+            attempts_only=True
+        ),
+        "final_ee_error": run.final_ee_error(),
+        "sim_time": run.sim_time,
+        "wall_time_s": run.wall_time,
+    }
+
+
+# What a reader of a log needs, by version: key -> check of its value.
+def _IsNumberList(n=None):
+    def Check(v):
+        return (
+            isinstance(v, list)
+            and (n is None or len(v) == n)
+            and all(
+                isinstance(x, (int, float)) and not isinstance(x, bool)
+                for x in v
+            )
+        )
+
+    return Check
+
+
+def _IsRows(width=None):
+    def Check(v):
+        return isinstance(v, list) and all(
+            _IsNumberList(width)(row) for row in v
+        )
+
+    return Check
+
+
+def _IsPhases(v):
+    return isinstance(v, list) and all(
+        isinstance(p, dict)
+        and isinstance(p.get("name"), str)
+        and all(
+            isinstance(p.get(k), (int, float))
+            and not isinstance(p.get(k), bool)
+            for k in ("start", "end")
+        )
+        for p in v
+    )
+
+
+def _IsDetector(v):
+    return (
+        isinstance(v, dict)
+        and _IsRows()(v.get("values"))
+        and isinstance(v.get("stuck"), list)
+        and all(isinstance(s, bool) for s in v["stuck"])
+    )
+
+
+_CHECKS = {
+    "task": lambda v: isinstance(v, str),
+    "variant": lambda v: v in ("capable", "incapable"),
+    "times": _IsNumberList(),
+    "phases": _IsPhases,
+    "detector": _IsDetector,
+    "object_positions": _IsRows(3),
+    "ee_positions": _IsRows(3),
+    "positions": _IsRows(),
+    "x_d": _IsNumberList(3),
+    "plans": lambda v: isinstance(v, list),
+}
+
+
+def ValidateLog(log, where: str) -> dict:
+    """Raises InputError naming the first key of a simulate log that is
+    missing or malformed; returns the log."""
+    if not isinstance(log, dict):
+        raise InputError(f"{where}: not a simulate log (a JSON object)")
+    version = log.get("schema_version")
+    if version not in READABLE_VERSIONS:
+        raise InputError(
+            f"{where}: schema_version {version!r}; this version of "
+            f"incapability reads simulate logs of version "
+            f"{', '.join(map(str, READABLE_VERSIONS))}"
+        )
+    for key, check in _CHECKS.items():
+        if key not in log:
+            raise InputError(f"{where}: not a simulate log (missing {key!r})")
+        if not check(log[key]):
+            raise InputError(f"{where}: key {key!r} is malformed")
+    n = len(log["times"])
+    for key in ("object_positions", "ee_positions", "positions"):
+        if len(log[key]) != n:
+            raise InputError(
+                f"{where}: key {key!r} has {len(log[key])} samples, 'times' "
+                f"has {n}"
+            )
+    if (
+        len(log["detector"]["values"]) != n
+        or len(log["detector"]["stuck"]) != n
+    ):
+        raise InputError(f"{where}: key 'detector' does not match 'times'")
+    if n == 0:
+        raise InputError(f"{where}: the log has no samples")
+    return log
+
+
+def LoadLog(path) -> dict:
+    """Reads and checks a simulate log of version 1 or 2."""
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as e:
+        raise InputError(f"{path}: cannot be read ({e})") from None
+    try:
+        log = json.loads(text)
+    except (json.JSONDecodeError, RecursionError) as e:
+        raise InputError(f"{path}: not JSON ({e})") from None
+    return ValidateLog(log, str(path))

@@ -1,0 +1,259 @@
+"""Running the reaction diagram, and the typed record of a run.
+
+``SimulateReaction(diagram)`` runs a ReactionDiagram with a plain
+``Simulator`` whose monitor ends the run once the reaction (or the task) is
+done and ``settle_time`` has passed, and polls ``should_stop`` (Ctrl-C).
+What happened is read afterwards from the context alone: the loggers'
+samples, the sequencer's phase log, the detector's memory, the planner's
+plans and the lock's release time, into a ``ReactionRun``.
+"""
+
+import dataclasses as dc
+import time
+
+import numpy as np
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import EventStatus
+
+from incapability.diagrams.reaction import (
+    MakeReactionDiagram,
+    ReactionDiagram,
+)
+from incapability.systems.reaction_planning import AttemptPlan
+from incapability.systems.task_sequencing import PhaseRecord
+
+
+@dc.dataclass
+class ReactionRun:
+    """What one run of the reaction diagram did (world frame, SI units).
+    Samples are at the loggers' period."""
+
+    task: str
+    # "incapable" or "capable".
+    variant: str
+    # None, or the baseline played ("repeated-failure").
+    baseline: str | None
+    # The robot's description, for readers of the run (RobotModel.LogFields).
+    robot: dict
+    # Sample times, s.
+    times: np.ndarray
+    # The whole plant's state per sample, (N, nq + nv).
+    plant_states: np.ndarray
+    # The robot's positions and commanded positions per sample, (N, nq_r).
+    positions: np.ndarray
+    commanded_positions: np.ndarray
+    # The end-effector, and the object point that started at x_f, (N, 3).
+    ee_positions: np.ndarray
+    object_positions: np.ndarray
+    # The object body's pose per sample, [qw qx qy qz x y z], (N, 7).
+    object_poses: np.ndarray
+    # The end-effector in the object's frame, (N, 3): its change is slip.
+    ee_in_object: np.ndarray
+    # The detector's diagnostics (DIAGNOSTICS) and stuck flag per sample.
+    diagnostic_names: list[str]
+    diagnostics: np.ndarray
+    stuck: np.ndarray
+    # The sequencer's phases (the last one ends at sim_time).
+    phases: list[PhaseRecord]
+    # Every plan the planner made, in order.
+    plans: list[AttemptPlan]
+    detection_time: float | None
+    release_time: float | None
+    # The measured failure point (None if never stuck), and the scenario's.
+    x_f: np.ndarray | None
+    x_f_scenario: np.ndarray
+    x_d: np.ndarray
+    # When the object's lock let go (None if it did not, or there is none).
+    lock_release_time: float | None
+    sim_time: float
+    wall_time: float
+
+    def reacting(self) -> np.ndarray:
+        """Mask of the samples during attempt and rewind phases."""
+        mask = np.zeros(len(self.times), dtype=bool)
+        for p in self.phases:
+            if p.name.startswith(("attempt", "rewind")):
+                mask |= (self.times >= p.start) & (self.times <= p.end)
+        return mask
+
+    def max_ee_drift_attempt(self) -> float | None:
+        """Largest distance of the end-effector from the measured x_f during
+        the attempts and rewinds, m (None without them)."""
+        mask = self.reacting()
+        if self.x_f is None or not mask.any() or self.baseline is not None:
+            return None
+        return float(
+            np.max(np.linalg.norm(self.ee_positions[mask] - self.x_f, axis=1))
+        )
+
+    def max_slip_attempt(self) -> float | None:
+        """Largest motion of the end-effector in the object's frame during
+        the attempts and rewinds, from where it was when they began, m."""
+        mask = self.reacting()
+        if not mask.any() or self.baseline is not None:
+            return None
+        inside = self.ee_in_object[mask]
+        return float(np.max(np.linalg.norm(inside - inside[0], axis=1)))
+
+    def max_object_displacement(self, *, attempts_only=False) -> float:
+        """Largest displacement of the object point that started at x_f,
+        over the run (or only during the attempts and rewinds), m."""
+        p = self.object_positions
+        if attempts_only and self.reacting().any():
+            p = p[self.reacting()]
+        return float(
+            np.max(np.linalg.norm(p - self.object_positions[0], axis=1))
+        )
+
+    def final_ee_error(self) -> float:
+        """Distance of the end-effector from x_d at the end, m."""
+        return float(np.linalg.norm(self.ee_positions[-1] - self.x_d))
+
+
+def ReactionDone(diagram: ReactionDiagram, context) -> bool:
+    """Whether the run can end: the sequencer holds (or has resumed and
+    finished the task) and ``settle_time`` has passed since."""
+    sequencer = diagram.sequencer()
+    s = sequencer.sequencer_state(sequencer.GetMyContextFromRoot(context))
+    if s.phase not in ("hold", "resumed"):
+        return False
+    done_at = (
+        s.trajectory.end_time() if s.phase == "resumed" else s.log[-1].start
+    )
+    return context.get_time() >= done_at + diagram.options.settle_time
+
+
+def SimulateReaction(
+    diagram: ReactionDiagram,
+    *,
+    should_stop=None,
+    realtime_rate: float = 0.0,
+) -> ReactionRun:
+    """Runs ``diagram`` with a plain Simulator until the reaction is done
+    (see ReactionDone) or ``options.max_duration``; returns its record.
+
+    Args:
+        should_stop: polled after every step; when it returns True the run
+            ends with KeyboardInterrupt (a Ctrl-C that lands inside a
+            solver could otherwise be taken for a solver failure).
+        realtime_rate: paces the run for live viewing (0: at full speed).
+    """
+    simulator = Simulator(diagram)
+    simulator.set_target_realtime_rate(realtime_rate)
+    stopped = []
+
+    def Monitor(context):
+        if should_stop is not None and should_stop():
+            stopped.append(True)
+            return EventStatus.ReachedTermination(diagram, "interrupted")
+        if ReactionDone(diagram, context):
+            return EventStatus.ReachedTermination(diagram, "reaction done")
+        return EventStatus.Succeeded()
+
+    simulator.set_monitor(Monitor)
+    start = time.perf_counter()
+    simulator.Initialize()
+    simulator.AdvanceTo(diagram.options.max_duration)
+    if stopped:
+        raise KeyboardInterrupt
+    return MakeReactionRun(
+        diagram,
+        simulator.get_context(),
+        wall_time=time.perf_counter() - start,
+    )
+
+
+def RunReaction(scenario, **kwargs) -> ReactionRun:
+    """MakeReactionDiagram(scenario, **kwargs) then SimulateReaction; the
+    keywords ``should_stop`` and ``realtime_rate`` go to the run."""
+    run_kwargs = {
+        k: kwargs.pop(k)
+        for k in ("should_stop", "realtime_rate")
+        if k in kwargs
+    }
+    return SimulateReaction(
+        MakeReactionDiagram(scenario, **kwargs), **run_kwargs
+    )
+
+
+def _OrNone(x) -> float | None:
+    return None if x is None or not np.isfinite(x) else float(x)
+
+
+def MakeReactionRun(
+    diagram: ReactionDiagram, context, *, wall_time: float = 0.0
+) -> ReactionRun:
+    """The record of the run that ``context`` (the diagram's root context)
+    has reached."""
+    plant = diagram.plant()
+    handles = diagram.task_plant.handles
+    robot_model = handles.robot_model
+    scenario = diagram.scenario
+    states = diagram.logger("state").FindLog(context)
+    commands = diagram.logger("command").FindLog(context)
+    diagnostics = diagram.logger("diagnostics").FindLog(context)
+    stuck = diagram.logger("stuck").FindLog(context)
+    times = states.sample_times()
+    data = states.data().T
+    scratch = plant.CreateDefaultContext()
+    body = plant.GetBodyByName(handles.object_body_name, handles.scene)
+    plant.SetPositionsAndVelocities(scratch, data[0])
+    p_BG = body.EvalPoseInWorld(scratch).inverse() @ np.asarray(scenario.x_f)
+    positions, ee, obj, poses, inside = [], [], [], [], []
+    for x in data:
+        plant.SetPositionsAndVelocities(scratch, x)
+        X_WB = body.EvalPoseInWorld(scratch)
+        p_WE = robot_model.ee_frame.CalcPoseInWorld(scratch).translation()
+        positions.append(plant.GetPositions(scratch, handles.robot))
+        ee.append(p_WE)
+        obj.append(X_WB @ p_BG)
+        poses.append(
+            np.concatenate(
+                [X_WB.rotation().ToQuaternion().wxyz(), X_WB.translation()]
+            )
+        )
+        inside.append(X_WB.inverse() @ p_WE)
+    sequencer = diagram.sequencer()
+    s = sequencer.sequencer_state(sequencer.GetMyContextFromRoot(context))
+    end = context.get_time()
+    phases = [
+        PhaseRecord(p.name, p.start, end if p.end is None else p.end)
+        for p in s.log
+    ]
+    detector = diagram.detector()
+    memory = detector.memory(detector.GetMyContextFromRoot(context))
+    planner = diagram.planner()
+    plans = planner.plans(planner.GetMyContextFromRoot(context))[1:]
+    lock = diagram.lock()
+    n_q = plant.num_positions(handles.robot)
+    return ReactionRun(
+        task=scenario.name,
+        variant="capable" if diagram.capable else "incapable",
+        baseline=diagram.options.sequencer.baseline,
+        robot=diagram.planning_scene.robot.LogFields(),
+        times=np.asarray(times),
+        plant_states=data,
+        positions=np.array(positions),
+        commanded_positions=commands.data().T[:, :n_q],
+        ee_positions=np.array(ee),
+        object_positions=np.array(obj),
+        object_poses=np.array(poses),
+        ee_in_object=np.array(inside),
+        diagnostic_names=list(detector.diagnostic_names()),
+        diagnostics=diagnostics.data().T,
+        stuck=stuck.data()[0] > 0.5,
+        phases=phases,
+        plans=plans,
+        detection_time=_OrNone(memory.detection_time),
+        release_time=_OrNone(memory.release_time),
+        x_f=None if memory.x_f is None else np.asarray(memory.x_f),
+        x_f_scenario=np.asarray(scenario.x_f, dtype=float),
+        x_d=np.asarray(scenario.x_d, dtype=float),
+        lock_release_time=(
+            None
+            if lock is None
+            else lock.ReleaseTime(lock.GetMyContextFromRoot(context))
+        ),
+        sim_time=end,
+        wall_time=wall_time,
+    )
