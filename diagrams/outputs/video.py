@@ -1,0 +1,427 @@
+"""Videos of recorded runs, rendered with Drake's VTK renderer.
+
+The study shows participants videos (Sec. 7: "in video form"). A video is
+made from a simulate log (``incapability simulate … --log``), not from a
+new simulation: the log's sampled robot positions are interpolated
+linearly to the frame times ``t_k = t_0 + k / fps``, k = 0 … ⌊T·fps⌋, so a
+run of T seconds has ⌊T·fps⌋ + 1 frames. The task object follows the log's
+``object_poses`` ([qw, qx, qy, qz, x, y, z] of its body in the world per
+sample, normalized-lerp between samples) when the log has them, and stays
+at its scene pose otherwise.
+
+The camera is the task's default view (``camera.CameraPose``: from the
+side for motions along x or z, from behind and to the right for y). Burnt
+into each frame, each optional: the phase (``approach``, ``attempt 2``, …)
+and markers at x_f (red) and x_d (green), projected with the camera's
+intrinsics (drawn on top, never occluded). With ``baseline_log`` the two
+runs play side by side (attempt | baseline), the shorter holding its last
+frame.
+
+Output by the file's suffix: ``.mp4`` (H.264, yuv420p, plays in browsers)
+or ``.gif``, written through a temporary file and renamed.
+"""
+
+import dataclasses as dc
+import logging
+import os
+import tempfile
+from fractions import Fraction
+from pathlib import Path
+
+import numpy as np
+from pydrake.common.eigen_geometry import AngleAxis, Quaternion
+from pydrake.geometry import (
+    ClippingRange,
+    ColorRenderCamera,
+    MakeRenderEngineVtk,
+    RenderCameraCore,
+    RenderEngineVtkParams,
+)
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.sensors import CameraInfo
+
+from incapability.diagrams.outputs.camera import CameraPose
+from incapability.diagrams.scene import AddRobotAndScene, FinalizeTaskPlant
+from incapability.models import InputError
+from incapability.models.scenario import Scenario
+
+_LOG = logging.getLogger(__name__)
+RENDERER = "vtk"
+# Vertical field of view of the camera, rad.
+FOV_Y = np.pi / 4
+_X_F_RGB = (220, 30, 30)
+_X_D_RGB = (30, 170, 60)
+
+
+@dc.dataclass
+class RunFrames:
+    """A log resampled at the frame times."""
+
+    times: np.ndarray
+    # (F, n) robot positions.
+    positions: np.ndarray
+    # (F, 7) [qw, qx, qy, qz, x, y, z] of the object, or None.
+    object_poses: np.ndarray | None
+    # Phase name at each frame ("" before the first phase).
+    phases: list[str]
+
+
+def FrameCount(duration: float, fps: float) -> int:
+    """⌊T · fps⌋ + 1 frames for a run of ``duration`` seconds."""
+    return int(np.floor(duration * fps + 1e-9)) + 1
+
+
+def _Check(log: dict, where: str = "log"):
+    for key in ("times", "positions", "phases"):
+        if key not in log:
+            raise InputError(f"{where}: no field {key!r}")
+    t, q = np.asarray(log["times"], float), np.asarray(log["positions"], float)
+    if t.ndim != 1 or len(t) < 2 or q.ndim != 2 or len(q) != len(t):
+        raise InputError(
+            f"{where}: 'times' and 'positions' must be samples of equal "
+            f"number (at least 2), got {t.shape} and {q.shape}"
+        )
+    if np.any(np.diff(t) < 0):
+        raise InputError(f"{where}: 'times' must not decrease")
+
+
+def ResampleRun(log: dict, *, times: np.ndarray) -> RunFrames:
+    """The log at ``times`` (clamped to the run): linear interpolation of
+    positions, normalized lerp of object orientations."""
+    _Check(log)
+    t = np.asarray(log["times"], float)
+    q = np.asarray(log["positions"], float)
+    positions = np.column_stack(
+        [np.interp(times, t, q[:, j]) for j in range(q.shape[1])]
+    )
+    poses = None
+    if log.get("object_poses"):
+        raw = np.asarray(log["object_poses"], float)
+        # Keep consecutive quaternions in one hemisphere before blending.
+        for k in range(1, len(raw)):
+            if raw[k, :4] @ raw[k - 1, :4] < 0:
+                raw[k, :4] *= -1
+        poses = np.column_stack(
+            [np.interp(times, t, raw[:, j]) for j in range(7)]
+        )
+        poses[:, :4] /= np.linalg.norm(poses[:, :4], axis=1, keepdims=True)
+    phases = []
+    for time in times:
+        name = ""
+        for p in log["phases"]:
+            if p["start"] <= time + 1e-9:
+                name = p["name"]
+        phases.append(name)
+    return RunFrames(np.asarray(times), positions, poses, phases)
+
+
+def LookAt(eye, target) -> RigidTransform:
+    """X_WC of a camera at ``eye`` looking at ``target``, world z up
+    (Drake's camera frame: +z forward, +x right, +y down)."""
+    z = np.asarray(target, float) - np.asarray(eye, float)
+    z /= np.linalg.norm(z)
+    x = np.cross(z, [0.0, 0.0, 1.0])
+    x /= np.linalg.norm(x)
+    y = np.cross(z, x)
+    return RigidTransform(RotationMatrix(np.column_stack([x, y, z])), eye)
+
+
+def Project(info: CameraInfo, X_WC: RigidTransform, p_W) -> tuple | None:
+    """Pixel (u, v) of the world point ``p_W``, None behind the camera."""
+    p_C = X_WC.inverse() @ np.asarray(p_W, float)
+    if p_C[2] <= 1e-6:
+        return None
+    u = info.focal_x() * p_C[0] / p_C[2] + info.center_x()
+    v = info.focal_y() * p_C[1] / p_C[2] + info.center_y()
+    return float(u), float(v)
+
+
+class SceneRenderer:
+    """The robot and the task scene in a plant with a VTK renderer; renders
+    colour images of given robot positions and object poses.
+
+    Args:
+        scenario: the task (its robot is the one drawn).
+    """
+
+    def __init__(self, *, scenario: Scenario):
+        builder = DiagramBuilder()
+        plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
+        handles = AddRobotAndScene(plant, scenario)
+        FinalizeTaskPlant(plant, scene_graph, handles)
+        scene_graph.AddRenderer(
+            RENDERER, MakeRenderEngineVtk(RenderEngineVtkParams())
+        )
+        self._diagram = builder.Build()
+        self._context = self._diagram.CreateDefaultContext()
+        self._plant, self._scene_graph = plant, scene_graph
+        self._plant_context = plant.GetMyMutableContextFromRoot(self._context)
+        self._sg_context = scene_graph.GetMyContextFromRoot(self._context)
+        self._robot = handles.robot
+        self._body = plant.GetBodyByName(
+            handles.object_body_name, handles.scene
+        )
+        self._joint = (
+            plant.GetJointByName(
+                handles.object_joint_name, self._body.model_instance()
+            )
+            if handles.object_joint_name
+            else None
+        )
+        self._default_positions = plant.GetPositions(self._plant_context)
+        self.num_robot_positions = plant.num_positions(self._robot)
+        # The robot's default positions, in the order a log keeps them.
+        self.default_robot_positions = plant.GetPositions(
+            self._plant_context, self._robot
+        )
+
+    def _SetObject(self, pose):
+        X_WB = RigidTransform(Quaternion(pose[:4]), pose[4:])
+        ctx, plant = self._plant_context, self._plant
+        if self._joint is None:
+            plant.SetFreeBodyPose(ctx, self._body, X_WB)
+            return
+        # A 1-DoF joint: the coordinate that puts the body at X_WB, from the
+        # body's motion per unit of the coordinate.
+        X0 = self._PoseAt(0.0)
+        X1 = self._PoseAt(0.1)
+        if self._joint.type_name() == "prismatic":
+            d = X1.translation() - X0.translation()
+            value = float((X_WB.translation() - X0.translation()) @ d) / (
+                0.1 * (d @ d)
+            )
+        else:
+            a_B = AngleAxis((X0.rotation().inverse() @ X1.rotation()).matrix())
+            rel = AngleAxis(
+                (X0.rotation().inverse() @ X_WB.rotation()).matrix()
+            )
+            value = rel.angle() * np.sign(rel.axis() @ a_B.axis())
+        self._SetJoint(value)
+
+    def _SetJoint(self, value: float):
+        q = self._plant.GetPositions(self._plant_context)
+        q[self._joint.position_start()] = value
+        self._plant.SetPositions(self._plant_context, q)
+
+    def _PoseAt(self, value) -> RigidTransform:
+        self._SetJoint(value)
+        return self._plant.EvalBodyPoseInWorld(self._plant_context, self._body)
+
+    def Render(
+        self, *, q, object_pose, size, X_WC: RigidTransform
+    ) -> np.ndarray:
+        """An (h, w, 3) uint8 image of robot positions ``q`` (the robot's
+        position order) with the object at ``object_pose`` (None: the
+        scene's pose)."""
+        q = np.asarray(q, float)
+        if q.size != self.num_robot_positions:
+            raise InputError(
+                f"log: {q.size} robot positions per sample; the robot has "
+                f"{self.num_robot_positions}"
+            )
+        self._plant.SetPositions(self._plant_context, self._default_positions)
+        self._plant.SetPositions(self._plant_context, self._robot, q)
+        if object_pose is not None:
+            self._SetObject(object_pose)
+        camera = ColorRenderCamera(
+            RenderCameraCore(
+                RENDERER,
+                CameraInfo(int(size[0]), int(size[1]), FOV_Y),
+                ClippingRange(0.05, 30.0),
+                RigidTransform(),
+            ),
+            False,
+        )
+        query = self._scene_graph.get_query_output_port().Eval(self._sg_context)
+        image = query.RenderColorImage(
+            camera, self._scene_graph.world_frame_id(), X_WC
+        )
+        return np.array(image.data[:, :, :3], dtype=np.uint8)
+
+
+def _Font(height: int):
+    from PIL import ImageFont
+
+    try:
+        return ImageFont.load_default(size=max(12, height // 22))
+    except (TypeError, OSError):
+        return ImageFont.load_default()
+
+
+def Annotate(
+    image: np.ndarray,
+    *,
+    caption: str | None,
+    markers: list[tuple[tuple[float, float], tuple[int, int, int]]],
+) -> np.ndarray:
+    """Draws ``caption`` (top left, on a dark box) and disc ``markers``
+    ((u, v), rgb) onto a copy of ``image``."""
+    from PIL import Image, ImageDraw
+
+    h = image.shape[0]
+    picture = Image.fromarray(image)
+    draw = ImageDraw.Draw(picture)
+    r = max(3, h // 80)
+    for (u, v), rgb in markers:
+        draw.ellipse(
+            [u - r, v - r, u + r, v + r], fill=rgb, outline=(255, 255, 255)
+        )
+    if caption:
+        font = _Font(h)
+        pad = max(3, h // 90)
+        box = draw.textbbox((2 * pad, 2 * pad), caption, font=font)
+        draw.rectangle(
+            [box[0] - pad, box[1] - pad, box[2] + pad, box[3] + pad],
+            fill=(20, 20, 20),
+        )
+        draw.text((2 * pad, 2 * pad), caption, fill=(255, 255, 255), font=font)
+    return np.asarray(picture)
+
+
+def _PhaseCaption(label: str, phase: str) -> str:
+    text = phase.replace("_", " ")
+    return f"{label}: {text}" if label else text
+
+
+def RunVideoFrames(
+    *,
+    log: dict,
+    scenario: Scenario,
+    fps: float = 30.0,
+    size=(1280, 720),
+    caption: bool = True,
+    markers: bool = True,
+    baseline_log: dict | None = None,
+    renderer: SceneRenderer | None = None,
+):
+    """Yields the frames of the video, (h, w, 3) uint8 (module doc)."""
+    w, h = int(size[0]), int(size[1])
+    logs = [log] if baseline_log is None else [log, baseline_log]
+    labels = [""] if baseline_log is None else ["attempt", "baseline"]
+    for k, run in enumerate(logs):
+        _Check(run, where=f"log {k + 1}")
+    renderer = renderer or SceneRenderer(scenario=scenario)
+    widths = [w] if len(logs) == 1 else [w // 2, w - w // 2]
+    eye, target = CameraPose(scenario, wide=len(logs) > 1)
+    X_WC = LookAt(eye, target)
+    t0 = min(float(r["times"][0]) for r in logs)
+    t1 = max(float(r["times"][-1]) for r in logs)
+    times = t0 + np.arange(FrameCount(t1 - t0, fps)) / fps
+    runs = [ResampleRun(r, times=times) for r in logs]
+    goals = []
+    for run, width in zip(logs, widths, strict=True):
+        info = CameraInfo(width, h, FOV_Y)
+        marks = []
+        if markers:
+            for key, rgb in (("x_f", _X_F_RGB), ("x_d", _X_D_RGB)):
+                p = run.get(key) or (
+                    run.get("x_f_scenario") if key == "x_f" else None
+                )
+                uv = Project(info, X_WC, p) if p is not None else None
+                if uv is not None:
+                    marks.append((uv, rgb))
+        goals.append(marks)
+    for i in range(len(times)):
+        panes = []
+        for run, width, label, marks in zip(
+            runs, widths, labels, goals, strict=True
+        ):
+            image = renderer.Render(
+                q=run.positions[i],
+                object_pose=None
+                if run.object_poses is None
+                else run.object_poses[i],
+                size=(width, h),
+                X_WC=X_WC,
+            )
+            text = _PhaseCaption(label, run.phases[i]) if caption else None
+            if text or marks:
+                image = Annotate(image, caption=text, markers=marks)
+            panes.append(image)
+        yield np.concatenate(panes, axis=1) if len(panes) > 1 else panes[0]
+
+
+def EncodeVideo(frames, *, out, fps: float, size) -> Path:
+    """Encodes ``frames`` into ``out`` (.mp4: H.264 yuv420p; .gif) through
+    a temporary file beside it; returns the path."""
+    import av
+
+    out = Path(out).resolve()
+    suffix = out.suffix.lower()
+    if suffix not in (".mp4", ".gif"):
+        raise InputError(f"{out}: the video must end in .mp4 or .gif")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(
+        prefix=f".{out.stem}.", suffix=suffix, dir=out.parent
+    )
+    os.close(fd)
+    try:
+        if suffix == ".mp4":
+            container = av.open(
+                tmp, mode="w", format="mp4", options={"movflags": "faststart"}
+            )
+            stream = container.add_stream(
+                "libx264", rate=Fraction(fps).limit_denominator(1001)
+            )
+            stream.pix_fmt = "yuv420p"
+            stream.options = {"crf": "23", "preset": "veryfast"}
+        else:
+            container = av.open(tmp, mode="w", format="gif")
+            stream = container.add_stream(
+                "gif", rate=Fraction(fps).limit_denominator(1001)
+            )
+            stream.pix_fmt = "rgb8"
+        stream.width, stream.height = int(size[0]), int(size[1])
+        count = 0
+        for image in frames:
+            frame = av.VideoFrame.from_ndarray(image, format="rgb24")
+            for packet in stream.encode(frame):
+                container.mux(packet)
+            count += 1
+        for packet in stream.encode():
+            container.mux(packet)
+        container.close()
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
+        os.replace(tmp, out)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    _LOG.info("wrote %s (%d frames)", out, count)
+    return out
+
+
+def RenderRunVideo(
+    *,
+    log: dict,
+    scenario: Scenario,
+    out,
+    fps: float = 30.0,
+    size=(1280, 720),
+    caption: bool = True,
+    markers: bool = True,
+    baseline_log: dict | None = None,
+    renderer: SceneRenderer | None = None,
+) -> Path:
+    """Renders the run ``log`` (and ``baseline_log`` beside it) into
+    ``out`` (.mp4 or .gif); see the module doc. ``renderer`` reuses a
+    SceneRenderer of the same scenario across videos."""
+    w, h = int(size[0]), int(size[1])
+    if w < 16 or h < 16 or w % 2 or h % 2:
+        raise InputError(f"video size {w}x{h}: expected even numbers ≥ 16")
+    if fps <= 0:
+        raise InputError(f"video fps {fps}: expected a positive number")
+    frames = RunVideoFrames(
+        log=log,
+        scenario=scenario,
+        fps=fps,
+        size=(w, h),
+        caption=caption,
+        markers=markers,
+        baseline_log=baseline_log,
+        renderer=renderer,
+    )
+    return EncodeVideo(frames, out=out, fps=fps, size=(w, h))

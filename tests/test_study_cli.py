@@ -1,0 +1,71 @@
+"""`incapability study make` and `video` from the command line, on a small
+smoke size: the stimuli are the runs they show."""
+
+import json
+import subprocess
+import sys
+
+import av
+import numpy as np
+import pytest
+
+from incapability.diagrams.studies.report import ObservedDisplacements
+
+
+def _Run(*args, timeout=600):
+    return subprocess.run(
+        [sys.executable, "-m", "incapability.diagrams.cli", *args],
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+    )
+
+
+@pytest.mark.slow
+def test_study_make_writes_a_video_and_a_log_per_condition(tmp_path):
+    out = tmp_path / "study"
+    result = _Run(
+        "study",
+        "make",
+        "--tasks",
+        "push",
+        "--out",
+        str(out),
+        "--size",
+        "96x64",
+        "--fps",
+        "4",
+    )
+    assert result.returncode == 0, result.stderr
+    study = json.loads((out / "study.json").read_text())
+    assert study["conditions"] == ["expressive", "repeated-failure"]
+    html = (out / "index.html").read_text()
+    for condition in ("expressive", "repeated-failure"):
+        assert f"videos/push_{condition}.mp4" in html
+        log = json.loads((out / "logs" / f"push_{condition}.json").read_text())
+        with av.open(str(out / "videos" / f"push_{condition}.mp4")) as video:
+            frames = list(video.decode(video=0))
+        # One frame per 1/4 s of the run the log records (± 1).
+        assert abs(len(frames) - 4 * log["sim_time"]) <= 1.5
+        assert (frames[0].width, frames[0].height) == (96, 64)
+    # The two conditions are different runs: the attempt moves the body
+    # along the push (+x), the baseline does not.
+    expressive, baseline = (
+        ObservedDisplacements(
+            json.loads((out / "logs" / f"push_{c}.json").read_text())
+        )
+        for c in ("expressive", "repeated-failure")
+    )
+    assert expressive[0, 0] > 0.05
+    assert not np.allclose(expressive, baseline)
+
+
+def test_unknown_condition_and_bad_size_are_usage_errors(tmp_path):
+    result = _Run(
+        "study", "make", "--conditions", "gentle", "--out", str(tmp_path)
+    )
+    assert result.returncode == 2, result.stderr
+    assert "unknown condition 'gentle'" in result.stderr
+    result = _Run("video", "lift", "--size", "big", "--out", "x.mp4")
+    assert result.returncode == 2 and "WIDTHxHEIGHT" in result.stderr
+    assert "Traceback" not in result.stderr
