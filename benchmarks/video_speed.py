@@ -53,13 +53,14 @@ def _Log(logs: Path, task: str, condition: str) -> dict | None:
 
 
 def _Cut(log: dict, seconds: float) -> dict:
+    """The first ``seconds`` of a log (every per-sample key)."""
     t = np.asarray(log["times"])
     keep = t <= t[0] + seconds
-    return dict(
-        log,
-        times=list(t[keep]),
-        positions=np.asarray(log["positions"])[keep].tolist(),
-    )
+    cut = dict(log, times=list(t[keep]))
+    for key in ("positions", "object_poses"):
+        if log.get(key):
+            cut[key] = np.asarray(log[key])[keep].tolist()
+    return cut
 
 
 def main():

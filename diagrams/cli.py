@@ -216,17 +216,8 @@ def _SimulateUntilDone(args, interrupt) -> int:
     defaults = (
         LoadReactionOptions(args.options) if args.options else ReactionOptions()
     )
-    if args.repetitions < 1:
-        raise ScenarioError("--repetitions: expected at least 1")
     options = dc.replace(
-        defaults,
-        sequencer=dc.replace(
-            defaults.sequencer,
-            repetitions=args.repetitions,
-            baseline=args.baseline,
-            attempt_speed=args.attempt_speed,
-            rewind_speed=args.rewind_speed,
-        ),
+        _RunOptions(args, defaults, args.baseline),
         give_way_time=args.give_way,
     )
     if args.record or args.meshcat:
@@ -340,6 +331,40 @@ def _Report(args) -> int:
     return 0
 
 
+def _AddRunOptions(p):
+    """The options of a reaction run that simulate and video share."""
+    p.add_argument("--capable", action="store_true", help="the capable variant")
+    p.add_argument(
+        "--baseline",
+        choices=BASELINES,
+        default=None,
+        help="play the repeated-failure baseline instead of the attempt",
+    )
+    p.add_argument(
+        "--repetitions", type=int, default=3, help="attempt repetitions N"
+    )
+    p.add_argument("--attempt-speed", choices=SPEED_NAMES, default="fast")
+    p.add_argument("--rewind-speed", choices=SPEED_NAMES, default="moderate")
+
+
+def _RunOptions(args, defaults, baseline):
+    """``defaults`` with the sequencer options of _AddRunOptions."""
+    import dataclasses as dc
+
+    if args.repetitions < 1:
+        raise ScenarioError("--repetitions: expected at least 1")
+    return dc.replace(
+        defaults,
+        sequencer=dc.replace(
+            defaults.sequencer,
+            repetitions=args.repetitions,
+            baseline=baseline,
+            attempt_speed=args.attempt_speed,
+            rewind_speed=args.rewind_speed,
+        ),
+    )
+
+
 def _Size(text: str) -> tuple[int, int]:
     try:
         width, height = (int(v) for v in text.lower().split("x"))
@@ -351,7 +376,6 @@ def _Size(text: str) -> tuple[int, int]:
 
 
 def _Video(args) -> int:
-    import dataclasses as dc
 
     from incapability.diagrams.outputs.reaction_log import ReactionRunToJson
     from incapability.diagrams.outputs.video import RenderRunVideo
@@ -360,21 +384,9 @@ def _Video(args) -> int:
 
     scenario = LoadScenario(args.task, robot=args.robot)
     size = _Size(args.size)
-    defaults = ReactionOptions()
-    if args.repetitions < 1:
-        raise ScenarioError("--repetitions: expected at least 1")
 
     def Log(baseline):
-        options = dc.replace(
-            defaults,
-            sequencer=dc.replace(
-                defaults.sequencer,
-                repetitions=args.repetitions,
-                baseline=baseline,
-                attempt_speed=args.attempt_speed,
-                rewind_speed=args.rewind_speed,
-            ),
-        )
+        options = _RunOptions(args, ReactionOptions(), baseline)
         return ReactionRunToJson(
             RunReaction(scenario, capable=args.capable, options=options)
         )
@@ -509,18 +521,7 @@ def MakeParser() -> argparse.ArgumentParser:
         "simulate", help="simulate a task and the robot's reaction"
     )
     p.add_argument("task", help=task_help)
-    p.add_argument("--capable", action="store_true", help="the capable variant")
-    p.add_argument(
-        "--baseline",
-        choices=BASELINES,
-        default=None,
-        help="play the repeated-failure baseline instead of the attempt",
-    )
-    p.add_argument(
-        "--repetitions", type=int, default=3, help="attempt repetitions N"
-    )
-    p.add_argument("--attempt-speed", choices=SPEED_NAMES, default="fast")
-    p.add_argument("--rewind-speed", choices=SPEED_NAMES, default="moderate")
+    _AddRunOptions(p)
     p.add_argument(
         "--give-way",
         type=float,
@@ -565,21 +566,12 @@ def MakeParser() -> argparse.ArgumentParser:
     )
     p.add_argument("task", help=task_help)
     p.add_argument("--out", required=True, help="output .mp4 or .gif")
-    p.add_argument("--capable", action="store_true", help="the capable variant")
-    p.add_argument(
-        "--baseline",
-        choices=BASELINES,
-        default=None,
-        help="play the repeated-failure baseline instead of the attempt",
-    )
+    _AddRunOptions(p)
     p.add_argument(
         "--side-by-side",
         action="store_true",
         help="the attempt and the repeated-failure baseline side by side",
     )
-    p.add_argument("--repetitions", type=int, default=3, help="repetitions N")
-    p.add_argument("--attempt-speed", choices=SPEED_NAMES, default="fast")
-    p.add_argument("--rewind-speed", choices=SPEED_NAMES, default="moderate")
     p.add_argument("--fps", type=float, default=30.0, help="frames per second")
     p.add_argument(
         "--size", default="1280x720", help="WIDTHxHEIGHT (default 1280x720)"

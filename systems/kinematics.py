@@ -10,7 +10,10 @@ import numpy as np
 from pydrake.math import RotationMatrix
 from pydrake.multibody.inverse_kinematics import InverseKinematics
 from pydrake.multibody.tree import JacobianWrtVariable
-from pydrake.solvers import SnoptSolver, Solve
+from pydrake.solvers import SnoptSolver, Solve, SolverOptions
+
+# SNOPT's major iteration limit for one IK solve.
+IK_MAX_ITERATIONS = 100
 
 
 @dc.dataclass
@@ -94,7 +97,17 @@ def SolveIk(planning_scene, context, problem: IkProblem) -> IkResult:
     upper = plant.GetPositionUpperLimits()
     prog.SetInitialGuess(q, np.clip(seed, lower, upper))
     solver = SnoptSolver()
-    result = solver.Solve(prog) if solver.available() else Solve(prog)
+    if solver.available():
+        # A solvable IK converges in a few dozen major iterations; an
+        # infeasible one otherwise runs to SNOPT's default limit (2.3 s on
+        # a mesh-collision robot, the whole plan's time).
+        options = SolverOptions()
+        options.SetOption(
+            solver.solver_id(), "Major iterations limit", IK_MAX_ITERATIONS
+        )
+        result = solver.Solve(prog, None, options)
+    else:
+        result = Solve(prog)
     if not result.is_success():
         names = result.GetInfeasibleConstraintNames(prog)
         return IkResult(

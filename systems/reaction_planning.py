@@ -56,6 +56,12 @@ class AttemptPlan:
     # Where ξ_0 came from ("supplied_0" is the measured configuration).
     xi_0_source: str = ""
 
+    def __deepcopy__(self, memo):
+        # Immutable by convention: updates build new values (dc.replace,
+        # copy.copy), so the copies Drake makes of abstract state need not
+        # copy this one (deep copies were a quarter of a run's wall time).
+        return self
+
 
 def _Transition(planning_scene, q_from, q_to, x_f, min_distance, steps=6):
     """Knots from q_from to q_to with the tool at x_f at each (IK of the

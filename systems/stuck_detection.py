@@ -110,6 +110,12 @@ class DetectorMemory:
     object_speed: float = 0.0
     object_motion: float = 0.0
 
+    def __deepcopy__(self, memo):
+        # Immutable by convention: UpdateDetector returns a new memory
+        # (dc.replace, new arrays), so the copies Drake makes of abstract
+        # state need not copy this one.
+        return self
+
 
 def AddNoise(obs: DetectorObservation, noise: SensorNoise, index: int):
     """``obs`` as a noisy sensor would report it at update ``index``."""

@@ -143,6 +143,12 @@ class SequencerState:
     baseline: bool = False
     log: list[PhaseRecord] = dc.field(default_factory=list)
 
+    def __deepcopy__(self, memo):
+        # Immutable by convention: updates build new values (dc.replace,
+        # copy.copy), so the copies Drake makes of abstract state need not
+        # copy this one (deep copies were a quarter of a run's wall time).
+        return self
+
 
 @dc.dataclass
 class SequencerInputs:

@@ -1,5 +1,6 @@
 """Writing output files so that an interrupted run never leaves half a file."""
 
+import contextlib
 import json
 import math
 import os
@@ -7,25 +8,19 @@ import tempfile
 from pathlib import Path
 
 
-def WriteAtomically(path: str | os.PathLike, data: str | bytes) -> Path:
-    """Writes ``data`` to a temporary file beside ``path``, then renames it.
-
-    Missing parent directories are created. Returns the absolute path.
-    """
+@contextlib.contextmanager
+def AtomicPath(path: str | os.PathLike, suffix: str = ""):
+    """Yields a temporary path beside ``path`` to write to; on success it
+    gets the usual permissions and is renamed to ``path``, on any error or
+    interrupt it is removed. Missing parent directories are created."""
     path = Path(path).resolve()
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    fd, tmp = tempfile.mkstemp(
+        prefix=f".{path.name}.", suffix=suffix, dir=path.parent
+    )
+    os.close(fd)
     try:
-        mode, kwargs = (
-            ("wb", {})
-            if isinstance(data, bytes)
-            else (
-                "w",
-                {"encoding": "utf-8"},
-            )
-        )
-        with os.fdopen(fd, mode, **kwargs) as f:
-            f.write(data)
+        yield Path(tmp)
         # mkstemp makes the file private; give it the usual permissions.
         umask = os.umask(0)
         os.umask(umask)
@@ -34,7 +29,17 @@ def WriteAtomically(path: str | os.PathLike, data: str | bytes) -> Path:
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
-    return path
+
+
+def WriteAtomically(path: str | os.PathLike, data: str | bytes) -> Path:
+    """Writes ``data`` to a temporary file beside ``path``, then renames it
+    (see AtomicPath). Returns the absolute path."""
+    with AtomicPath(path) as tmp:
+        if isinstance(data, bytes):
+            tmp.write_bytes(data)
+        else:
+            tmp.write_text(data, encoding="utf-8")
+    return Path(path).resolve()
 
 
 def FiniteOrNone(x):

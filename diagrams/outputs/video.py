@@ -23,8 +23,6 @@ or ``.gif``, written through a temporary file and renamed.
 
 import dataclasses as dc
 import logging
-import os
-import tempfile
 from fractions import Fraction
 from pathlib import Path
 
@@ -43,6 +41,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.sensors import CameraInfo
 
 from incapability.diagrams.outputs.camera import CameraPose
+from incapability.diagrams.outputs.io import AtomicPath
 from incapability.diagrams.scene import AddRobotAndScene, FinalizeTaskPlant
 from incapability.models import InputError
 from incapability.models.scenario import Scenario
@@ -352,15 +351,13 @@ def EncodeVideo(frames, *, out, fps: float, size) -> Path:
     suffix = out.suffix.lower()
     if suffix not in (".mp4", ".gif"):
         raise InputError(f"{out}: the video must end in .mp4 or .gif")
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(
-        prefix=f".{out.stem}.", suffix=suffix, dir=out.parent
-    )
-    os.close(fd)
-    try:
+    with AtomicPath(out, suffix=suffix) as tmp:
         if suffix == ".mp4":
             container = av.open(
-                tmp, mode="w", format="mp4", options={"movflags": "faststart"}
+                str(tmp),
+                mode="w",
+                format="mp4",
+                options={"movflags": "faststart"},
             )
             stream = container.add_stream(
                 "libx264", rate=Fraction(fps).limit_denominator(1001)
@@ -368,28 +365,23 @@ def EncodeVideo(frames, *, out, fps: float, size) -> Path:
             stream.pix_fmt = "yuv420p"
             stream.options = {"crf": "23", "preset": "veryfast"}
         else:
-            container = av.open(tmp, mode="w", format="gif")
+            container = av.open(str(tmp), mode="w", format="gif")
             stream = container.add_stream(
                 "gif", rate=Fraction(fps).limit_denominator(1001)
             )
             stream.pix_fmt = "rgb8"
         stream.width, stream.height = int(size[0]), int(size[1])
         count = 0
-        for image in frames:
-            frame = av.VideoFrame.from_ndarray(image, format="rgb24")
-            for packet in stream.encode(frame):
+        try:
+            for image in frames:
+                frame = av.VideoFrame.from_ndarray(image, format="rgb24")
+                for packet in stream.encode(frame):
+                    container.mux(packet)
+                count += 1
+            for packet in stream.encode():
                 container.mux(packet)
-            count += 1
-        for packet in stream.encode():
-            container.mux(packet)
-        container.close()
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, out)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+        finally:
+            container.close()
     _LOG.info("wrote %s (%d frames)", out, count)
     return out
 
@@ -412,7 +404,7 @@ def RenderRunVideo(
     w, h = int(size[0]), int(size[1])
     if w < 16 or h < 16 or w % 2 or h % 2:
         raise InputError(f"video size {w}x{h}: expected even numbers ≥ 16")
-    if fps <= 0:
+    if not (np.isfinite(fps) and fps > 0):
         raise InputError(f"video fps {fps}: expected a positive number")
     frames = RunVideoFrames(
         log=log,
