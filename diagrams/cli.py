@@ -3,6 +3,7 @@ Dragan, HRI 2018), simulated in Drake."""
 
 import argparse
 import logging
+import math
 import sys
 from pathlib import Path
 
@@ -341,7 +342,10 @@ def _AddRunOptions(p):
         help="play the repeated-failure baseline instead of the attempt",
     )
     p.add_argument(
-        "--repetitions", type=int, default=3, help="attempt repetitions N"
+        "--repetitions",
+        type=Bounded(int, 1, 100),
+        default=3,
+        help="attempt repetitions N (default 3)",
     )
     p.add_argument("--attempt-speed", choices=SPEED_NAMES, default="fast")
     p.add_argument("--rewind-speed", choices=SPEED_NAMES, default="moderate")
@@ -366,12 +370,18 @@ def _RunOptions(args, defaults, baseline):
 
 
 def _Size(text: str) -> tuple[int, int]:
+    """WIDTHxHEIGHT of a video: even numbers from 16 to 3840 (4K)."""
     try:
         width, height = (int(v) for v in text.lower().split("x"))
     except ValueError:
+        width = height = None
+    if width is None or not all(
+        16 <= v <= 3840 and v % 2 == 0 for v in (width, height)
+    ):
         raise InputError(
-            f"--size {text!r}: expected WIDTHxHEIGHT, e.g. 1280x720"
-        ) from None
+            f"--size {text!r}: expected WIDTHxHEIGHT, even numbers from 16 "
+            "to 3840, e.g. 1280x720"
+        )
     return width, height
 
 
@@ -441,22 +451,35 @@ def _AddPlanOptions(p):
     defaults = AttemptOptions()
     p.add_argument("--cost", choices=COSTS, default=defaults.cost)
     p.add_argument("--distance", choices=DISTANCES, default=defaults.distance)
-    p.add_argument("--k", type=float, default=defaults.k, help="d_proj's k")
     p.add_argument(
-        "--lam", type=float, default=defaults.lam, help="smoothness λ"
+        "--k",
+        type=Bounded(float, 1.0, 20.0),
+        default=defaults.k,
+        help=f"d_proj's k (default {defaults.k})",
     )
-    p.add_argument("--alpha", type=float, default=defaults.alpha, help="bias α")
+    p.add_argument(
+        "--lam",
+        type=Bounded(float, 1e-6, 1e6),
+        default=defaults.lam,
+        help=f"smoothness λ (default {defaults.lam})",
+    )
+    p.add_argument(
+        "--alpha",
+        type=Bounded(float, -1e6, 1e6),
+        default=defaults.alpha,
+        help=f"bias α (default {defaults.alpha})",
+    )
     p.add_argument(
         "--knots",
-        type=int,
+        type=Bounded(int, 2, 200),
         default=defaults.num_steps + 1,
-        help="number of knots T + 1",
+        help=f"number of knots T + 1 (default {defaults.num_steps + 1})",
     )
     p.add_argument(
         "--seeds",
-        type=int,
+        type=Bounded(int, 0, 64),
         default=defaults.num_seeds,
-        help="IK seeds for ξ_0 candidates",
+        help=f"IK seeds for ξ_0 candidates (default {defaults.num_seeds})",
     )
     p.add_argument(
         "--fixed-base-fk",
@@ -464,6 +487,29 @@ def _AddPlanOptions(p):
         help="non-base body points with the base held at ξ_0 (paper fn. 3)",
     )
     p.add_argument("--solver", choices=SOLVERS, default=defaults.solver)
+
+
+def Bounded(kind, lo, hi):
+    """An argparse type: a finite ``kind`` (int or float) in [lo, hi]; the
+    message names the range. Every numeric option goes through it (NaN,
+    inf and sizes that would exhaust memory are usage errors)."""
+
+    def Parse(text: str):
+        try:
+            value = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"expected {'an integer' if kind is int else 'a number'} "
+                f"in [{lo}, {hi}], got {text!r}"
+            ) from None
+        if not (math.isfinite(value) and lo <= value <= hi):
+            raise argparse.ArgumentTypeError(
+                f"expected a value in [{lo}, {hi}], got {text}"
+            )
+        return value
+
+    Parse.__name__ = kind.__name__
+    return Parse
 
 
 def _AddRobotOption(p):
@@ -524,7 +570,7 @@ def MakeParser() -> argparse.ArgumentParser:
     _AddRunOptions(p)
     p.add_argument(
         "--give-way",
-        type=float,
+        type=Bounded(float, 0.0, 1e4),
         default=None,
         metavar="T",
         help="the object gives way at simulated time T (s)",
@@ -538,7 +584,7 @@ def MakeParser() -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--port",
-        type=int,
+        type=Bounded(int, 1, 65535),
         default=None,
         help="Meshcat's port (default: the first free one from 7000)",
     )
@@ -572,7 +618,12 @@ def MakeParser() -> argparse.ArgumentParser:
         action="store_true",
         help="the attempt and the repeated-failure baseline side by side",
     )
-    p.add_argument("--fps", type=float, default=30.0, help="frames per second")
+    p.add_argument(
+        "--fps",
+        type=Bounded(float, 1.0, 240.0),
+        default=30.0,
+        help="frames per second (default 30)",
+    )
     p.add_argument(
         "--size", default="1280x720", help="WIDTHxHEIGHT (default 1280x720)"
     )
@@ -599,7 +650,12 @@ def MakeParser() -> argparse.ArgumentParser:
     q.add_argument(
         "--post-url", default=None, help="also POST the answers there"
     )
-    q.add_argument("--fps", type=float, default=30.0, help="frames per second")
+    q.add_argument(
+        "--fps",
+        type=Bounded(float, 1.0, 240.0),
+        default=30.0,
+        help="frames per second (default 30)",
+    )
     q.add_argument("--size", default="1280x720", help="WIDTHxHEIGHT")
     _AddRobotOption(q)
     q.set_defaults(run=_StudyMake)
@@ -609,7 +665,10 @@ def MakeParser() -> argparse.ArgumentParser:
     q.add_argument("responses", nargs="+", help="CSV files or folders")
     q.add_argument("--out", required=True, help="output directory")
     q.add_argument(
-        "--seed", type=int, default=0, help="bootstrap seed (default 0)"
+        "--seed",
+        type=Bounded(int, 0, 2**32 - 1),
+        default=0,
+        help="bootstrap seed (default 0)",
     )
     q.set_defaults(run=_StudyAnalyze)
 
