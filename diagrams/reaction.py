@@ -36,7 +36,7 @@ from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
-from incapability.diagrams.scene import MakePlanningScene, ObjectPose
+from incapability.diagrams.scene import MakePlanningScene
 from incapability.diagrams.task_execution import (
     AddRobotController,
     AddTaskPlant,
@@ -126,7 +126,6 @@ class ReactionDiagram(Diagram):
         self.nominal: NominalTask = info["nominal"]
         self.planning_scene = info["planning_scene"]
         self.task_plant = info["task_plant"]
-        self.X_WO = info["X_WO"]
 
     def plant(self):
         return self._parts["plant"]
@@ -200,7 +199,6 @@ def MakeReactionDiagram(
         )
     planning_scene = MakePlanningScene(scenario)
     nominal = MakeNominalTask(planning_scene, scenario)
-    X_WO = ObjectPose(planning_scene, scenario)
 
     builder = DiagramBuilder()
     task_plant = AddTaskPlant(
@@ -344,7 +342,6 @@ def MakeReactionDiagram(
             nominal=nominal,
             planning_scene=planning_scene,
             task_plant=task_plant,
-            X_WO=X_WO,
         ),
     )
     diagram.set_name(f"reaction_{scenario.name}")

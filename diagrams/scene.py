@@ -362,14 +362,6 @@ class PlanningScene:
         return self.handles.robot_model
 
 
-def ObjectPose(planning_scene: PlanningScene, scenario: Scenario):
-    """X_WO: the task object's pose where the scene puts it."""
-    plant = planning_scene.plant
-    return plant.GetBodyByName(scenario.task_object.body).EvalPoseInWorld(
-        plant.CreateDefaultContext()
-    )
-
-
 def MakePlanningScene(scenario: Scenario) -> PlanningScene:
     """Robot + scene, object welded, gripper–object contact filtered."""
     builder = DiagramBuilder()

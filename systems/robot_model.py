@@ -29,12 +29,6 @@ log = logging.getLogger(__name__)
 _ADDED_FRAME = "incapability_{}"
 
 
-def EndEffectorFrameName(config: RobotConfig) -> str:
-    """The name of the end-effector frame in the robot's model instance (an
-    existing frame, or the one AddRobot adds)."""
-    return config.end_effector.frame or _ADDED_FRAME.format("ee")
-
-
 def _Where(config: RobotConfig) -> str:
     return config.source_file or f"robot {config.name!r}"
 
