@@ -4,9 +4,12 @@ Dragan, HRI 2018), simulated in Drake."""
 import argparse
 import logging
 import math
+import os
+import signal
 import sys
 from pathlib import Path
 
+from incapability.diagrams.outputs.io import WrittenTogether
 from incapability.models import InputError
 from incapability.models.scenario import (
     BuiltinTaskNames,
@@ -26,8 +29,8 @@ from incapability.systems.timing import SPEED_NAMES
 EXIT_USAGE = 2
 # Exit code when the command ran but could not do its job (no plan found).
 EXIT_FAILED = 1
-# Exit code after Ctrl-C (128 + SIGINT).
-EXIT_INTERRUPTED = 130
+# Exit code after Ctrl-C (128 + SIGINT); after SIGTERM it is 143.
+EXIT_INTERRUPTED = 128 + signal.SIGINT
 
 
 def _Tasks(args) -> int:
@@ -63,13 +66,15 @@ def _Robots(args) -> int:
 
 def _Show(args) -> int:
     from incapability.diagrams.outputs.io import WriteAtomically
+    from incapability.diagrams.outputs.overlay import InjectOverlay
     from incapability.diagrams.outputs.recording import MakeMeshcat
     from incapability.diagrams.show import RecordTaskPoses
 
     scenario = LoadScenario(args.task, robot=args.robot)
     meshcat = MakeMeshcat()
-    RecordTaskPoses(scenario, meshcat)
-    print(f"wrote {WriteAtomically(args.html, meshcat.StaticHtml())}")
+    overlay = RecordTaskPoses(scenario, meshcat, view=args.camera)
+    html = InjectOverlay(meshcat.StaticHtml(), overlay)
+    print(f"wrote {WriteAtomically(args.html, html)}")
     return 0
 
 
@@ -114,12 +119,22 @@ def _Plan(args) -> int:
 
 
 def _Problems(names, robot):
+    """The scenarios and attempt problems of ``names``; an error in one
+    names the task (and its file) it comes from."""
     from incapability.diagrams.planning import MakeAttemptProblem
 
-    scenarios = {n: LoadScenario(n, robot=robot) for n in names}
-    return scenarios, {
-        s.name: MakeAttemptProblem(s) for s in scenarios.values()
-    }
+    scenarios, problems = {}, {}
+    for name in names:
+        try:
+            s = LoadScenario(name, robot=robot)
+            problems[s.name] = MakeAttemptProblem(s)
+        except InputError as e:
+            file = name.partition(":")[0]
+            if file in str(e):
+                raise
+            raise type(e)(f"{name}: {e}") from None
+        scenarios[name] = s
+    return scenarios, problems
 
 
 def _Compare(args) -> int:
@@ -131,25 +146,26 @@ def _Compare(args) -> int:
         RunComparison,
     )
 
-    scenarios, problems = _Problems(args.tasks, args.robot)
-    rows, results = RunComparison(problems, base=_Options(args))
-    out = Path(args.out)
-    WriteAtomically(out / "comparison.csv", RowsToCsv(rows))
-    WriteAtomically(out / "comparison.md", RowsToMarkdown(rows))
-    for task, problem in problems.items():
-        png = AttemptGridPng(
-            problem.planning_scene.robot,
-            results,
-            task,
-            problem.x_f,
-            problem.x_d,
-            COSTS,
-            DISTANCES,
-        )
-        WriteAtomically(out / f"{task}.png", png)
-    print(RowsToMarkdown(rows))
-    print(f"wrote {out.resolve()}/comparison.csv, comparison.md and PNGs")
-    return 0
+    with WrittenTogether():
+        scenarios, problems = _Problems(args.tasks, args.robot)
+        rows, results = RunComparison(problems, base=_Options(args))
+        out = Path(args.out)
+        WriteAtomically(out / "comparison.csv", RowsToCsv(rows))
+        WriteAtomically(out / "comparison.md", RowsToMarkdown(rows))
+        for task, problem in problems.items():
+            png = AttemptGridPng(
+                problem.planning_scene.robot,
+                results,
+                task,
+                problem.x_f,
+                problem.x_d,
+                COSTS,
+                DISTANCES,
+            )
+            WriteAtomically(out / f"{task}.png", png)
+        print(RowsToMarkdown(rows))
+        print(f"wrote {out.resolve()}/comparison.csv, comparison.md and PNGs")
+        return 0
 
 
 def _Sweep(args) -> int:
@@ -160,35 +176,52 @@ def _Sweep(args) -> int:
         RunSweep,
     )
 
-    scenarios, problems = _Problems([args.task], args.robot)
-    ((task, problem),) = problems.items()
-    rows = RunSweep(task, problem, base=_Options(args))
-    out = Path(args.out)
-    stem = f"sweep_{task}_{args.cost}_{args.distance}"
-    WriteAtomically(out / f"{stem}.csv", RowsToCsv(rows))
-    WriteAtomically(out / f"{stem}.md", RowsToMarkdown(rows))
-    print(RowsToMarkdown(rows))
-    print(f"wrote {out.resolve()}/{stem}.csv and .md")
-    return 0
+    with WrittenTogether():
+        scenarios, problems = _Problems([args.task], args.robot)
+        ((task, problem),) = problems.items()
+        rows = RunSweep(task, problem, base=_Options(args))
+        out = Path(args.out)
+        stem = f"sweep_{task}_{args.cost}_{args.distance}"
+        WriteAtomically(out / f"{stem}.csv", RowsToCsv(rows))
+        WriteAtomically(out / f"{stem}.md", RowsToMarkdown(rows))
+        print(RowsToMarkdown(rows))
+        print(f"wrote {out.resolve()}/{stem}.csv and .md")
+        return 0
+
+
+# The signals that end a command early, and the ones received so far in
+# this command (main() reports them with exit code 128 + the signal).
+_STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+_received: list[int] = []
+
+
+def _RaiseInterrupt(signum, frame):
+    """SIGINT and SIGTERM alike: remembered, then KeyboardInterrupt at the
+    next Python instruction, so that atomic writes remove their temporary
+    files. A solver may turn the exception raised in its callback into
+    another error or a failed status; main() still reports the signal."""
+    _received.append(signum)
+    raise KeyboardInterrupt
 
 
 class _InterruptFlag:
-    """Ctrl-C sets a flag that the simulation loop polls: a KeyboardInterrupt
-    raised inside a solver's callback would be taken for a solver failure."""
+    """While a simulation runs, SIGINT or SIGTERM sets a flag that its
+    monitor polls instead of raising: an exception raised inside a
+    solver's callback would be taken for a solver failure."""
 
     def __init__(self):
-        import signal
-
         self.raised = False
-        self._previous = signal.signal(signal.SIGINT, self._Handle)
+        self._previous = {
+            s: signal.signal(s, self._Handle) for s in _STOP_SIGNALS
+        }
 
     def _Handle(self, signum, frame):
+        _received.append(signum)
         self.raised = True
 
     def Restore(self):
-        import signal
-
-        signal.signal(signal.SIGINT, self._previous)
+        for s, handler in self._previous.items():
+            signal.signal(s, handler)
 
     def __call__(self) -> bool:
         return self.raised
@@ -228,13 +261,21 @@ def _SimulateUntilDone(args, interrupt) -> int:
             VisualAids,
         )
 
-        meshcat = MakeMeshcat(args.port)
+        meshcat = MakeMeshcat(args.port, live=args.meshcat)
         if args.meshcat:
             print(f"Meshcat is at {meshcat.web_url()}", flush=True)
+        else:
+            print(
+                f"recording {scenario.name} into {args.record} …",
+                file=sys.stderr,
+                flush=True,
+            )
         aids = VisualAids(
             goal=not args.no_goal,
             body_arrows=not args.no_arrows,
             ghost=not args.no_ghost,
+            captions=not args.no_captions,
+            view=args.camera,
         )
         logs = RecordReaction(
             scenario,
@@ -260,36 +301,52 @@ def _SimulateUntilDone(args, interrupt) -> int:
                 should_stop=interrupt,
             )
         )
-    phases = ", ".join(p["name"] for p in log["phases"])
-    detected = log["detection_time"]
-    stuck = f"stuck at t = {detected:.3f} s" if detected else "not stuck"
-    print(
-        f"{scenario.name} ({log['variant']}): simulated "
-        f"{log['sim_time']:.2f} s; {stuck}; phases: {phases}"
-    )
-    for plan in log["plans"]:
+
+    def Report(log, indent=""):
+        """A run's phases, detection, plans and motion. A baseline plays no
+        plan (it only moves to the plan's ξ_0) and makes no attempt: it has
+        no plan or drift line."""
+        phases = ", ".join(p["name"] for p in log["phases"])
+        detected = log["detection_time"]
+        stuck = f"stuck at t = {detected:.3f} s" if detected else "not stuck"
         print(
-            f"  plan {plan['plan_id']} (repetition {plan['repetition']}): "
-            f"{plan['status']} in {plan['planning_time_s']:.3f} s"
+            f"{indent}{scenario.name} ({log['variant']}"
+            + (f", {log['baseline']} baseline" if log["baseline"] else "")
+            + f"): simulated {log['sim_time']:.2f} s; {stuck}; "
+            f"phases: {phases}"
         )
-    if log["max_ee_drift_attempt"] is not None:
+        if not log["baseline"]:
+            for plan in log["plans"]:
+                print(
+                    f"{indent}  plan {plan['plan_id']} (repetition "
+                    f"{plan['repetition']}): {plan['status']} in "
+                    f"{plan['planning_time_s']:.3f} s"
+                )
+        if log["max_ee_drift_attempt"] is not None and not log["baseline"]:
+            print(
+                f"{indent}  end-effector drift during the attempts: "
+                f"{1000 * log['max_ee_drift_attempt']:.1f} mm"
+            )
         print(
-            f"  end-effector drift during the attempts: "
-            f"{1000 * log['max_ee_drift_attempt']:.1f} mm"
+            f"{indent}  object moved at most "
+            f"{1000 * log['max_object_displacement']:.1f} mm"
         )
-    print(
-        f"  object moved at most {1000 * log['max_object_displacement']:.1f} mm"
-    )
-    if args.log:
-        print(f"wrote {WriteJson(args.log, log)}")
-    if args.record:
-        print(f"wrote {WriteAtomically(args.record, meshcat.StaticHtml())}")
+
+    Report(log)
     if args.compare_baseline:
-        baseline = logs[1]
-        print(
-            f"  baseline beside it: phases "
-            f"{', '.join(p['name'] for p in baseline['phases'])}"
-        )
+        print("beside it, the baseline:")
+        Report(logs[1], indent="  ")
+    # The recording is made before anything is written, and the log and
+    # the recording appear together or not at all.
+    html = logs.Html(meshcat) if args.record else None
+    written = []
+    with WrittenTogether():
+        if args.log:
+            written.append(WriteJson(args.log, log))
+        if args.record:
+            written.append(WriteAtomically(args.record, html))
+    for path in written:
+        print(f"wrote {path}")
     if args.meshcat:
         interrupt.Restore()
         _ServeUntilInterrupted(meshcat)
@@ -304,6 +361,8 @@ def _ServeUntilInterrupted(meshcat):
         while True:
             time.sleep(1.0)
     except KeyboardInterrupt:
+        # Ctrl-C is how a live view ends: not an interruption.
+        _received.clear()
         print("stopped")
 
 
@@ -314,22 +373,29 @@ def _Plot(args) -> int:
 
     log = LoadLog(args.log)
     out = Path(args.out)
-    for name, png in (
-        ("timeline.png", TimelinePng(log)),
-        ("body_paths.png", BodyPathsPng(log)),
-    ):
-        print(f"wrote {WriteAtomically(out / name, png)}")
+    try:
+        pngs = (
+            ("timeline.png", TimelinePng(log)),
+            ("body_paths.png", BodyPathsPng(log)),
+        )
+    except InputError as e:
+        raise InputError(f"{args.log}: {e}") from None
+    with WrittenTogether():
+        paths = [WriteAtomically(out / name, png) for name, png in pngs]
+    for path in paths:
+        print(f"wrote {path}")
     return 0
 
 
 def _Report(args) -> int:
     from incapability.diagrams.studies.report import MakeReport
 
-    path = MakeReport(
-        Path(args.out), quick=args.quick, progress=print, robot=args.robot
-    )
-    print(f"wrote {path}")
-    return 0
+    with WrittenTogether():
+        path = MakeReport(
+            Path(args.out), quick=args.quick, progress=print, robot=args.robot
+        )
+        print(f"wrote {path}")
+        return 0
 
 
 def _AddRunOptions(p):
@@ -420,18 +486,21 @@ def _Video(args) -> int:
 def _StudyMake(args) -> int:
     from incapability.diagrams.studies.materials import MakeStudyMaterials
 
-    page = MakeStudyMaterials(
-        tasks=args.tasks,
-        conditions=[c.strip() for c in args.conditions.split(",") if c],
-        out=Path(args.out),
-        robot=args.robot,
-        fps=args.fps,
-        size=_Size(args.size),
-        post_url=args.post_url,
-        progress=lambda message: print(message, flush=True),
-    )
-    print(f"wrote {page}; open it in a browser, add ?pid=1 for participant 1")
-    return 0
+    with WrittenTogether():
+        page = MakeStudyMaterials(
+            tasks=args.tasks,
+            conditions=[c.strip() for c in args.conditions.split(",") if c],
+            out=Path(args.out),
+            robot=args.robot,
+            fps=args.fps,
+            size=_Size(args.size),
+            post_url=args.post_url,
+            progress=lambda message: print(message, flush=True),
+        )
+        print(
+            f"wrote {page}; open it in a browser, add ?pid=1 for participant 1"
+        )
+        return 0
 
 
 def _StudyAnalyze(args) -> int:
@@ -449,8 +518,18 @@ def _StudyAnalyze(args) -> int:
 
 def _AddPlanOptions(p):
     defaults = AttemptOptions()
-    p.add_argument("--cost", choices=COSTS, default=defaults.cost)
-    p.add_argument("--distance", choices=DISTANCES, default=defaults.distance)
+    p.add_argument(
+        "--cost",
+        choices=COSTS,
+        default=defaults.cost,
+        help="similarity cost: c_ee, c_b or c_q (Sec. 3)",
+    )
+    p.add_argument(
+        "--distance",
+        choices=DISTANCES,
+        default=defaults.distance,
+        help="distance: d_proj, d_dot or d_l2 (Sec. 3)",
+    )
     p.add_argument(
         "--k",
         type=Bounded(float, 1.0, 20.0),
@@ -486,7 +565,12 @@ def _AddPlanOptions(p):
         action="store_true",
         help="non-base body points with the base held at ξ_0 (paper fn. 3)",
     )
-    p.add_argument("--solver", choices=SOLVERS, default=defaults.solver)
+    p.add_argument(
+        "--solver",
+        choices=SOLVERS,
+        default=defaults.solver,
+        help="nonlinear solver of the attempt",
+    )
 
 
 def Bounded(kind, lo, hi):
@@ -542,6 +626,20 @@ def MakeParser() -> argparse.ArgumentParser:
     p = sub.add_parser("show", help="write a Meshcat HTML of a task's poses")
     p.add_argument("task", help=task_help)
     p.add_argument("--html", required=True, help="output HTML file")
+    from incapability.diagrams.outputs.camera import VIEWS, ParseCameraView
+
+    camera_help = (
+        f"the view: one of {', '.join(VIEWS)} or an eye:target pair "
+        "EX,EY,EZ:TX,TY,TZ in m (default: task, framed on x_f, x_d and "
+        "the robot)"
+    )
+    p.add_argument(
+        "--camera",
+        type=ParseCameraView,
+        default=ParseCameraView("task"),
+        metavar="VIEW",
+        help=camera_help,
+    )
     _AddRobotOption(p)
     p.set_defaults(run=_Show)
 
@@ -598,6 +696,18 @@ def MakeParser() -> argparse.ArgumentParser:
         "--no-arrows", action="store_true", help="no body-point arrows"
     )
     p.add_argument("--no-ghost", action="store_true", help="no ghost at ξ_0")
+    p.add_argument(
+        "--no-captions",
+        action="store_true",
+        help="no title, legend or phase captions in the recording",
+    )
+    p.add_argument(
+        "--camera",
+        type=ParseCameraView,
+        default=ParseCameraView("task"),
+        metavar="VIEW",
+        help=camera_help,
+    )
     p.add_argument(
         "--options",
         metavar="FILE",
@@ -695,34 +805,117 @@ def MakeParser() -> argparse.ArgumentParser:
     _AddPlanOptions(p)
     _AddRobotOption(p)
     p.set_defaults(run=_Sweep)
+    _Finish(parser)
     return parser
 
 
+# Options that name a file or folder to write.
+_OUTPUT_OPTIONS = ("--out", "--json", "--log", "--record", "--html")
+
+
+def OutputPathArg(text: str) -> str:
+    """An argparse type for an output path: not empty (an empty path would
+    silently write into the current folder, or nothing at all)."""
+    if not text.strip() or "\0" in text:
+        raise argparse.ArgumentTypeError(
+            f"expected a file or folder path, got {text!r}"
+        )
+    return text
+
+
+class _DefaultsHelpFormatter(argparse.HelpFormatter):
+    """Appends each option's default to its help, unless the help already
+    says it or there is none to say (a flag, a required option)."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        default = action.default
+        if (
+            action.option_strings
+            and default not in (None, False, argparse.SUPPRESS)
+            and "default" not in text
+        ):
+            shown = " ".join(default) if isinstance(default, list) else default
+            text += f" (default: {shown})"
+        return text
+
+
+def _Finish(parser: argparse.ArgumentParser):
+    """Gives every command the same treatment: output paths are checked
+    (OutputPathArg) and every --help shows the defaults."""
+    parser.formatter_class = _DefaultsHelpFormatter
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for child in action.choices.values():
+                _Finish(child)
+            continue
+        if set(action.option_strings) & set(_OUTPUT_OPTIONS):
+            action.type = OutputPathArg
+        if action.help is None and action.default not in (None, False):
+            action.help = action.dest.replace("_", " ")
+
+
+def _Interrupted(written_before: int) -> int:
+    """Says what an interrupted command left behind; returns 128 + the
+    first signal received."""
+    from incapability.diagrams.outputs.io import WrittenFiles
+
+    signum = _received[0] if _received else signal.SIGINT
+    written = WrittenFiles()[written_before:]
+    left = (
+        "wrote " + ", ".join(map(str, written)) + " before it"
+        if written
+        else "no output was written (nothing is half-written)"
+    )
+    name = signal.Signals(signum).name
+    print(f"incapability: interrupted by {name}; {left}", file=sys.stderr)
+    return 128 + signum
+
+
+def _Error(args, e: BaseException) -> int:
+    message = str(e)
+    task = getattr(args, "task", None)
+    if isinstance(task, str):
+        file = task.partition(":")[0]
+        if Path(file).is_file() and file not in message:
+            message = f"{task}: {message}"
+    print(f"incapability: error: {message}", file=sys.stderr)
+    return EXIT_USAGE
+
+
+def _BrokenPipe() -> int:
+    """The reader of stdout went away (``… | head -1``): stop quietly."""
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, sys.stdout.fileno())
+    return 128 + signal.SIGPIPE
+
+
 def main(argv=None) -> int:
+    from incapability.diagrams.outputs.io import WrittenFiles
+
     logging.basicConfig(
         level=logging.WARNING, format="%(levelname)s %(message)s"
     )
     parser = MakeParser()
     args = parser.parse_args(argv)
+    _received.clear()
+    written_before = len(WrittenFiles())
+    previous = {s: signal.signal(s, _RaiseInterrupt) for s in _STOP_SIGNALS}
     try:
-        return args.run(args)
-    except (InputError, FileNotFoundError, IsADirectoryError) as e:
-        message = str(e)
-        task = getattr(args, "task", None)
-        if (
-            task
-            and Path(task.partition(":")[0]).is_file()
-            and task not in message
-        ):
-            message = f"{task}: {message}"
-        print(f"incapability: error: {message}", file=sys.stderr)
-        return EXIT_USAGE
-    except KeyboardInterrupt:
-        # Output files are written atomically: nothing half-written remains.
-        print(
-            "incapability: interrupted; no output was written", file=sys.stderr
-        )
-        return EXIT_INTERRUPTED
+        code = args.run(args)
+        sys.stdout.flush()
+    except BaseException as e:
+        if _received or isinstance(e, KeyboardInterrupt):
+            return _Interrupted(written_before)
+        if isinstance(e, BrokenPipeError):
+            return _BrokenPipe()
+        if isinstance(e, (InputError, FileNotFoundError, IsADirectoryError)):
+            return _Error(args, e)
+        raise
+    finally:
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+    return _Interrupted(written_before) if _received else code
 
 
 if __name__ == "__main__":

@@ -27,9 +27,9 @@ whose ``repetition`` is k, success or not; the sequencer waits in
 """
 
 import dataclasses as dc
+import math
 
 import numpy as np
-from pydrake.common.yaml import yaml_load_typed
 from pydrake.geometry import MeshcatVisualizer, MeshcatVisualizerParams, Role
 from pydrake.math import RollPitchYaw
 from pydrake.multibody.plant import MultibodyPlantConfig
@@ -45,15 +45,29 @@ from incapability.diagrams.task_execution import (
 )
 from incapability.models import InputError
 from incapability.models.scenario import Scenario
-from incapability.models.yaml_input import LoadYamlText
-from incapability.systems.attempt_optimization import AttemptOptions
+from incapability.models.yaml_input import (
+    CheckValues,
+    LoadTyped,
+    LoadYamlText,
+)
+from incapability.systems.attempt_optimization import (
+    COSTS,
+    SOLVERS,
+    AttemptOptions,
+)
 from incapability.systems.expressive_attempt_planner import (
     ExpressiveAttemptPlanner,
 )
+from incapability.systems.similarity import DISTANCES
 from incapability.systems.stuck_detection import DetectorConfig, SensorNoise
 from incapability.systems.stuck_object_detector import StuckObjectDetector
 from incapability.systems.task_sequencer import TaskSequencer
-from incapability.systems.task_sequencing import NominalTask, SequencerOptions
+from incapability.systems.task_sequencing import (
+    BASELINES,
+    NominalTask,
+    SequencerOptions,
+)
+from incapability.systems.timing import SPEED_NAMES
 
 
 @dc.dataclass
@@ -188,6 +202,7 @@ def MakeReactionDiagram(
         options = dc.replace(
             options, sequencer=dc.replace(options.sequencer, baseline=baseline)
         )
+    ValidateReactionOptions(options)
     if (
         options.give_way_time is not None
         and scenario.task_object.joint == "free"
@@ -353,9 +368,81 @@ def LoadReactionOptions(filename: str) -> ReactionOptions:
     keep their defaults), e.g. ``plant: {time_step: 0.002}`` or
     ``random_seed: 3``. Errors name the file."""
     text = LoadYamlText(filename)
-    try:
-        return yaml_load_typed(
-            schema=ReactionOptions, data=text, defaults=ReactionOptions()
-        )
-    except (RuntimeError, ValueError, TypeError) as e:
-        raise InputError(f"{filename}: {e}") from None
+    options = LoadTyped(ReactionOptions, text, filename, error=InputError)
+    ValidateReactionOptions(options, filename)
+    return options
+
+
+# Ranges of ReactionOptions' numbers (dotted paths); any other number must
+# be finite and in OPTION_BOUNDS["*"]. Wider than any sensible run, narrow
+# enough that a typo (a time step of 1 s, 10^6 repetitions, 10^4 knots)
+# is refused before it runs for hours or exhausts memory.
+OPTION_BOUNDS = {
+    "*": (0.0, 1e6),
+    "random_seed": (0, 2**31 - 1),
+    "press_distance": (0.0, 0.2),
+    "give_way_time": (0.0, 1e4),
+    "settle_time": (0.0, 60.0),
+    "max_duration": (0.1, 3600.0),
+    "log_period": (1e-3, 1.0),
+    "plant.time_step": (1e-5, 0.01),
+    "plant.penetration_allowance": (1e-6, 0.1),
+    "plant.stiction_tolerance": (1e-7, 0.1),
+    "plant.sap_near_rigid_threshold": (0.0, 1e3),
+    "sequencer.repetitions": (1, 100),
+    "sequencer.grasp_time": (0.0, 60.0),
+    "sequencer.min_duration": (1e-3, 60.0),
+    "sequencer.speeds.slow": (1e-3, 10.0),
+    "sequencer.speeds.moderate": (1e-3, 10.0),
+    "sequencer.speeds.fast": (1e-3, 10.0),
+    "detector.period": (1e-4, 1.0),
+    "detector.dwell_time": (0.0, 60.0),
+    "noise.seed": (0, 2**31 - 1),
+    "attempt.k": (1.0, 20.0),
+    "attempt.lam": (1e-6, 1e6),
+    "attempt.alpha": (-1e6, 1e6),
+    "attempt.num_steps": (1, 199),
+    "attempt.num_seeds": (1, 64),
+    "attempt.position_tolerance": (1e-6, 1e-3),
+    "attempt.orientation_tolerance": (1e-4, math.pi),
+    "attempt.min_distance": (-0.1, 0.1),
+    "attempt.max_base_yaw": (0.0, math.pi),
+    "attempt.max_base_travel": (0.0, 5.0),
+    "attempt.initial_step": (1e-4, 3.0),
+    "attempt.max_iterations": (1, 10000),
+    "attempt.seed_spread": (0.0, 10.0),
+    "attempt.random_seed": (0, 2**31 - 1),
+}
+OPTION_CHOICES = {
+    "sequencer.attempt_speed": SPEED_NAMES,
+    "sequencer.rewind_speed": SPEED_NAMES,
+    "sequencer.baseline": BASELINES,
+    "attempt.cost": COSTS,
+    "attempt.distance": DISTANCES,
+    "attempt.solver": SOLVERS,
+    "plant.contact_model": (
+        "point",
+        "hydroelastic",
+        "hydroelastic_with_fallback",
+    ),
+    "plant.discrete_contact_approximation": (
+        "",
+        "tamsi",
+        "sap",
+        "similar",
+        "lagged",
+    ),
+    "plant.contact_surface_representation": ("polygon", "triangle"),
+}
+
+
+def ValidateReactionOptions(options: ReactionOptions, where="options"):
+    """Raises InputError naming the first field of ``options`` that is not
+    finite, out of OPTION_BOUNDS, or not one of OPTION_CHOICES."""
+    CheckValues(
+        options,
+        where,
+        bounds=OPTION_BOUNDS,
+        choices=OPTION_CHOICES,
+        error=InputError,
+    )

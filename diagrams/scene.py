@@ -135,6 +135,18 @@ def AddRobotAndScene(
             f"{scenario.scene}"
         )
     body = plant.GetBodyByName(obj.body, scene)
+    for i in plant.GetJointIndices(scene):
+        joint = plant.get_joint(i)
+        if body.index() in (
+            joint.child_body().index(),
+            joint.parent_body().index(),
+        ):
+            raise ScenarioError(
+                f"{where}: field 'scene': the object {obj.body!r} already "
+                f"has a joint ({joint.name()!r}) in {scenario.scene}; the "
+                "scenario adds the task object's joint (field "
+                "'task_object.joint'), so remove it from the file"
+            )
     joint_name, lock = None, None
     if obj.joint == "free":
         if weld_object:
@@ -149,14 +161,6 @@ def AddRobotAndScene(
                 f"{OBJECT_JOINT_NAME!r}; the scenario adds the task "
                 "object's joint"
             )
-        for i in plant.GetJointIndices(scene):
-            if plant.get_joint(i).child_body().index() == body.index():
-                raise ScenarioError(
-                    f"{where}: field 'scene': the object {obj.body!r} "
-                    f"already has a joint ({plant.get_joint(i).name()!r}) "
-                    "in the scene; the scenario adds the task object's "
-                    "joint (field 'task_object'), so remove it from the file"
-                )
         if weld_object:
             plant.AddJoint(
                 WeldJoint(OBJECT_JOINT_NAME, parent, child, RigidTransform())

@@ -16,10 +16,8 @@ import dataclasses as dc
 import math
 from pathlib import Path
 
-from pydrake.common.yaml import yaml_load_typed
-
 from incapability.models import InputError
-from incapability.models.yaml_input import LoadYamlText
+from incapability.models.yaml_input import LoadTyped, LoadYamlText
 
 BASE_TYPES = ("none", "joints", "planar")
 _HERE = Path(__file__).resolve().parent
@@ -264,10 +262,7 @@ def LoadRobotConfig(robot: str) -> RobotConfig:
                 f"{', '.join(BuiltinRobotNames())} or a robot YAML file"
             )
     text = LoadYamlText(str(filename), error=RobotConfigError)
-    try:
-        config = yaml_load_typed(schema=RobotConfig, data=text)
-    except (RuntimeError, ValueError, TypeError) as e:
-        raise RobotConfigError(f"{filename}: {e}") from None
+    config = LoadTyped(RobotConfig, text, str(filename), error=RobotConfigError)
     config.source_file = str(filename)
     ValidateRobotConfig(config, where=str(filename))
     folder = filename.resolve().parent

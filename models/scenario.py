@@ -9,6 +9,7 @@ file with the same fields (see README, "Your own task").
 
 import dataclasses as dc
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -16,7 +17,6 @@ from pydrake.common.yaml import (
     yaml_dump,
     yaml_load,
     yaml_load_file,
-    yaml_load_typed,
 )
 
 from incapability.models import InputError, ResolveUrl, TasksFile
@@ -25,7 +25,7 @@ from incapability.models.robot import (
     LoadRobotConfig,
     RobotConfig,
 )
-from incapability.models.yaml_input import LoadYamlText
+from incapability.models.yaml_input import LoadTyped, LoadYamlText
 
 JOINT_TYPES = ("free", "prismatic", "revolute")
 
@@ -168,11 +168,47 @@ def _Check(cond: bool, where: str, field: str, expected: str):
         raise ScenarioError(f"{where}: field '{field}': expected {expected}")
 
 
+# The largest magnitude of a position, displacement or angle read from a
+# scenario: a robot's task lies within metres, not kilometres.
+MAX_COORDINATE = 100.0
+# Upper bounds of the physical parameters (far above any household object;
+# beyond them a 1 ms time step cannot be stable).
+MAX_MASS = 10_000.0
+MAX_GAIN = 1e6
+MAX_LOCK_STRENGTH = 1e6
+MAX_LOCK_DEFLECTION = 0.1
+# The hand approaches x_f from at least this far (m): a grasp or push that
+# starts at x_f has no approach to close on.
+MIN_APPROACH = 0.01
+# Scenario names become file names (compare's PNGs, a study's videos).
+_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.+-]{0,99}")
+
+
 def _CheckVector(value, n: int, where: str, field: str):
     ok = len(value) == n and all(
-        isinstance(v, (int, float)) and math.isfinite(v) for v in value
+        isinstance(v, (int, float))
+        and not isinstance(v, bool)
+        and math.isfinite(v)
+        and abs(v) <= MAX_COORDINATE
+        for v in value
     )
-    _Check(ok, where, field, f"{n} finite numbers, got {value!r}")
+    _Check(
+        ok,
+        where,
+        field,
+        f"{n} finite numbers of magnitude <= {MAX_COORDINATE:g}, got {value!r}",
+    )
+
+
+def _CheckRange(value, lo, hi, where, field, what):
+    _Check(
+        isinstance(value, (int, float))
+        and math.isfinite(value)
+        and lo <= value <= hi,
+        where,
+        field,
+        f"{what} in [{lo:g}, {hi:g}], got {value!r}",
+    )
 
 
 def ValidateScenario(scenario: Scenario, where: str = "<scenario>"):
@@ -181,12 +217,27 @@ def ValidateScenario(scenario: Scenario, where: str = "<scenario>"):
     Checks what can be checked without building a plant; frame and body
     names are checked when the scene is built.
     """
+    _Check(
+        isinstance(scenario.name, str) and bool(_NAME.fullmatch(scenario.name)),
+        where,
+        "name",
+        "1 to 100 letters, digits, '_', '.', '+' or '-' starting with a "
+        f"letter or digit (it becomes part of file names), got "
+        f"{scenario.name!r}",
+    )
     _CheckVector(scenario.x_f, 3, where, "x_f")
     _CheckVector(scenario.rpy_f, 3, where, "rpy_f")
     _CheckVector(scenario.displacement, 3, where, "displacement")
     if scenario.rpy_d:
         _CheckVector(scenario.rpy_d, 3, where, "rpy_d")
     _CheckVector(scenario.approach_offset, 3, where, "approach_offset")
+    _Check(
+        np.linalg.norm(scenario.approach_offset) >= MIN_APPROACH,
+        where,
+        "approach_offset",
+        f"an offset of at least {MIN_APPROACH} m from x_f to start the "
+        f"approach from, got {scenario.approach_offset!r}",
+    )
     _Check(
         np.linalg.norm(scenario.displacement) > 1e-3,
         where,
@@ -217,14 +268,28 @@ def ValidateScenario(scenario: Scenario, where: str = "<scenario>"):
             )
     if obj.limits:
         _CheckVector(obj.limits, 2, where, "task_object.limits")
-    for name in ("lock_strength", "lock_deflection"):
-        value = getattr(obj, name)
         _Check(
-            math.isfinite(value) and value > 0,
+            obj.limits[0] < obj.limits[1],
             where,
-            f"task_object.{name}",
-            f"a finite value > 0, got {value!r}",
+            "task_object.limits",
+            f"[lower, upper] with lower < upper, got {obj.limits!r}",
         )
+    _CheckRange(
+        obj.lock_strength,
+        1e-3,
+        MAX_LOCK_STRENGTH,
+        where,
+        "task_object.lock_strength",
+        "a force (N) or torque (N m)",
+    )
+    _CheckRange(
+        obj.lock_deflection,
+        1e-6,
+        MAX_LOCK_DEFLECTION,
+        where,
+        "task_object.lock_deflection",
+        "a deflection (m or rad)",
+    )
     for name in ("gripper_open", "gripper_command"):
         value = getattr(scenario, name)
         _Check(
@@ -247,49 +312,29 @@ def ValidateScenario(scenario: Scenario, where: str = "<scenario>"):
         ("capable", scenario.capable),
     ):
         if v.mass is not None:
-            _Check(
-                math.isfinite(v.mass) and v.mass > 0,
-                where,
-                f"{name}.mass",
-                f"a positive mass in kg, got {v.mass!r}",
+            _CheckRange(
+                v.mass, 1e-3, MAX_MASS, where, f"{name}.mass", "a mass (kg)"
             )
         for field in ("damping", "stiffness"):
-            _Check(
-                math.isfinite(getattr(v, field)) and getattr(v, field) >= 0,
+            _CheckRange(
+                getattr(v, field),
+                0.0,
+                MAX_GAIN,
                 where,
                 f"{name}.{field}",
-                f"a finite {field} >= 0",
+                f"a {field}",
             )
     for joint, value in scenario.start_positions.items():
-        _Check(
-            math.isfinite(value),
+        _CheckRange(
+            value,
+            -MAX_COORDINATE,
+            MAX_COORDINATE,
             where,
             f"start_positions.{joint}",
-            "a finite number",
+            "a joint position",
         )
     scene = ResolveUrl(scenario.scene)
     _Check(Path(scene).is_file(), where, "scene", f"an existing file: {scene}")
-
-
-def _NameTheField(raw, child: str) -> str | None:
-    """Finds the top-level field of a scenario that does not load, and says
-    what it expected (yaml_load_typed's own messages may not name it)."""
-    if child:
-        raw = raw.get(child) if isinstance(raw, dict) else None
-    if not isinstance(raw, dict):
-        return "expected a mapping of Scenario fields"
-    fields = {f.name: f for f in dc.fields(Scenario)}
-    for key, value in raw.items():
-        if key not in fields:
-            return f"unknown field {key!r}; valid: {', '.join(sorted(fields))}"
-        try:
-            yaml_load_typed(schema=Scenario, data=yaml_dump({key: value}))
-        except (RuntimeError, ValueError, TypeError) as e:
-            expected = getattr(fields[key].type, "__name__", None) or str(
-                fields[key].type
-            )
-            return f"field {key!r}: expected {expected}, got {value!r} ({e})"
-    return None
 
 
 def BuiltinTaskNames() -> list[str]:
@@ -369,18 +414,13 @@ def LoadScenario(task: str, *, robot: str | None = None) -> Scenario:
         raise ScenarioError(f"{filename}: not valid YAML: {e}") from None
     if child:
         if not isinstance(raw, dict) or child not in raw:
-            names = sorted(raw) if isinstance(raw, dict) else []
+            names = sorted(map(str, raw)) if isinstance(raw, dict) else []
             raise ScenarioError(
                 f"{filename}: no scenario named {child!r}; the file has "
                 f"{', '.join(map(str, names)) or 'none'}"
             )
         text = yaml_dump(raw[child]) if raw[child] is not None else "{}"
-    try:
-        scenario = yaml_load_typed(schema=Scenario, data=text)
-    except (RuntimeError, ValueError, TypeError) as e:
-        raise ScenarioError(
-            f"{filename}: {_NameTheField(raw, child) or e}"
-        ) from None
+    scenario = LoadTyped(Scenario, text, filename, error=ScenarioError)
     folder = Path(filename).resolve().parent
     scenario.scene = _ResolvePath(scenario.scene, folder)
     if robot is None:

@@ -255,11 +255,12 @@ def test_ctrl_c_during_simulate_exits_cleanly(tmp_path):
         stderr=subprocess.PIPE,
         text=True,
     )  # fmt: skip
-    # Interrupt once the simulation has started (Meshcat says it listens),
-    # not while Python is still importing.
+    # Interrupt once the simulation has started (the recording says so),
+    # not while Python is still importing (tests/test_signals.py covers
+    # that moment).
     try:
         first = process.stderr.readline()
-        assert "Meshcat" in first, first
+        assert "recording" in first, first
         time.sleep(2.0)
         process.send_signal(signal.SIGINT)
         _, stderr = process.communicate(timeout=60)

@@ -10,6 +10,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from incapability.diagrams.outputs.figures import ViewAxes  # noqa: E402
+from incapability.models import InputError  # noqa: E402
 from incapability.models.robot import LoadRobotConfig  # noqa: E402
 from incapability.systems.robot_model import MakeRobotOnlyModel  # noqa: E402
 
@@ -85,7 +86,14 @@ def BodyPaths(log: dict, positions):
     """World positions of the log's robot's body points and end-effector
     over robot configurations (a log of schema 1 is of the PR2-like)."""
     robot = log.get("robot_file") or log.get("robot") or "pr2_like"
-    return _RobotOnlyModel(robot).PointPaths(positions)
+    model = _RobotOnlyModel(robot)
+    positions = np.asarray(positions, dtype=float).reshape(len(positions), -1)
+    if positions.shape[1] != model.plant.num_positions():
+        raise InputError(
+            f"the log's positions have {positions.shape[1]} columns; its "
+            f"robot {robot!r} has {model.plant.num_positions()} positions"
+        )
+    return model.PointPaths(positions)
 
 
 def BodyPathsPng(log: dict) -> bytes:

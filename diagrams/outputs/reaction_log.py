@@ -87,7 +87,9 @@ def _IsNumberList(n=None):
             isinstance(v, list)
             and (n is None or len(v) == n)
             and all(
-                isinstance(x, (int, float)) and not isinstance(x, bool)
+                isinstance(x, (int, float))
+                and not isinstance(x, bool)
+                and math.isfinite(x)
                 for x in v
             )
         )
@@ -96,12 +98,23 @@ def _IsNumberList(n=None):
 
 
 def _IsRows(width=None):
+    """A list of number lists of one width (``width`` if given)."""
+
     def Check(v):
-        return isinstance(v, list) and all(
-            _IsNumberList(width)(row) for row in v
-        )
+        if not isinstance(v, list):
+            return False
+        first = len(v[0]) if v and isinstance(v[0], list) else width
+        return all(_IsNumberList(width or first)(row) for row in v)
 
     return Check
+
+
+def _IsNames(v):
+    return isinstance(v, list) and all(isinstance(n, str) for n in v)
+
+
+def _IsOptional(check):
+    return lambda v: v is None or check(v)
 
 
 def _IsPhases(v):
@@ -111,16 +124,23 @@ def _IsPhases(v):
         and all(
             isinstance(p.get(k), (int, float))
             and not isinstance(p.get(k), bool)
+            and math.isfinite(p.get(k))
             for k in ("start", "end")
         )
         for p in v
     )
 
 
+# The detector columns a reader (``plot``) uses.
+_DETECTOR_COLUMNS = ("contact_force", "lead")
+
+
 def _IsDetector(v):
     return (
         isinstance(v, dict)
-        and _IsRows()(v.get("values"))
+        and _IsNames(v.get("names"))
+        and all(c in v["names"] for c in _DETECTOR_COLUMNS)
+        and _IsRows(len(v["names"]))(v.get("values"))
         and isinstance(v.get("stuck"), list)
         and all(isinstance(s, bool) for s in v["stuck"])
     )
@@ -136,7 +156,15 @@ _CHECKS = {
     "ee_positions": _IsRows(3),
     "positions": _IsRows(),
     "x_d": _IsNumberList(3),
+    "x_f": _IsOptional(_IsNumberList(3)),
+    "x_f_scenario": _IsNumberList(3),
     "plans": lambda v: isinstance(v, list),
+    "baseline": _IsOptional(lambda v: isinstance(v, str)),
+}
+# Keys a version-2 log has that version 1 did not.
+_CHECKS_V2 = {
+    "robot": lambda v: isinstance(v, str),
+    "robot_file": _IsOptional(lambda v: isinstance(v, str)),
 }
 
 
@@ -152,7 +180,8 @@ def ValidateLog(log, where: str) -> dict:
             f"incapability reads simulate logs of version "
             f"{', '.join(map(str, READABLE_VERSIONS))}"
         )
-    for key, check in _CHECKS.items():
+    checks = dict(_CHECKS, **(_CHECKS_V2 if version >= 2 else {}))
+    for key, check in checks.items():
         if key not in log:
             raise InputError(f"{where}: not a simulate log (missing {key!r})")
         if not check(log[key]):
@@ -171,6 +200,10 @@ def ValidateLog(log, where: str) -> dict:
         raise InputError(f"{where}: key 'detector' does not match 'times'")
     if n == 0:
         raise InputError(f"{where}: the log has no samples")
+    if not all(math.isfinite(t) for t in log["times"]) or any(
+        b < a for a, b in zip(log["times"], log["times"][1:], strict=False)
+    ):
+        raise InputError(f"{where}: key 'times' is not finite and increasing")
     return log
 
 

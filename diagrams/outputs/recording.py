@@ -1,21 +1,32 @@
 """Meshcat views of a reaction that explain themselves: live and recorded.
 
-A recording is Drake's own ``Meshcat.StaticHtml()``: one self-contained HTML
-file that opens offline, autoplays and loops. Visual aids, each switchable:
+A recording is Drake's own ``Meshcat.StaticHtml()`` with an overlay
+(``overlay.InjectOverlay``): one self-contained HTML file that opens
+offline, autoplays and loops. Visual aids, each switchable:
 
-- ``goal``: a marker at x_f, one at x_d and the arrow x_f → x_d (what the
-  robot wanted to do);
+- ``goal``: a marker at x_f (red), one at x_d (green) and the arrow
+  x_f → x_d (what the robot wanted to do), drawn over the scene;
 - ``body_arrows``: during the attempts, arrows from where the base,
-  shoulder and elbow are at ξ_0 to where they are at ξ_T (paper Fig. 5);
-- ``ghost``: during the reaction, a faded robot at ξ_0;
-- ``camera``: a default view per task, from the side and slightly above.
+  shoulder and elbow are at ξ_0 along their motion to ξ_T (paper Fig. 5),
+  as long as the motion (at least 8 cm), drawn over the scene;
+- ``ghost``: during the reaction, a translucent cyan robot at ξ_0, seen
+  wherever the robot departs from it;
+- ``camera``: a view per task framed on x_f, x_d, the robot and its
+  moving body points (``camera.FramedCameraPose``);
+- ``captions``: a title line (the task, what the robot tries and why it
+  fails), a legend, and the phase being played ("attempt 2 of 3"), in
+  time with the animation; the task object is translucent during the
+  reaction so that what it hides (x_d in ``push``) is seen.
 
 ``RecordReaction`` can put the repeated-failure baseline of the same task
-beside the attempt (two robots, offset), as the paper's participants
-compared them.
+beside the attempt, as the paper's participants compared them: the two
+robots side by side across the view (the same size), each labelled, both
+starting at time 0 (the same timing).
 """
 
+import contextlib
 import dataclasses as dc
+import logging
 
 import numpy as np
 from pydrake.geometry import (
@@ -34,12 +45,23 @@ from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import DiagramBuilder
 
-from incapability.diagrams.outputs.camera import CameraPose
+from incapability.diagrams.outputs.camera import (
+    CameraView,
+    FramedCameraPose,
+    RightOf,
+    RobotPoints,
+    ViewDirection,
+)
+from incapability.diagrams.outputs.overlay import (
+    Caption,
+    InjectOverlay,
+    NodeStyle,
+    Overlay,
+    Track,
+)
 from incapability.diagrams.outputs.plots import BodyPaths
 from incapability.diagrams.outputs.reaction_log import ReactionRunToJson
-from incapability.diagrams.reaction import (
-    ReactionOptions,
-)
+from incapability.diagrams.reaction import ReactionOptions
 from incapability.diagrams.reaction_run import RunReaction
 from incapability.models.robot import LoadRobotConfig
 from incapability.models.scenario import Scenario
@@ -47,16 +69,31 @@ from incapability.systems.robot_model import AddRobot
 
 # Frames per second of recordings.
 RECORDING_FPS = 32.0
-# Where the baseline robot stands beside the attempt, m (world frame).
-BASELINE_OFFSET = np.array([0.0, 2.6, 0.0])
-_COLOURS = {
-    "x_f": Rgba(0.85, 0.1, 0.1, 1.0),
-    "x_d": Rgba(0.1, 0.65, 0.2, 1.0),
-    "goal_arrow": Rgba(0.1, 0.65, 0.2, 0.9),
-    "base": Rgba(0.2, 0.7, 0.2, 0.95),
-    "shoulder": Rgba(0.95, 0.55, 0.1, 0.95),
-    "elbow": Rgba(0.9, 0.15, 0.15, 0.95),
+# How far apart the attempt and the baseline stand, across the view, m.
+BASELINE_SPACING = 2.4
+# The labels of the two robots of a side-by-side recording.
+LABELS = {"attempt": "expressive attempt", "baseline": "repeated failure"}
+# RGBA of the aids; the pixel tests look for these colours.
+COLOURS = {
+    "x_f": (0.9, 0.1, 0.1, 1.0),
+    "x_d": (0.1, 0.8, 0.15, 1.0),
+    "goal_arrow": (0.1, 0.8, 0.15, 0.9),
+    "base": (0.55, 0.25, 0.9, 0.95),
+    "shoulder": (1.0, 0.5, 0.0, 0.95),
+    "elbow": (0.95, 0.2, 0.65, 0.95),
+    "ghost": (0.0, 0.85, 0.9, 0.5),
 }
+# Opacity of the task object during the reaction.
+OBJECT_OPACITY = 0.3
+# How far the ghost is pushed back in depth (polygon offset): it shows only
+# where the robot has left ξ_0.
+GHOST_DEPTH_OFFSET = 4.0
+# Shortest body-point arrow, m.
+MIN_ARROW = 0.08
+
+
+def _Rgba(name) -> Rgba:
+    return Rgba(*COLOURS[name])
 
 
 @dc.dataclass
@@ -67,19 +104,41 @@ class VisualAids:
     goal: bool = True
     # Body-point motion arrows during the attempts.
     body_arrows: bool = True
-    # A faded robot at ξ_0 during the reaction.
+    # A translucent cyan robot at ξ_0 during the reaction.
     ghost: bool = True
-    # The default camera of the task.
+    # The task's framed camera (or ``view``).
     camera: bool = True
+    # Title, legend and phase captions in the recording.
+    captions: bool = True
+    # The camera view when ``camera`` is on.
+    view: CameraView = dc.field(default_factory=CameraView)
 
 
-def MakeMeshcat(port: int | None = None) -> Meshcat:
-    """A Meshcat on localhost only. With ``port`` None, Meshcat takes the
-    first free port from 7000 on, so a busy port is not an error."""
-    params = MeshcatParams(host="localhost")
+@contextlib.contextmanager
+def _DrakeLogLevel(level):
+    """Drake's C++ log (synchronised with the "drake" Python logger) at
+    ``level`` inside the block."""
+    logger = logging.getLogger("drake")
+    previous = logger.level
+    logger.setLevel(level)
+    try:
+        yield
+    finally:
+        logger.setLevel(previous)
+
+
+def MakeMeshcat(
+    port: int | None = None, *, live: bool = False, host: str = "127.0.0.1"
+) -> Meshcat:
+    """A Meshcat bound to ``host`` (loopback by default). With ``port``
+    None, Meshcat takes the first free port from 7000 on, so a busy port is
+    not an error. Drake logs "Meshcat listening …" only with ``live``: a
+    recording or ``show --html`` serves no page worth opening."""
+    params = MeshcatParams(host=host)
     if port is not None:
         params.port = port
-    return Meshcat(params)
+    with _DrakeLogLevel(logging.INFO if live else logging.WARNING):
+        return Meshcat(params)
 
 
 def DrawArrow(meshcat, path, p_start, p_end, rgba, *, radius=0.012):
@@ -102,7 +161,7 @@ def DrawArrow(meshcat, path, p_start, p_end, rgba, *, radius=0.012):
         RigidTransform(R, np.asarray(p_start) + 0.5 * (length - head) * z),
     )
     meshcat.SetObject(
-        f"{path}/head", MeshcatCone(head, 2.2 * radius, 2.2 * radius), rgba
+        f"{path}/head", MeshcatCone(head, 2.5 * radius, 2.5 * radius), rgba
     )
     # MeshcatCone points along +z from its apex at the origin: flip it.
     flip = RotationMatrix.MakeXRotation(np.pi)
@@ -112,12 +171,12 @@ def DrawArrow(meshcat, path, p_start, p_end, rgba, *, radius=0.012):
 
 
 def DrawGoal(meshcat, path, x_f, x_d):
-    meshcat.SetObject(f"{path}/x_f", Sphere(0.02), _COLOURS["x_f"])
-    meshcat.SetTransform(f"{path}/x_f", RigidTransform(np.asarray(x_f)))
-    meshcat.SetObject(f"{path}/x_d", Sphere(0.02), _COLOURS["x_d"])
-    meshcat.SetTransform(f"{path}/x_d", RigidTransform(np.asarray(x_d)))
+    """Markers at x_f (red) and x_d (green) and a thin arrow x_f → x_d."""
+    for name, p in (("x_f", x_f), ("x_d", x_d)):
+        meshcat.SetObject(f"{path}/{name}", Sphere(0.03), _Rgba(name))
+        meshcat.SetTransform(f"{path}/{name}", RigidTransform(np.asarray(p)))
     DrawArrow(
-        meshcat, f"{path}/arrow", x_f, x_d, _COLOURS["goal_arrow"], radius=0.006
+        meshcat, f"{path}/arrow", x_f, x_d, _Rgba("goal_arrow"), radius=0.007
     )
 
 
@@ -153,18 +212,20 @@ class _Ghost:
         )
 
 
-def _ReactionWindows(log):
-    """(start, end) of the reaction (first attempt or rewind to the end)
-    and of each attempt phase."""
-    phases = log["phases"]
-    attempts = [
+def _Windows(log, kinds) -> list[tuple[float, float]]:
+    return [
         (p["start"], p["end"])
-        for p in phases
-        if p["name"].startswith("attempt")
+        for p in log["phases"]
+        if p["name"].startswith(kinds)
     ]
-    moving = [p for p in phases if p["name"].startswith(("attempt", "rewind"))]
-    reaction = (moving[0]["start"], phases[-1]["end"]) if moving else None
-    return reaction, attempts
+
+
+def ReactionWindow(log) -> tuple[float, float] | None:
+    """(start, end) of the reaction: from the plan phase (or the first
+    attempt or rewind) to the end of the run; None if there was none."""
+    phases = log["phases"]
+    reacting = _Windows(log, ("plan", "attempt", "rewind"))
+    return (reacting[0][0], phases[-1]["end"]) if reacting else None
 
 
 def _Visible(meshcat, path, windows, end):
@@ -176,45 +237,55 @@ def _Visible(meshcat, path, windows, end):
             meshcat.SetProperty(path, "visible", False, stop)
 
 
+def AttemptBodyPoints(log) -> dict | None:
+    """{body point: (p at ξ_0, p at ξ_T)} of the first successful plan of
+    an expressive run (world frame of the run, m); None for a baseline or
+    a run without a plan."""
+    plans = [p for p in log["plans"] if p["success"]]
+    if log.get("baseline") or not plans:
+        return None
+    knots = np.array(plans[0]["knots"])
+    return {
+        b: p for b, p in BodyPaths(log, knots[[0, -1]]).items() if b != "ee"
+    }
+
+
 def DrawAttemptAids(meshcat, log: dict, aids: VisualAids, *, prefix, offset):
     """Arrows of the body points' motion during the attempts and a ghost at
     ξ_0 during the reaction, from a reaction log (needs recording on)."""
-    plans = [p for p in log["plans"] if p["success"]]
-    reaction, attempts = _ReactionWindows(log)
+    reaction = ReactionWindow(log)
     if reaction is None or not log["plans"]:
         return
     end = log["phases"][-1]["end"]
-    shift = RigidTransform(np.asarray(offset, dtype=float))
-    knots = np.array(plans[0]["knots"]) if plans else None
     if aids.ghost:
         ghost = _Ghost(meshcat, f"{prefix}_ghost", _LogRobot(log))
-        xi_0 = knots[0] if knots is not None else _Nearest(log, reaction[0])
+        plans = [p for p in log["plans"] if p["success"]]
+        xi_0 = (
+            np.array(plans[0]["knots"][0])
+            if plans
+            else _Nearest(log, reaction[0])
+        )
         ghost.Publish(xi_0)
         path = f"/drake/{prefix}_ghost"
-        meshcat.SetTransform(path, shift)
-        meshcat.SetProperty(path, "modulated_opacity", 0.3)
+        meshcat.SetTransform(path, RigidTransform(np.asarray(offset, float)))
+        meshcat.SetProperty(path, "color", list(COLOURS["ghost"]))
         _Visible(meshcat, path, [reaction], end)
-    if aids.body_arrows and knots is not None:
-        points = BodyPaths(log, knots[[0, -1]])
+    points = AttemptBodyPoints(log) if aids.body_arrows else None
+    if points:
         root = f"/aids/{prefix}/body_arrows"
-        for b in points:
-            if b == "ee":
-                continue
-            p0, pT = points[b]
-            # Long enough to see: at least 15 cm along the motion.
+        for b, (p0, pT) in points.items():
             v = pT - p0
             n = np.linalg.norm(v)
             if n < 1e-3:
                 continue
-            tip = p0 + v * max(1.0, 0.15 / n)
             DrawArrow(
                 meshcat,
                 f"{root}/{b}",
                 p0,
-                tip,
-                _COLOURS.get(b, _COLOURS["elbow"]),
+                p0 + v * max(1.0, MIN_ARROW / n),
+                _Rgba(b if b in COLOURS else "elbow"),
             )
-        _Visible(meshcat, root, attempts, end)
+        _Visible(meshcat, root, _Windows(log, "attempt"), end)
 
 
 def _LogRobot(log):
@@ -228,6 +299,139 @@ def _Nearest(log, t):
     return np.asarray(log["positions"])[int(np.argmin(np.abs(times - t)))]
 
 
+def PhaseText(name: str, scenario: Scenario, *, repetitions, baseline) -> str:
+    """What a phase shows, in words (the caption of a recording)."""
+    kind, _, k = name.partition("_")
+    body = scenario.task_object.body
+    if kind == "approach":
+        return f"reaching for the {body}"
+    if kind == "task":
+        return f"trying to {scenario.attempt}"
+    if kind == "plan":
+        return f"stuck: {scenario.reason}"
+    if kind == "attempt":
+        verb = "tries again" if baseline else "attempt"
+        return f"{verb} {k} of {repetitions}"
+    if kind == "rewind":
+        verb = "backs off" if baseline else "rewind"
+        return f"{verb} {k} of {repetitions}"
+    if kind == "resumed":
+        return f"the {body} gave way: finishing the task"
+    return name.replace("_", " ")
+
+
+def PhaseCaptions(log: dict, scenario: Scenario) -> list[Caption]:
+    """One caption per phase of a run; the last hold of a reaction says
+    why the robot stopped, that of a run without one that it is done."""
+    phases = log["phases"]
+    repetitions = sum(p["name"].startswith("attempt") for p in phases)
+    reacted = ReactionWindow(log) is not None
+    captions = []
+    for p in phases:
+        if p["name"] == "hold":
+            text = f"gives up: {scenario.reason}" if reacted else "task done"
+        else:
+            text = PhaseText(
+                p["name"],
+                scenario,
+                repetitions=repetitions,
+                baseline=bool(log.get("baseline")),
+            )
+        captions.append(Caption(p["start"], p["end"], text))
+    # The last caption stays up until the recording loops.
+    if captions:
+        captions[-1].end += 1.0
+    return captions
+
+
+def RecordingOverlay(
+    scenario: Scenario,
+    logs: list[dict],
+    prefixes: list[str],
+    offsets: list[np.ndarray],
+    aids: VisualAids,
+    *,
+    capable: bool = False,
+) -> Overlay:
+    """The title, legend, captions and scene styles of a recording."""
+    subtitle = (
+        "The capable variant: the same motion succeeds."
+        if capable
+        else f"It cannot: {scenario.reason}."
+    )
+    legend = []
+    if aids.goal:
+        legend += [
+            (COLOURS["x_f"][:3], "x_f: where it got stuck"),
+            (COLOURS["x_d"][:3], "x_d: where it was going"),
+        ]
+    if aids.ghost:
+        legend.append((COLOURS["ghost"][:3], "ghost: where attempts start"))
+    if aids.body_arrows:
+        legend.append(
+            (COLOURS["elbow"][:3], "arrows: base, shoulder, elbow motion")
+        )
+    side_by_side = len(logs) > 1
+    tracks, styles = [], [NodeStyle(path="/aids", on_top=True)]
+    for log, prefix, offset in zip(logs, prefixes, offsets, strict=True):
+        tracks.append(
+            Track(
+                label=LABELS[prefix] if side_by_side else "",
+                captions=PhaseCaptions(log, scenario),
+                anchor=(
+                    (RobotPoints(offset)[1] + [0.0, 0.0, 0.3]).tolist()
+                    if side_by_side
+                    else None
+                ),
+            )
+        )
+        reaction = ReactionWindow(log)
+        if reaction is not None and aids.ghost:
+            # Meshcat's "color" property set in Python does not survive into
+            # a static HTML: the overlay tints the ghost.
+            styles.append(
+                NodeStyle(
+                    path=f"/drake/{prefix}_ghost",
+                    color=list(COLOURS["ghost"][:3]),
+                    opacity=COLOURS["ghost"][3],
+                    depth_offset=GHOST_DEPTH_OFFSET,
+                )
+            )
+        if reaction is not None:
+            styles.append(
+                NodeStyle(
+                    path=f"/drake/{prefix}",
+                    name=scenario.task_object.body,
+                    opacity=OBJECT_OPACITY,
+                    windows=[reaction],
+                )
+            )
+    return Overlay(
+        title=f"{scenario.name}: the robot tries to {scenario.attempt}",
+        subtitle=subtitle,
+        tracks=tracks,
+        legend=legend,
+        styles=styles,
+    )
+
+
+class Recording(list):
+    """The run logs of a recording (the attempt's, then the baseline's),
+    with the overlay of its HTML and its camera. A list, so that
+    ``(log,) = RecordReaction(...)`` reads the log."""
+
+    def __init__(self, logs, overlay: Overlay, eye=None, target=None):
+        super().__init__(logs)
+        # Title, captions and styles added to the static HTML.
+        self.overlay = overlay
+        # The camera (world frame, m); None: Meshcat's default.
+        self.eye, self.target = eye, target
+
+    def Html(self, meshcat: Meshcat) -> str:
+        """The self-contained HTML of the recording with its overlay."""
+        return InjectOverlay(meshcat.StaticHtml(), self.overlay)
+
+
 def RecordReaction(
     scenario: Scenario,
     meshcat: Meshcat,
@@ -238,17 +442,22 @@ def RecordReaction(
     compare_baseline: bool = False,
     live: bool = False,
     should_stop=None,
-) -> list[dict]:
+) -> Recording:
     """Simulates the reaction (and, with ``compare_baseline``, the
     repeated-failure baseline beside it) into one Meshcat recording, adds
-    the visual aids, and publishes the recording (autoplay, loop). Returns
-    the run logs. With ``live``, the simulation is paced at real time and
-    shown as it runs."""
+    the visual aids, and publishes the recording (autoplay, loop). With
+    ``live``, the simulation is paced at real time and shown as it runs.
+    Returns the logs as a ``Recording``: its ``Html(meshcat)`` is the file
+    to write (``meshcat.StaticHtml()`` has no title or captions)."""
     options = options or ReactionOptions()
     aids = aids or VisualAids()
+    view = aids.view if aids.camera else CameraView()
     runs = [("attempt", None, np.zeros(3))]
     if compare_baseline:
-        runs.append(("baseline", "repeated-failure", BASELINE_OFFSET))
+        # Across the view, so that both robots are at the same depth.
+        right = RightOf(ViewDirection(scenario, view))
+        offset = BASELINE_SPACING * right
+        runs.append(("baseline", "repeated-failure", offset))
     meshcat.Delete()
     meshcat.StartRecording(
         RECORDING_FPS, set_visualizations_while_recording=live
@@ -282,9 +491,28 @@ def RecordReaction(
     animation.set_loop_mode(animation.LoopMode.kLoopRepeat)
     animation.set_repetitions(1_000_000)
     meshcat.PublishRecording()
+    recording = Recording(
+        logs,
+        RecordingOverlay(
+            scenario,
+            logs,
+            [r[0] for r in runs],
+            [r[2] for r in runs],
+            aids,
+            capable=capable,
+        ),
+    )
+    if not aids.captions:
+        recording.overlay = Overlay(styles=recording.overlay.styles)
     if aids.camera:
-        eye, target = CameraPose(
-            scenario, 0.5 * runs[-1][2], wide=compare_baseline
+        points = [RobotPoints(offset) for _, _, offset in runs[1:]]
+        body = AttemptBodyPoints(logs[0])
+        if body:
+            points.append(np.vstack(list(body.values())))
+        for _, _, offset in runs[1:]:
+            points.append(np.vstack([scenario.x_f, scenario.x_d]) + offset)
+        recording.eye, recording.target = FramedCameraPose(
+            scenario, view, points=np.vstack(points) if points else ()
         )
-        meshcat.SetCameraPose(eye, target)
-    return logs
+        meshcat.SetCameraPose(recording.eye, recording.target)
+    return recording
