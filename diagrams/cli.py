@@ -110,12 +110,25 @@ def _Plan(args) -> int:
         print(f"wrote {path}")
     print(
         f"{scenario.name}: {result.status}; objective {result.objective:.4f}; "
-        f"{result.seeds_succeeded}/{result.seeds_tried} candidates solved in "
-        f"{result.solve_time_s:.3f} s"
+        f"{_CandidateSummary(result, options)}; {result.solve_time_s:.3f} s"
     )
+    if result.weakness:
+        print(f"  weak: {result.weakness}")
     for b, d in result.displacements.items():
         print(f"  {b:9s} moves {d[0]:+.3f} {d[1]:+.3f} {d[2]:+.3f} m")
     return 0 if result.success else EXIT_FAILED
+
+
+def _CandidateSummary(result, options) -> str:
+    """What happened to the ξ_0 candidates, in words."""
+    text = (
+        f"{result.seeds_tried} ξ_0 candidate(s) at x_f, "
+        f"{result.seeds_stage1} passed stage 1, "
+        f"{result.seeds_refined} refined, {result.seeds_succeeded} solved"
+    )
+    if result.success and not options.refine_all_candidates:
+        text += " (the best-ranked that solves wins; the rest are not tried)"
+    return text
 
 
 def _Problems(names, robot):

@@ -75,6 +75,10 @@ def AttemptToJson(
         "seeds_tried": result.seeds_tried,
         "seeds_succeeded": result.seeds_succeeded,
         "xi_0_source": result.xi_0_source,
+        "seeds_stage1": result.seeds_stage1,
+        "seeds_refined": result.seeds_refined,
+        "max_body_motion": FiniteOrNone(result.max_body_motion),
+        "weakness": result.weakness,
         "success": result.success,
         "status": result.status,
     }

@@ -186,6 +186,49 @@ class AttemptResult:
     # x_f and supplied configurations), and how many gave an attempt.
     seeds_tried: int = 0
     seeds_succeeded: int = 0
+    # Of the candidates, how many passed stage 1 and how many were refined
+    # (stage 2); unless refine_all_candidates, refinement stops at the
+    # first that solves, so the rest are not failures.
+    seeds_stage1: int = 0
+    seeds_refined: int = 0
+    # The largest motion of a body point (not the end-effector) from ξ_0
+    # to ξ_T, m: below WEAK_MOTION the attempt is "weak" (status).
+    max_body_motion: float = 0.0
+    # Why an attempt is weak (empty otherwise).
+    weakness: str = ""
+
+
+# Below this largest body-point motion (m) an attempt hardly shows what
+# the robot tries: it is planned and played, but its status is "weak".
+WEAK_MOTION = 0.02
+
+
+def _Weakness(displacements: dict, problem, options) -> tuple[float, str]:
+    """(largest body-point motion, why the attempt is weak or "")."""
+    motions = {
+        b: float(np.linalg.norm(d))
+        for b, d in displacements.items()
+        if b != "ee"
+    }
+    largest = max(motions.values(), default=0.0)
+    if largest >= WEAK_MOTION:
+        return largest, ""
+    mover = max(motions, key=motions.get) if motions else "none"
+    hints = []
+    if not problem.base_free:
+        hints.append("the base is fixed (base_free: false)")
+    if options.orientation_tolerance is not None:
+        hints.append(
+            f"the hand may turn at most {options.orientation_tolerance} rad"
+        )
+    hints.append("with the hand at x_f in this orientation (rpy_f) the arm")
+    return largest, (
+        f"the body points move at most {largest:.3f} m ({mover}), below "
+        f"{WEAK_MOTION} m: " + "; ".join(hints) + " has little freedom left; "
+        "try another rpy_f, base_free: true, or the "
+        + " or ".join(f"c_{c}" for c in COSTS if c != options.cost)
+        + " cost"
+    )
 
 
 def _CheckVector(value, name):
@@ -792,8 +835,9 @@ def PlanAttempt(
     # Refine in the order of the stage-1 bound; unless refining all, the
     # first candidate whose trajectory solves wins.
     stage1.sort(key=lambda s1: s1.objective)
-    best, best_s1, succeeded = None, None, 0
+    best, best_s1, succeeded, refined = None, None, 0, 0
     for s1 in stage1:
+        refined += 1
         solved = _SolveStage2(ctx, s1)
         if not solved["success"]:
             reasons.append(f"{s1.source}: {solved['status']}")
@@ -818,6 +862,8 @@ def PlanAttempt(
             solver=options.solver,
             solve_time_s=elapsed,
             seeds_tried=tried,
+            seeds_stage1=len(stage1),
+            seeds_refined=refined,
         )
     knots = best["knots"]
     points = ctx.kinematics
@@ -825,15 +871,21 @@ def PlanAttempt(
     p0 = points.Points(knots[0], knots[0], names, jacobians=False)
     pT = points.Points(knots[-1], knots[-1], names, jacobians=False)
     x_f = np.asarray(problem.x_f, dtype=float)
+    displacements = {b: pT[b][0] - p0[b][0] for b in names}
+    largest, weakness = _Weakness(displacements, problem, options)
     return AttemptResult(
         success=True,
-        status="success",
+        status="weak" if weakness else "success",
+        max_body_motion=largest,
+        weakness=weakness,
+        seeds_stage1=len(stage1),
+        seeds_refined=refined,
         knots=knots,
         xi_0=knots[0],
         q_d=best_s1.q_d,
         objective=best["objective"],
         terms=best["terms"],
-        displacements={b: pT[b][0] - p0[b][0] for b in names},
+        displacements=displacements,
         max_ee_drift=max(_ToolDrift(ctx, q, x_f) for q in knots),
         xi_0_source=best_s1.source,
         solver=best["solver"],

@@ -150,7 +150,8 @@ def PlanReaction(
             plan.status = "no transition keeps the tool at x_f"
         else:
             plan.success = True
-            plan.status = "success"
+            # "success" or "weak" (the attempt hardly moves the body).
+            plan.status = result.status
             plan.transition = transition
             plan.knots = result.knots
             plan.xi_0_source = result.xi_0_source

@@ -238,3 +238,31 @@ def test_far_candidates_are_not_used(problems):
         dc.replace(problems["lift"], max_candidate_distance=1.5)
     )
     assert np.max(np.abs(loose.xi_0 - problem.q_reference)) <= 1.5 + 1e-9
+
+
+@pytest.mark.parametrize("task", TASKS)
+def test_knot_steps_are_near_uniform(task, results):
+    """The smoothness term (1/λ) Σ ||ξ_{t+1} − ξ_t||² spreads the motion
+    over all T steps; a similarity cost put on the wrong knot leaves the
+    last step (or any) empty."""
+    steps = np.linalg.norm(np.diff(results[task].knots, axis=0), axis=1)
+    assert steps.min() > 0.5 * steps.mean(), steps
+    assert steps.max() < 1.5 * steps.mean(), steps
+
+
+def test_an_attempt_that_hardly_moves_is_weak(problems, results):
+    """c_q with d_l2 on lift keeps the arm almost still: planned, but weak
+    (with the largest body-point motion and what to try); the default
+    attempt is not."""
+    assert results["lift"].status == "success"
+    assert results["lift"].max_body_motion >= mut.WEAK_MOTION
+    dut = mut.PlanAttempt(
+        problems["lift"], mut.AttemptOptions(cost="q", distance="l2")
+    )
+    assert dut.success and dut.status == "weak"
+    assert dut.max_body_motion < mut.WEAK_MOTION
+    assert "base_free" in dut.weakness and "rpy_f" in dut.weakness
+    largest = max(
+        np.linalg.norm(d) for b, d in dut.displacements.items() if b != "ee"
+    )
+    assert dut.max_body_motion == pytest.approx(largest)

@@ -3,6 +3,7 @@
 import dataclasses as dc
 
 import numpy as np
+import pytest
 
 import incapability.systems.stuck_detection as mut
 
@@ -130,3 +131,19 @@ def test_sensor_noise_does_not_change_the_decision():
     assert stuck[-1].stuck and stuck[-1].detection_time <= 0.2
     moving = _Run([Noisy(t, False) for t in _Times(1.0)])
     assert not any(m.stuck for m in moving)
+
+
+@pytest.mark.parametrize("factor, stuck", [(0.5, True), (2.0, False)])
+def test_the_speed_condition_on_its_own(factor, stuck):
+    """A still object (position constant, so the motion condition holds)
+    whose measured speed is half, or twice, the threshold: the speed alone
+    decides."""
+    speed = factor * CONFIG.max_object_speed
+    obs = [_Obs(t, speed=speed) for t in _Times(1)]
+    assert any(m.stuck for m in _Run(obs)) == stuck
+    # A 2 mm creep at 5 cm/s (five times the threshold) is not stuck either.
+    obs = [
+        _Obs(t, p_WO=(0.6, 0, 0.8 + min(0.05 * t, 0.002)), speed=0.05)
+        for t in _Times(1)
+    ]
+    assert not any(m.stuck for m in _Run(obs))
