@@ -91,6 +91,7 @@ def _Options(args) -> AttemptOptions:
         num_seeds=args.seeds,
         fixed_base_fk=args.fixed_base_fk,
         solver=args.solver,
+        orientation_tolerance=args.orientation_tolerance,
     )
 
 
@@ -153,7 +154,9 @@ def _Problems(names, robot):
 def _Compare(args) -> int:
     from incapability.diagrams.outputs.figures import AttemptGridPng
     from incapability.diagrams.outputs.io import WriteAtomically
+    from incapability.diagrams.outputs.progress import Progress
     from incapability.diagrams.studies.comparison import (
+        ComparisonCells,
         RowsToCsv,
         RowsToMarkdown,
         RunComparison,
@@ -161,7 +164,11 @@ def _Compare(args) -> int:
 
     with WrittenTogether():
         scenarios, problems = _Problems(args.tasks, args.robot)
-        rows, results = RunComparison(problems, base=_Options(args))
+        steps = len(ComparisonCells(problems))
+        with Progress(steps, "compare") as progress:
+            rows, results = RunComparison(
+                problems, base=_Options(args), progress=progress
+            )
         out = Path(args.out)
         WriteAtomically(out / "comparison.csv", RowsToCsv(rows))
         WriteAtomically(out / "comparison.md", RowsToMarkdown(rows))
@@ -182,23 +189,31 @@ def _Compare(args) -> int:
 
 
 def _Sweep(args) -> int:
+    from incapability.diagrams.outputs.figures import SweepPng
     from incapability.diagrams.outputs.io import WriteAtomically
+    from incapability.diagrams.outputs.progress import Progress
     from incapability.diagrams.studies.comparison import (
+        MakeSweepGrid,
         RowsToCsv,
         RowsToMarkdown,
         RunSweep,
+        SweepCells,
     )
 
     with WrittenTogether():
         scenarios, problems = _Problems([args.task], args.robot)
         ((task, problem),) = problems.items()
-        rows = RunSweep(task, problem, base=_Options(args))
+        with Progress(len(SweepCells()), "sweep") as progress:
+            rows = RunSweep(
+                task, problem, base=_Options(args), progress=progress
+            )
         out = Path(args.out)
         stem = f"sweep_{task}_{args.cost}_{args.distance}"
         WriteAtomically(out / f"{stem}.csv", RowsToCsv(rows))
         WriteAtomically(out / f"{stem}.md", RowsToMarkdown(rows))
+        WriteAtomically(out / f"{stem}.png", SweepPng(MakeSweepGrid(rows)))
         print(RowsToMarkdown(rows))
-        print(f"wrote {out.resolve()}/{stem}.csv and .md")
+        print(f"wrote {out.resolve()}/{stem}.csv, .md and .png")
         return 0
 
 
@@ -577,6 +592,14 @@ def _AddPlanOptions(p):
         "--fixed-base-fk",
         action="store_true",
         help="non-base body points with the base held at ξ_0 (paper fn. 3)",
+    )
+    p.add_argument(
+        "--orientation-tolerance",
+        type=Bounded(float, 1e-4, math.pi),
+        default=defaults.orientation_tolerance,
+        metavar="RAD",
+        help="how far the hand may turn from ξ_0 (π: position only, the "
+        "paper's Eq. 1); the reaction uses the same default",
     )
     p.add_argument(
         "--solver",

@@ -4,10 +4,8 @@ import numpy as np
 from pydrake.math import RollPitchYaw
 
 from incapability.diagrams.outputs.io import FiniteOrNone
-from incapability.diagrams.scene import (
-    MakePlanningScene,
-    SolveTaskConfigurations,
-)
+from incapability.diagrams.scene import MakePlanningScene
+from incapability.diagrams.task_execution import MakeNominalTask
 from incapability.models.scenario import Scenario
 from incapability.systems.attempt_optimization import (
     AttemptOptions,
@@ -21,7 +19,11 @@ def MakeAttemptProblem(scenario: Scenario) -> AttemptProblem:
     failure configuration q_f as reference and as a supplied ξ_0 candidate,
     the gripper orientation of the scenario for the IK candidates."""
     planning_scene = MakePlanningScene(scenario)
-    q_f = SolveTaskConfigurations(planning_scene, scenario).q_f
+    # Everything a run will need is checked here, not only x_f: the
+    # approach pose and x_d must be reachable too (MakeNominalTask raises
+    # a ScenarioError naming the field), so that `plan` and `show` refuse
+    # what `simulate` would.
+    q_f = MakeNominalTask(planning_scene, scenario).q_f
     return AttemptProblem(
         planning_scene=planning_scene,
         x_f=np.asarray(scenario.x_f, dtype=float),

@@ -82,12 +82,9 @@ class ReactionOptions:
     # Gaussian noise on what the detector measures (positions, object
     # velocity, contact force).
     noise: SensorNoise = dc.field(default_factory=SensorNoise)
-    # Hyperparameters of the attempt optimization. The robot holds the
-    # object, so the hand may turn by at most 0.1 rad (a turning hand
-    # levers a grasped cup across the table).
-    attempt: AttemptOptions = dc.field(
-        default_factory=lambda: AttemptOptions(orientation_tolerance=0.1)
-    )
+    # Hyperparameters of the attempt optimization (the same defaults as
+    # `incapability plan`).
+    attempt: AttemptOptions = dc.field(default_factory=AttemptOptions)
     # The simulated plant: time step, contact model, contact solver.
     plant: MultibodyPlantConfig = dc.field(default_factory=DefaultPlantConfig)
     # The seed of every random draw of the run (sensor noise, IK seeds).

@@ -36,6 +36,7 @@ from incapability.systems.kinematics import (
     IkProblem,
     MaxToolForce,
     SolveIkFromSeeds,
+    WhyUnreachable,
 )
 from incapability.systems.lock import LockParameters, LockParametersFor
 from incapability.systems.robot_model import AddRobot, RobotModel
@@ -404,22 +405,23 @@ def SolveTaskConfigurations(
     context = planning_scene.diagram.CreateDefaultContext()
     free = robot_model.FreeMask(base=False)
     q_nominal = robot_model.SetGripper(q_s, scenario.gripper_open)
+    problem = IkProblem(
+        p_WT=np.asarray(scenario.x_f),
+        q_nominal=q_nominal,
+        R_WT=RollPitchYaw(scenario.rpy_f).ToRotationMatrix(),
+        free=free,
+    )
     result = SolveIkFromSeeds(
-        planning_scene,
-        context,
-        IkProblem(
-            p_WT=np.asarray(scenario.x_f),
-            q_nominal=q_nominal,
-            R_WT=RollPitchYaw(scenario.rpy_f).ToRotationMatrix(),
-            free=free,
-        ),
-        num_seeds=num_seeds,
+        planning_scene, context, problem, num_seeds=num_seeds
     )
     if not result.success:
+        why = WhyUnreachable(
+            planning_scene, context, problem, num_seeds=num_seeds
+        )
         raise ScenarioError(
             f"scenario {scenario.name!r}: field 'x_f': the tool frame cannot "
             f"reach {list(scenario.x_f)} in orientation rpy_f "
-            f"{list(scenario.rpy_f)} without collision ({result.status})"
+            f"{list(scenario.rpy_f)}: {why}"
         )
     return TaskConfigurations(
         q_s=q_s, q_f=robot_model.Unwrap(result.q, q_nominal)

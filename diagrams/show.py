@@ -21,8 +21,8 @@ from incapability.diagrams.scene import (
     AddRobotAndScene,
     FinalizeTaskPlant,
     MakePlanningScene,
-    SolveTaskConfigurations,
 )
+from incapability.diagrams.task_execution import MakeNominalTask
 from incapability.models.scenario import Scenario
 
 # Seconds the recording holds q_s, moves to q_f, holds q_f and moves back.
@@ -53,9 +53,9 @@ def RecordTaskPoses(
     camera frames x_f, x_d and the body points (``view``: another one).
     Returns the overlay (``overlay.InjectOverlay``) that names the body
     points while the robot holds still, and says which pose is shown."""
-    configurations = SolveTaskConfigurations(
-        MakePlanningScene(scenario), scenario
-    )
+    # The whole nominal task (x_f, the approach pose, x_d), as `simulate`
+    # needs it: show refuses what simulate would.
+    configurations = MakeNominalTask(MakePlanningScene(scenario), scenario)
     builder = DiagramBuilder()
     plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step=0.0)
     handles = AddRobotAndScene(plant, scenario)

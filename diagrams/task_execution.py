@@ -37,7 +37,11 @@ from incapability.diagrams.scene import (
     TaskHandles,
 )
 from incapability.models.scenario import Scenario, ScenarioError
-from incapability.systems.kinematics import IkProblem, SolveIkFromSeeds
+from incapability.systems.kinematics import (
+    IkProblem,
+    SolveIkFromSeeds,
+    WhyUnreachable,
+)
 from incapability.systems.lock import Lock
 from incapability.systems.task_sequencing import NominalTask
 
@@ -232,21 +236,14 @@ def MakeNominalTask(planning_scene, scenario: Scenario) -> NominalTask:
     configurations = SolveTaskConfigurations(planning_scene, scenario)
     q_f = configurations.q_f
     context = planning_scene.diagram.CreateDefaultContext()
-    pre = SolveIkFromSeeds(
-        planning_scene,
-        context,
-        IkProblem(
+    problems = {
+        "approach_offset": IkProblem(
             p_WT=np.add(scenario.x_f, scenario.approach_offset),
             q_nominal=q_f,
             R_WT=RollPitchYaw(scenario.rpy_f).ToRotationMatrix(),
             free=robot_model.FreeMask(base=False),
         ),
-        spread=0.3,
-    )
-    goal = SolveIkFromSeeds(
-        planning_scene,
-        context,
-        IkProblem(
+        "displacement": IkProblem(
             p_WT=scenario.x_d,
             q_nominal=q_f,
             R_WT=(
@@ -257,14 +254,24 @@ def MakeNominalTask(planning_scene, scenario: Scenario) -> NominalTask:
             free=robot_model.FreeMask(base=scenario.base_free),
             min_distance=None,
         ),
-        spread=0.3,
-    )
-    for name, result in (("approach_offset", pre), ("displacement", goal)):
+    }
+    results = {}
+    for name, problem in problems.items():
+        result = SolveIkFromSeeds(planning_scene, context, problem, spread=0.3)
         if not result.success:
-            raise ScenarioError(
-                f"scenario {scenario.name!r}: field {name!r}: the tool cannot "
-                f"reach it ({result.status})"
+            why = WhyUnreachable(planning_scene, context, problem, spread=0.3)
+            target = (
+                "x_f + approach_offset"
+                if name != "displacement"
+                else ("x_d = x_f + displacement")
             )
+            raise ScenarioError(
+                f"scenario {scenario.name!r}: field {name!r}: the tool "
+                f"cannot reach {target} "
+                f"{[round(float(v), 4) for v in problem.p_WT]}: {why}"
+            )
+        results[name] = result
+    pre, goal = results["approach_offset"], results["displacement"]
     return NominalTask(
         q_s=configurations.q_s,
         q_pre=pre.q,

@@ -126,7 +126,7 @@ def _BadField(schema, raw, defaults, prefix="") -> str:
     """Names the (nested) field of ``raw`` that does not fit ``schema`` and
     what that field expects (the typed loader's own messages may not)."""
     if not isinstance(raw, dict):
-        where = f"field '{prefix}': " if prefix else ""
+        where = f"field '{prefix.rstrip('.')}': " if prefix else ""
         return (
             f"{where}expected a mapping of {schema.__name__} fields, got "
             f"{_Short(raw)}"

@@ -103,9 +103,11 @@ class AttemptOptions:
     # Tool position tolerance at every knot, m (≤ 1 mm).
     position_tolerance: float = 5e-4
     # Largest rotation of the tool from its orientation at ξ_0, rad; None
-    # constrains the position only (the paper's Eq. 1 as the issue states
-    # it). A grasping robot needs it: a turning hand levers the object.
-    orientation_tolerance: float | None = None
+    # constrains the position only (the paper's Eq. 1). A grasping robot
+    # needs it: a turning hand levers a grasped cup across the table. The
+    # same default for `plan` and the reaction, so that what is planned is
+    # what is simulated.
+    orientation_tolerance: float | None = 0.1
     # Minimum signed distance between unfiltered geometries, m.
     min_distance: float = 0.005
     # How far the base may turn from ξ_0, rad.

@@ -199,3 +199,20 @@ def SolveIkFromSeeds(
         ):
             best = result
     return best or last
+
+
+def WhyUnreachable(
+    planning_scene, context, problem: IkProblem, **kwargs
+) -> str:
+    """Why ``problem`` (which SolveIkFromSeeds failed) has no solution:
+    re-solved without the collision constraint, it is either reachable
+    only in collision, or out of reach in that orientation."""
+    if problem.min_distance is None:
+        return "out of reach in that orientation"
+    free = dc.replace(problem, min_distance=None)
+    if SolveIkFromSeeds(planning_scene, context, free, **kwargs).success:
+        return (
+            "reachable only in collision (with the scene or the robot "
+            "itself); move it or change the orientation"
+        )
+    return "out of reach in that orientation, even ignoring collisions"

@@ -16,11 +16,22 @@ from incapability.diagrams.cli import Bounded, MakeParser
 
 # (command prefix, option): every numeric option of every command.
 NUMERIC = [
-    (["plan", "lift"], "--k"),
-    (["plan", "lift"], "--lam"),
-    (["plan", "lift"], "--alpha"),
-    (["plan", "lift"], "--knots"),
-    (["plan", "lift"], "--seeds"),
+    *(
+        (prefix, option)
+        for prefix in (
+            ["plan", "lift"],
+            ["compare", "--out", "c"],
+            ["sweep", "--out", "s"],
+        )
+        for option in (
+            "--k",
+            "--lam",
+            "--alpha",
+            "--knots",
+            "--seeds",
+            "--orientation-tolerance",
+        )
+    ),
     (["simulate", "lift"], "--repetitions"),
     (["simulate", "lift"], "--give-way"),
     (["simulate", "lift"], "--port"),
@@ -101,3 +112,39 @@ def test_bounded_by_hand():
     with pytest.raises(argparse.ArgumentTypeError, match="an integer"):
         knots("2.5")
     assert knots("10000"[:3]) == 100
+
+
+def _AllOptions(parser, prefix=()):
+    """(command words, action) of every option of every command."""
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for word, child in action.choices.items():
+                yield from _AllOptions(child, (*prefix, word))
+        elif action.option_strings:
+            yield prefix, action
+
+
+def test_the_list_above_is_every_numeric_option():
+    """An option with a numeric default or a Bounded type is in NUMERIC (so
+    a new numeric option cannot slip past the tests above)."""
+    listed = {(prefix[0], option) for prefix, option in NUMERIC}
+    listed |= {
+        (" ".join(prefix[:2]), option)
+        for prefix, option in NUMERIC
+        if prefix[0] in ("study", "bench")
+    }
+    for prefix, action in _AllOptions(MakeParser()):
+        numeric = isinstance(action.default, (int, float)) and not isinstance(
+            action.default, bool
+        )
+        bounded = getattr(action.type, "__qualname__", "").startswith("Bounded")
+        if numeric or bounded:
+            command = (
+                " ".join(prefix)
+                if prefix[0] in ("study", "bench")
+                else prefix[0]
+            )
+            assert (command, action.option_strings[-1]) in listed, (
+                prefix,
+                action.option_strings,
+            )

@@ -105,6 +105,38 @@ def _LiftYaml(tmp_path, replace=None, append=""):
             "",
             "unknown joint(s) r_elbow_fleks; valid:",
         ),
+        (
+            {"approach_offset: [-0.08, 0.0, 0.0]": "approach_offset: [-0.9, 0, 0]"},
+            "",
+            "field 'approach_offset': the tool cannot reach x_f + "
+            "approach_offset [-0.25, -0.2, 0.76]: out of reach",
+        ),
+        (
+            {"approach_offset: [-0.08, 0.0, 0.0]": "approach_offset: [0, 0, 0]"},
+            "",
+            "field 'approach_offset': expected an offset of at least",
+        ),
+        (
+            {"displacement: [0.0, 0.0, 0.2]": "displacement: [0, 0, 1.5]"},
+            "",
+            "field 'displacement': the tool cannot reach x_d",
+        ),
+        (
+            {"x_f: [0.65, -0.20, 0.76]": "x_f: [0.65, -0.20, 0.70]"},
+            "",
+            "field 'x_f': the tool frame cannot reach [0.65, -0.2, 0.7] in "
+            "orientation rpy_f [0.0, 0.0, 0.0]: reachable only in collision",
+        ),
+        (
+            {"name: lift": "name: ../escape"},
+            "",
+            "field 'name': expected 1 to 100 letters",
+        ),
+        (
+            {"incapable: {mass: 15.0}": "incapable: .nan"},
+            "",
+            "field 'incapable': expected a mapping of ObjectVariant fields",
+        ),
     ],
     ids=[
         "unknown_key",
@@ -118,6 +150,12 @@ def _LiftYaml(tmp_path, replace=None, append=""):
         "missing_scene",
         "lock_on_free_object",
         "unknown_joint",
+        "approach_out_of_reach",
+        "no_approach",
+        "x_d_out_of_reach",
+        "x_f_in_collision",
+        "name_with_a_path",
+        "scalar_for_a_mapping",
     ],  # fmt: skip
 )
 def test_bad_scenario_is_one_clear_error(tmp_path, replace, append, expected):
