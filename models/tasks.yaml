@@ -56,7 +56,9 @@ push:
     lock_strength: 5000.0
     lock_deflection: 0.001
   incapable: {locked: true}
-  capable: {damping: 20.0}
+  # Sliding on the floor, damped so that the shelf stops where the hand
+  # stops (40 kg at 200 N s/m: 0.2 s; at 20 it coasted 0.32 m for 0.2).
+  capable: {damping: 200.0}
   x_f: [0.78, -0.20, 0.95]
   rpy_f: [0.0, 0.0, 0.0]
   displacement: [0.2, 0.0, 0.0]
@@ -185,7 +187,9 @@ push_sideways:
     lock_strength: 5000.0
     lock_deflection: 0.001
   incapable: {locked: true}
-  capable: {damping: 20.0}
+  # Sliding on the floor, damped so that the shelf stops where the hand
+  # stops (40 kg at 200 N s/m: 0.2 s; at 20 it coasted 0.32 m for 0.2).
+  capable: {damping: 200.0}
   x_f: [0.62, 0.02, 0.95]
   rpy_f: [0.0, 0.0, 1.5708]
   displacement: [0.0, 0.2, 0.0]

@@ -186,6 +186,10 @@ def test_capable_task_succeeds_without_detection(task):
     assert log["final_ee_error"] <= 0.02
     assert log["max_object_displacement"] > 0.05
     assert log["plans"] == []
+    # The object ends where the task puts it (it does not coast on).
+    objects = np.asarray(log["object_positions"])
+    wanted = np.subtract(log["x_d"], log["x_f_scenario"])
+    assert np.linalg.norm(objects[-1] - objects[0] - wanted) <= 0.03
 
 
 @pytest.mark.slow

@@ -106,13 +106,21 @@ def _LiftYaml(tmp_path, replace=None, append=""):
             "unknown joint(s) r_elbow_fleks; valid:",
         ),
         (
-            {"approach_offset: [-0.08, 0.0, 0.0]": "approach_offset: [-0.9, 0, 0]"},
+            {
+                "approach_offset: [-0.08, 0.0, 0.0]": (
+                    "approach_offset: [-0.9, 0, 0]"
+                )
+            },
             "",
             "field 'approach_offset': the tool cannot reach x_f + "
             "approach_offset [-0.25, -0.2, 0.76]: out of reach",
         ),
         (
-            {"approach_offset: [-0.08, 0.0, 0.0]": "approach_offset: [0, 0, 0]"},
+            {
+                "approach_offset: [-0.08, 0.0, 0.0]": (
+                    "approach_offset: [0, 0, 0]"
+                )
+            },
             "",
             "field 'approach_offset': expected an offset of at least",
         ),
