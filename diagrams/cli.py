@@ -2,6 +2,7 @@
 Dragan, HRI 2018), simulated in Drake."""
 
 import argparse
+import dataclasses as dc
 import logging
 import math
 import os
@@ -416,12 +417,17 @@ def _Plot(args) -> int:
 
 
 def _Report(args) -> int:
-    from incapability.diagrams.studies.report import MakeReport
+    from incapability.diagrams.outputs.progress import Progress
+    from incapability.diagrams.studies.report import MakeReport, ReportSteps
 
     with WrittenTogether():
-        path = MakeReport(
-            Path(args.out), quick=args.quick, progress=print, robot=args.robot
-        )
+        with Progress(ReportSteps(args.quick), "report") as progress:
+            path = MakeReport(
+                Path(args.out),
+                quick=args.quick,
+                progress=progress,
+                robot=args.robot,
+            )
         print(f"wrote {path}")
         return 0
 
@@ -544,8 +550,13 @@ def _StudyAnalyze(args) -> int:
     return 0
 
 
-def _AddPlanOptions(p):
+def _AddPlanOptions(p, *, section_4=False):
+    """The attempt's options; ``section_4``: defaults of the paper's
+    comparisons (compare, sweep), whose Eq. 1 constrains the hand's
+    position only."""
     defaults = AttemptOptions()
+    if section_4:
+        defaults = dc.replace(defaults, orientation_tolerance=None)
     p.add_argument(
         "--cost",
         choices=COSTS,
@@ -598,8 +609,13 @@ def _AddPlanOptions(p):
         type=Bounded(float, 1e-4, math.pi),
         default=defaults.orientation_tolerance,
         metavar="RAD",
-        help="how far the hand may turn from ξ_0 (π: position only, the "
-        "paper's Eq. 1); the reaction uses the same default",
+        help="how far the hand may turn from ξ_0 (default: "
+        + (
+            "none, the position only as in the paper's Eq. 1 and Sec. 4)"
+            if section_4
+            else f"{defaults.orientation_tolerance}, as in the reaction; "
+            "π: position only, the paper's Eq. 1)"
+        ),
     )
     p.add_argument(
         "--solver",
@@ -693,7 +709,7 @@ def MakeParser() -> argparse.ArgumentParser:
         "--tasks", nargs="+", default=BuiltinTaskNames(), help=task_help
     )
     p.add_argument("--out", required=True, help="output directory")
-    _AddPlanOptions(p)
+    _AddPlanOptions(p, section_4=True)
     _AddRobotOption(p)
     p.set_defaults(run=_Compare)
 
@@ -838,7 +854,7 @@ def MakeParser() -> argparse.ArgumentParser:
     )
     p.add_argument("--task", default="push", help=task_help)
     p.add_argument("--out", required=True, help="output directory")
-    _AddPlanOptions(p)
+    _AddPlanOptions(p, section_4=True)
     _AddRobotOption(p)
     p.set_defaults(run=_Sweep)
     _Finish(parser)

@@ -13,12 +13,27 @@ from incapability.models.scenario import LoadScenario
 
 
 @pytest.fixture(scope="module")
-def rows():
+def comparison():
+    """The rows of lift and push, and the messages of ``progress``."""
     problems = {
         t: MakeAttemptProblem(LoadScenario(t)) for t in ("lift", "push")
     }
-    rows, _ = mut.RunComparison(problems)
-    return {(r.task, r.cost, r.distance): r for r in rows}
+    messages = []
+    rows, _ = mut.RunComparison(problems, progress=messages.append)
+    return rows, messages
+
+
+@pytest.fixture(scope="module")
+def rows(comparison):
+    return {(r.task, r.cost, r.distance): r for r in comparison[0]}
+
+
+def test_progress_names_each_plan_in_order(comparison):
+    rows, messages = comparison
+    cells = mut.ComparisonCells({"lift": None, "push": None})
+    assert len(cells) == 2 * 3 * 3
+    assert messages == [f"{t} {c} {d}" for t, c, d in cells]
+    assert [(r.task, r.cost, r.distance) for r in rows] == cells
 
 
 def test_every_combination_was_planned(rows):

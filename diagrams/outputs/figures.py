@@ -91,3 +91,85 @@ def AttemptGridPng(
     fig.savefig(buffer, format="png", dpi=80)
     plt.close(fig)
     return buffer.getvalue()
+
+
+def _NearlyFlat(values: np.ndarray) -> str:
+    """ "from a to b" over the finite values, for a title."""
+    finite = values[np.isfinite(values)]
+    if finite.size == 0:
+        return "no plan solved"
+    return f"from {finite.min():.3f} to {finite.max():.3f}"
+
+
+def _HeatMap(ax, grid, values, title, cmap, vmin, vmax, fmt):
+    """One λ × α table as coloured cells with its numbers written in."""
+    colours = plt.get_cmap(cmap).with_extremes(bad="0.85")
+    image = ax.imshow(
+        np.ma.masked_invalid(values),
+        cmap=colours,
+        vmin=vmin,
+        vmax=vmax,
+        origin="lower",
+        aspect="auto",
+    )
+    for i in range(values.shape[0]):
+        for j in range(values.shape[1]):
+            value = values[i, j]
+            if np.isfinite(value):
+                r, g, b, _ = colours(image.norm(value))
+                light = 0.299 * r + 0.587 * g + 0.114 * b > 0.5
+                text, colour = format(value, fmt), "k" if light else "w"
+            else:
+                text, colour = "failed", "k"
+            ax.text(j, i, text, ha="center", va="center", color=colour)
+    ax.set_xticks(range(len(grid.alphas)), [f"{a:g}" for a in grid.alphas])
+    ax.set_yticks(range(len(grid.lambdas)), [f"{v:g}" for v in grid.lambdas])
+    ax.set_xlabel("α")
+    ax.set_ylabel("λ")
+    ax.set_title(title, fontsize=10)
+    ax.figure.colorbar(image, ax=ax, shrink=0.9)
+
+
+# Size of SweepPng's figure, inches, and its resolution, dots per inch.
+SWEEP_FIGSIZE = (10.0, 4.5)
+SWEEP_DPI = 80
+
+
+def SweepPng(grid) -> bytes:
+    """One PNG of a λ × α sweep (a comparison.SweepGrid): left, the length
+    of the mean body-point motion m̄ from ξ_0 to ξ_T (m); right, its
+    alignment cos(m̄, x_d − x_f). The colour scales are fixed (0 to the
+    largest motion; −1 to 1) so that a flat grid looks flat, and every cell
+    has its number written in."""
+    fig, (left, right) = plt.subplots(1, 2, figsize=SWEEP_FIGSIZE)
+    largest = np.nanmax(grid.magnitude, initial=0.0)
+    _HeatMap(
+        left,
+        grid,
+        grid.magnitude,
+        f"|mean body-point motion| (m), {_NearlyFlat(grid.magnitude)}",
+        "viridis",
+        0.0,
+        max(largest, 1e-3),
+        ".3f",
+    )
+    _HeatMap(
+        right,
+        grid,
+        grid.alignment,
+        f"cos with x_d − x_f, {_NearlyFlat(grid.alignment)}",
+        "RdBu",
+        -1.0,
+        1.0,
+        "+.2f",
+    )
+    fig.suptitle(
+        f"{grid.task}: c_{grid.cost}, d_{grid.distance}, per λ × α "
+        "(paper Sec. 4.1)",
+        fontsize=11,
+    )
+    fig.tight_layout()
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=SWEEP_DPI)
+    plt.close(fig)
+    return buffer.getvalue()

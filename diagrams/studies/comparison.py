@@ -91,32 +91,105 @@ def MeasureAttempt(
     )
 
 
-def RunComparison(problems: dict[str, AttemptProblem], *, base=None):
+def ComparisonCells(problems: dict) -> list[tuple[str, str, str]]:
+    """The (task, cost, distance) that RunComparison plans, in order."""
+    return list(itertools.product(problems, COSTS, DISTANCES))
+
+
+def SweepCells() -> list[tuple[float, float]]:
+    """The (λ, α) that RunSweep plans, in order."""
+    return list(itertools.product(SWEEP_LAMBDAS, SWEEP_ALPHAS))
+
+
+# The options of the paper's Section 4 comparisons: its Eq. 1 constrains
+# the end-effector's position only (the reaction and `plan` also keep the
+# hand's orientation within 0.1 rad, AttemptOptions' default, because a
+# turning hand levers a grasped object).
+SECTION_4 = AttemptOptions(orientation_tolerance=None)
+
+
+def RunComparison(
+    problems: dict[str, AttemptProblem], *, base=None, progress=None
+):
     """Every task × cost × distance; returns (rows, results) where results
-    maps (task, cost, distance) to the AttemptResult."""
-    base = base or AttemptOptions()
+    maps (task, cost, distance) to the AttemptResult. ``progress``, if
+    given, is called with "task cost distance" after each of the
+    len(ComparisonCells(problems)) plans. ``base`` defaults to SECTION_4."""
+    base = base or SECTION_4
     rows, results = [], {}
-    for task, problem in problems.items():
-        for cost, distance in itertools.product(COSTS, DISTANCES):
-            options = dc.replace(base, cost=cost, distance=distance)
-            result = PlanAttempt(problem, options)
-            results[task, cost, distance] = result
-            rows.append(MeasureAttempt(task, problem, options, result))
+    for task, cost, distance in ComparisonCells(problems):
+        problem = problems[task]
+        options = dc.replace(base, cost=cost, distance=distance)
+        result = PlanAttempt(problem, options)
+        results[task, cost, distance] = result
+        rows.append(MeasureAttempt(task, problem, options, result))
+        if progress is not None:
+            progress(f"{task} {cost} {distance}")
     return rows, results
 
 
-def RunSweep(task: str, problem: AttemptProblem, *, base=None):
-    """The λ × α grid of the paper for one cost and distance."""
-    base = base or AttemptOptions()
+def RunSweep(task: str, problem: AttemptProblem, *, base=None, progress=None):
+    """The λ × α grid of the paper for one cost and distance. ``progress``,
+    if given, is called with "task λ … α …" after each of the
+    len(SweepCells()) plans. ``base`` defaults to SECTION_4."""
+    base = base or SECTION_4
     rows = []
-    for lam, alpha in itertools.product(SWEEP_LAMBDAS, SWEEP_ALPHAS):
+    for lam, alpha in SweepCells():
         options = dc.replace(base, lam=lam, alpha=alpha)
         rows.append(
             MeasureAttempt(
                 task, problem, options, PlanAttempt(problem, options)
             )
         )
+        if progress is not None:
+            progress(f"{task} λ {lam:g} α {alpha:g}")
     return rows
+
+
+@dc.dataclass
+class SweepGrid:
+    """A sweep as λ × α tables (row i is lambdas[i], column j alphas[j]),
+    NaN where the plan failed or the cell was not planned."""
+
+    task: str
+    cost: str
+    distance: str
+    lambdas: list[float]
+    alphas: list[float]
+    # |mean body-point displacement| from ξ_0 to ξ_T, m.
+    magnitude: np.ndarray
+    # cos of the mean body-point displacement with x_d − x_f.
+    alignment: np.ndarray
+
+
+def MeanMotion(row: ComparisonRow) -> np.ndarray:
+    """The mean of the body points' displacements (m, world): the vector
+    whose cos with x_d − x_f is ``row.mean_alignment``."""
+    return np.mean([row.motion[b] for b in BODY_POINTS], axis=0)
+
+
+def MakeSweepGrid(rows: list[ComparisonRow]) -> SweepGrid:
+    """Arranges RunSweep's rows (not empty; one task, cost and distance) by
+    λ and α: per cell |m̄| and cos(m̄, x_d − x_f), m̄ = MeanMotion(row)."""
+    lambdas = sorted({r.lam for r in rows})
+    alphas = sorted({r.alpha for r in rows})
+    magnitude = np.full((len(lambdas), len(alphas)), np.nan)
+    alignment = np.full_like(magnitude, np.nan)
+    for r in rows:
+        if r.success:
+            i, j = lambdas.index(r.lam), alphas.index(r.alpha)
+            magnitude[i, j] = np.linalg.norm(MeanMotion(r))
+            alignment[i, j] = r.mean_alignment
+    first = rows[0]
+    return SweepGrid(
+        task=first.task,
+        cost=first.cost,
+        distance=first.distance,
+        lambdas=lambdas,
+        alphas=alphas,
+        magnitude=magnitude,
+        alignment=alignment,
+    )
 
 
 def _Flat(row: ComparisonRow) -> dict:

@@ -27,6 +27,8 @@ from incapability.diagrams.reaction import (
 from incapability.diagrams.reaction_run import RunReaction
 from incapability.diagrams.studies.analysis import PAPER
 from incapability.diagrams.studies.comparison import (
+    SECTION_4,
+    ComparisonCells,
     RowsToMarkdown,
     RunComparison,
 )
@@ -79,13 +81,52 @@ def _Durations(log):
     return {p["name"]: p["end"] - p["start"] for p in log["phases"]}
 
 
+def _ReportTasks(quick: bool) -> list[str]:
+    """The tasks of goal recognition, c_ee and speed (sections 1, 2, 4)."""
+    return ["lift", "push"] if quick else BuiltinTaskNames()
+
+
+def _CompareTasks(quick: bool) -> list[str]:
+    """The tasks of the cost × distance comparison (section 1)."""
+    return ["lift"] if quick else ["lift", "push"]
+
+
+def _TimingConditions(quick: bool) -> list[tuple[str, str, int]]:
+    """(attempt speed, rewind speed, repetitions) of section 3."""
+    conditions = [("fast", "moderate", 3), ("moderate", "moderate", 3)]
+    if not quick:
+        conditions += [("slow", "moderate", 3), ("fast", "moderate", 1)]
+    return conditions
+
+
+def ReportSteps(quick: bool = False) -> int:
+    """How many times MakeReport calls its ``progress``: one per plan of the
+    comparison, then per task its c_ee plan, its two simulated runs and its
+    speed measurement, and one per timing condition."""
+    comparison = len(ComparisonCells(dict.fromkeys(_CompareTasks(quick))))
+    return (
+        comparison
+        + 4 * len(_ReportTasks(quick))
+        + len(_TimingConditions(quick))
+    )
+
+
+def _Quiet(what: str):
+    """A progress callback that says nothing."""
+
+
 def MakeReport(
-    out: Path, *, quick: bool = False, progress=print, robot: str | None = None
+    out: Path, *, quick: bool = False, progress=None, robot: str | None = None
 ) -> Path:
-    """Runs everything and writes ``out``/REPORT.md; returns its path."""
+    """Runs everything and writes ``out``/REPORT.md; returns its path.
+
+    ``progress``, if given, is called with a message naming the section
+    and the step after each of the ReportSteps(quick) steps (a plan, a
+    simulated run, a speed measurement)."""
     start = time.perf_counter()
     out = Path(out)
-    tasks = ["lift", "push"] if quick else BuiltinTaskNames()
+    step = progress or _Quiet
+    tasks = _ReportTasks(quick)
     md = [
         "# Expressing Robot Incapability, reproduced in simulation\n",
         "Made by `incapability report"
@@ -96,12 +137,14 @@ def MakeReport(
     ]
 
     # 1. Section 4.
-    progress("section 4: cost × distance comparison")
-    compare_tasks = ["lift"] if quick else ["lift", "push"]
+    compare_tasks = _CompareTasks(quick)
     problems = {
         t: MakeAttemptProblem(LoadScenario(t, robot=robot)) for t in tasks
     }
-    rows, results = RunComparison({t: problems[t] for t in compare_tasks})
+    rows, results = RunComparison(
+        {t: problems[t] for t in compare_tasks},
+        progress=lambda what: step(f"1. cost × distance: {what}"),
+    )
     md.append("\n## 1. Cost functions and distance metrics (paper Sec. 4)\n\n")
     md.append(RowsToMarkdown(rows))
     for task in compare_tasks:
@@ -119,7 +162,7 @@ def MakeReport(
         md.append(f"\n![{task}](compare_{task}.png)\n")
     ee_rows = []
     for task in tasks:
-        r = PlanAttempt(problems[task])
+        r = PlanAttempt(problems[task], SECTION_4)
         d = problems[task].x_d - problems[task].x_f
         mean = np.mean(
             [r.displacements[b] for b in ("base", "shoulder", "elbow")], 0
@@ -135,6 +178,7 @@ def MakeReport(
             ]
             + [f"{cos:+.2f}", f"{1000 * r.solve_time_s:.0f}"]
         )
+        step(f"1. c_ee: {task}")
     md.append("\nc_ee with d_proj (k = 3, λ = 20, α = 0.3) on every task:\n\n")
     md.append(
         _Table(
@@ -153,12 +197,12 @@ def MakeReport(
             ("attempt", None),
             ("baseline", "repeated-failure"),
         ):
-            progress(f"goal recognition: {task}, {condition}")
             wall = time.perf_counter()
             log = ReactionRunToJson(RunReaction(scenario, baseline=baseline))
             log["wall_s"] = time.perf_counter() - wall
             logs[task, condition] = log
             recognition[condition].append(Recognition(task, log))
+            step(f"2. goal recognition: {task}, {condition}")
     rows = []
     for task_index, task in enumerate(tasks):
         a = recognition["attempt"][task_index]
@@ -234,12 +278,8 @@ def MakeReport(
         "\n## 3. Timing and repetition (paper Sec. 5–6), in simulation\n\n"
     )
     scenario = LoadScenario("push", robot=robot)
-    conditions = [("fast", "moderate", 3), ("moderate", "moderate", 3)]
-    if not quick:
-        conditions += [("slow", "moderate", 3), ("fast", "moderate", 1)]
     rows = []
-    for attempt, rewind, n in conditions:
-        progress(f"timing: {attempt}/{rewind}, N = {n}")
+    for attempt, rewind, n in _TimingConditions(quick):
         options = ReactionOptions(
             sequencer=SequencerOptions(
                 attempt_speed=attempt, rewind_speed=rewind, repetitions=n
@@ -262,6 +302,7 @@ def MakeReport(
                 f"{1000 * log['max_ee_drift_attempt']:.1f}",
             ]
         )
+        step(f"3. timing: {attempt}/{rewind}, N = {n}")
     md.append(
         "push. The observer sees directions only, so it cannot prefer a "
         "timing or a number of repetitions (the paper's participants "
@@ -304,6 +345,7 @@ def MakeReport(
                 f"{log['sim_time'] / log['wall_s']:.2f}",
             ]
         )
+        step(f"4. speed: {task}")
     md.append(
         "The paper: about 0.5 s per solve with a fixed base, a few seconds "
         "with a moving base (TrajOpt, OpenRAVE). Here: PlanAttempt's whole "
