@@ -260,3 +260,33 @@ def test_side_by_side_robots_are_labelled_timed_and_reported(tmp_path, capsys):
     w = image.shape[1]
     assert BluePixels(image[:, : w // 2]) > 200
     assert BluePixels(image[:, w // 2 :]) > 200
+
+
+def _NonLoopbackAddress():
+    """This machine's address on a network interface, or None."""
+    import socket
+
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        try:
+            # No packet is sent: connect() on UDP only picks the route.
+            s.connect(("192.0.2.123", 9))
+            address = s.getsockname()[0]
+        except OSError:
+            return None
+    return None if address.startswith("127.") else address
+
+
+def test_meshcat_is_not_reachable_from_the_network():
+    """Bound to 127.0.0.1: the port answers on loopback and refuses a
+    connection to the machine's network address."""
+    import socket
+    from urllib.parse import urlparse
+
+    address = _NonLoopbackAddress()
+    if address is None:
+        pytest.skip("this machine has no non-loopback IPv4 address")
+    meshcat = mut.MakeMeshcat()  # kept: the server lives with the object
+    port = urlparse(meshcat.web_url()).port
+    socket.create_connection(("127.0.0.1", port), timeout=2).close()
+    with pytest.raises(OSError):
+        socket.create_connection((address, port), timeout=2).close()
