@@ -362,6 +362,13 @@ def _SimulateUntilDone(args, interrupt) -> int:
         )
 
     Report(log)
+    if not log.get("finished", True):
+        print(
+            f"  warning: cut short at the time limit ({options.max_duration:g}"
+            " s of simulated time) before the reaction finished; raise "
+            "max_duration with --options",
+            file=sys.stderr,
+        )
     if args.compare_baseline:
         print("beside it, the baseline:")
         Report(logs[1], indent="  ")

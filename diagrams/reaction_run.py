@@ -67,6 +67,9 @@ class ReactionRun:
     lock_release_time: float | None
     sim_time: float
     wall_time: float
+    # Whether the reaction (or the task) was done when the run ended; False:
+    # it reached options.max_duration first and was cut short.
+    finished: bool = True
 
     def reacting(self) -> np.ndarray:
         """Mask of the samples during attempt and rewind phases."""
@@ -256,4 +259,5 @@ def MakeReactionRun(
         ),
         sim_time=end,
         wall_time=wall_time,
+        finished=ReactionDone(diagram, context),
     )

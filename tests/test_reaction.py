@@ -332,3 +332,13 @@ def test_another_robot_expresses_and_succeeds(robot, task):
 @pytest.mark.parametrize("task", ["pull", "pull_down", "push_sideways"])
 def test_another_robot_on_every_task(robot, task):
     _ExpressesAndSucceeds(robot, task)
+
+
+def test_a_run_cut_short_says_so():
+    """A reaction that reaches max_duration before it is done is marked
+    unfinished (the command line warns), a complete one finished."""
+    options = mut.ReactionOptions(max_duration=2.0)
+    log = ReactionRunToJson(RunReaction(LoadScenario("lift"), options=options))
+    assert log["sim_time"] == pytest.approx(2.0)
+    assert log["finished"] is False
+    assert Run("lift", capable=True)["finished"] is True

@@ -51,6 +51,7 @@ def ReactionRunToJson(run: ReactionRun) -> dict:
         "x_f": None if run.x_f is None else _List(run.x_f),
         "x_f_scenario": _List(run.x_f_scenario),
         "x_d": _List(run.x_d),
+        "finished": run.finished,
         "plans": [
             {
                 "plan_id": p.plan_id,
