@@ -270,6 +270,23 @@ def test_busy_port_is_not_an_error():
         blocker.close()
 
 
+def test_an_explicit_busy_port_is_a_clear_error(capsys):
+    """--port names a port: if it is taken, exit 2 saying so (not another
+    port silently, not a traceback)."""
+    from incapability.diagrams.cli import main
+
+    blocker = socket.socket()
+    blocker.bind(("127.0.0.1", 0))
+    blocker.listen()
+    port = blocker.getsockname()[1]
+    try:
+        code = main(["simulate", "lift", "--meshcat", "--port", str(port)])
+    finally:
+        blocker.close()
+    assert code == 2
+    assert f"--port {port}: Meshcat cannot listen" in capsys.readouterr().err
+
+
 def test_record_into_a_missing_directory(tmp_path):
     out = tmp_path / "new" / "dir" / "lift.html"
     result = _Cli("simulate", "lift", "--capable", "--record", str(out))

@@ -63,6 +63,7 @@ from incapability.diagrams.outputs.plots import BodyPaths
 from incapability.diagrams.outputs.reaction_log import ReactionRunToJson
 from incapability.diagrams.reaction import ReactionOptions
 from incapability.diagrams.reaction_run import RunReaction
+from incapability.models import InputError
 from incapability.models.robot import LoadRobotConfig
 from incapability.models.scenario import Scenario
 from incapability.systems.robot_model import AddRobot
@@ -138,7 +139,16 @@ def MakeMeshcat(
     if port is not None:
         params.port = port
     with _DrakeLogLevel(logging.INFO if live else logging.WARNING):
-        return Meshcat(params)
+        try:
+            return Meshcat(params)
+        except RuntimeError as e:
+            if port is None:
+                raise
+            raise InputError(
+                f"--port {port}: Meshcat cannot listen on {host}:{port} "
+                "(in use, or privileged); leave --port out to take the "
+                "first free port from 7000"
+            ) from e
 
 
 def DrawArrow(meshcat, path, p_start, p_end, rgba, *, radius=0.012):
