@@ -95,12 +95,18 @@ def ApplyRobotCollisionFilters(plant, scene_graph, robot_model: RobotModel):
         )
 
 
-def _Frame(plant, name, scene, where):
+def _Frame(plant, name, scene, where, field):
     if name == "world":
         return plant.world_frame()
     if not plant.HasFrameNamed(name, scene):
+        frames = sorted(
+            plant.get_frame(i).name()
+            for i in plant.GetFrameIndices(scene)
+            if plant.get_frame(i).name()
+        )
         raise ScenarioError(
-            f"{where}: frame {name!r} does not exist in the scene"
+            f"{where}: field {field!r}: frame {name!r} does not exist in "
+            f"the scene; it has {', '.join(frames)}"
         )
     return plant.GetFrameByName(name, scene)
 
@@ -154,8 +160,12 @@ def AddRobotAndScene(
             X_WB = plant.GetDefaultFloatingBaseBodyPose(body)
             plant.WeldFrames(plant.world_frame(), body.body_frame(), X_WB)
     else:
-        parent = _Frame(plant, obj.parent_frame, scene, where)
-        child = _Frame(plant, obj.child_frame, scene, where)
+        parent = _Frame(
+            plant, obj.parent_frame, scene, where, "task_object.parent_frame"
+        )
+        child = _Frame(
+            plant, obj.child_frame, scene, where, "task_object.child_frame"
+        )
         if plant.HasJointNamed(OBJECT_JOINT_NAME):
             raise ScenarioError(
                 f"{where}: field 'scene': it already has a joint "

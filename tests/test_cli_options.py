@@ -148,3 +148,25 @@ def test_the_list_above_is_every_numeric_option():
                 prefix,
                 action.option_strings,
             )
+
+
+def test_every_help_shows_the_defaults():
+    """Each option with a default that means something says it in --help
+    (issue: λ = 20, k = 3, … were invisible): the formatter appends it,
+    or the option's own help states it."""
+    for prefix, action in _AllOptions(MakeParser()):
+        if action.default in (None, False, argparse.SUPPRESS):
+            continue
+        parser = MakeParser()
+        for word in prefix:
+            sub = next(
+                a
+                for a in parser._actions
+                if isinstance(a, argparse._SubParsersAction)
+            )
+            parser = sub.choices[word]
+        text = parser._get_formatter()._get_help_string(action)
+        assert "default" in text, (prefix, action.option_strings, text)
+        out = io.StringIO()
+        parser.print_help(out)
+        assert " ".join(text.split()[:3]) in " ".join(out.getvalue().split())
