@@ -402,7 +402,7 @@ OPTION_BOUNDS = {
     "attempt.num_seeds": (1, 64),
     "attempt.position_tolerance": (1e-6, 1e-3),
     "attempt.orientation_tolerance": (1e-4, math.pi),
-    "attempt.min_distance": (-0.1, 0.1),
+    "attempt.min_distance": (-0.1, 1.0),
     "attempt.max_base_yaw": (0.0, math.pi),
     "attempt.max_base_travel": (0.0, 5.0),
     "attempt.initial_step": (1e-4, 3.0),
