@@ -864,6 +864,10 @@ def MakeParser() -> argparse.ArgumentParser:
     _AddPlanOptions(p, section_4=True)
     _AddRobotOption(p)
     p.set_defaults(run=_Sweep)
+
+    from incapability.diagrams.bench.cli import AddBenchCommands
+
+    AddBenchCommands(sub)
     _Finish(parser)
     return parser
 

@@ -39,6 +39,11 @@ NUMERIC = [
     (["video", "lift", "--out", "x.mp4"], "--repetitions"),
     (["study", "make", "--out", "s"], "--fps"),
     (["study", "analyze", "r.csv", "--out", "s"], "--seed"),
+    (["bench", "generate", "--out", "b"], "--n"),
+    (["bench", "generate", "--out", "b"], "--seed"),
+    (["bench", "run", "b"], "--workers"),
+    (["bench", "run", "b"], "--timeout"),
+    (["bench", "run", "b"], "--reaction-sample"),
 ]
 
 

@@ -1,0 +1,119 @@
+"""The benchmark's task generator: deterministic, loadable, reachable."""
+
+import dataclasses as dc
+import math
+
+import numpy as np
+import pytest
+
+import incapability.diagrams.bench.generate as mut
+from incapability.diagrams.bench.families import FAMILIES, DirectionLabel
+from incapability.diagrams.bench.report import Wilson
+from incapability.diagrams.cli import main
+from incapability.diagrams.scene import (
+    MakePlanningScene,
+    SolveTaskConfigurations,
+)
+from incapability.models.scenario import LoadScenario
+
+N = len(FAMILIES)
+
+
+@pytest.fixture(scope="module")
+def bench(tmp_path_factory):
+    out = tmp_path_factory.mktemp("bench")
+    return out, mut.GenerateBench(n=N, seed=0, out=out)
+
+
+def _Files(folder):
+    return {
+        p.relative_to(folder): p.read_bytes()
+        for p in sorted(folder.rglob("*"))
+        if p.is_file()
+    }
+
+
+def test_every_family_and_the_builtin_tasks(bench):
+    _, manifest = bench
+    families = [t.family for t in manifest.tasks]
+    assert families[:N] == list(FAMILIES)
+    assert families[N:] == ["builtin"] * 5
+    assert all(t.reachable for t in manifest.tasks)
+
+
+def test_generation_is_deterministic_for_a_seed(bench, tmp_path):
+    folder, manifest = bench
+    again = mut.GenerateBench(n=N, seed=0, out=tmp_path / "a")
+    assert _Files(folder) == _Files(tmp_path / "a")
+    assert dc.asdict(again) == dc.asdict(manifest)
+    other = mut.GenerateBench(n=2, seed=1, out=tmp_path / "b", builtin=False)
+    assert (tmp_path / "b" / "tasks" / "cup_lift_0000.yaml").read_bytes() != (
+        folder / "tasks" / "cup_lift_0000.yaml"
+    ).read_bytes()
+    # A task does not depend on how many are generated.
+    assert other.tasks[0].seed == [1, 0]
+    fewer = mut.GenerateBench(n=2, seed=0, out=tmp_path / "c", builtin=False)
+    assert fewer.tasks[1] == manifest.tasks[1]
+
+
+def test_every_scene_loads_and_every_x_f_is_reachable(bench):
+    folder, manifest = bench
+    for task in manifest.tasks[:N]:
+        scenario = LoadScenario(str(folder / task.task))
+        # The scene is resolved against the YAML's folder.
+        assert scenario.scene == str(folder / "scenes" / f"{task.task_id}.sdf")
+        planning_scene = MakePlanningScene(scenario)
+        assert planning_scene.plant.HasBodyNamed(scenario.task_object.body)
+        q_f = SolveTaskConfigurations(planning_scene, scenario).q_f
+        context = planning_scene.plant.CreateDefaultContext()
+        planning_scene.plant.SetPositions(context, q_f)
+        p_WT = planning_scene.robot.ee_frame.CalcPoseInWorld(
+            context
+        ).translation()
+        np.testing.assert_allclose(p_WT, scenario.x_f, atol=2e-3)
+        assert task.direction == DirectionLabel(scenario.displacement)
+
+
+def test_manifest_round_trip(bench):
+    folder, manifest = bench
+    assert dc.asdict(mut.LoadManifest(folder)) == dc.asdict(manifest)
+
+
+def test_direction_labels():
+    assert DirectionLabel([0, 0, 0.2]) == "up"
+    assert DirectionLabel([0, 0.05, -0.1]) == "down"
+    assert DirectionLabel([-0.2, 0, 0]) == "back"
+    assert DirectionLabel([0.1, 0.1, 0]) == "forward-left"
+    assert DirectionLabel([0.0, -0.2, 0.0]) == "right"
+
+
+def test_wilson_interval_by_hand():
+    # k = 0: the upper bound is z² / (n + z²).
+    z = 1.959964
+    lo, hi = Wilson(0, 10)
+    assert lo == 0.0
+    assert hi == pytest.approx(z * z / (10 + z * z))
+    # k = n/2: symmetric about 1/2.
+    lo, hi = Wilson(50, 100)
+    assert 0.5 - lo == pytest.approx(hi - 0.5)
+    half = z * math.sqrt(0.25 / 100 + z * z / 40000) / (1 + z * z / 100)
+    assert hi - 0.5 == pytest.approx(half)
+    assert all(math.isnan(v) for v in Wilson(0, 0))
+
+
+@pytest.mark.parametrize(
+    "argv, words",
+    [
+        (["--n", "-3"], ["--n", "[0, 100000]"]),
+        (["--n", "lots"], ["--n", "'lots'"]),
+        (["--robot", "no_such_robot"], ["no_such_robot"]),
+    ],
+)
+def test_bad_input_exits_2(argv, words, tmp_path, capsys):
+    try:
+        code = main(["bench", "generate", "--out", str(tmp_path)] + argv)
+    except SystemExit as e:
+        code = e.code
+    assert code == 2
+    err = capsys.readouterr().err
+    assert all(w in err for w in words), err
