@@ -655,6 +655,20 @@ def Bounded(kind, lo, hi):
     return Parse
 
 
+def _AddCameraOption(p):
+    from incapability.diagrams.outputs.camera import VIEWS, ParseCameraView
+
+    p.add_argument(
+        "--camera",
+        type=ParseCameraView,
+        default=ParseCameraView("task"),
+        metavar="VIEW",
+        help=f"the view: one of {', '.join(VIEWS)} or an eye:target pair "
+        "EX,EY,EZ:TX,TY,TZ in m (default: task, framed on x_f, x_d and "
+        "the robot)",
+    )
+
+
 def _AddRobotOption(p):
     p.add_argument(
         "--robot",
@@ -685,20 +699,7 @@ def MakeParser() -> argparse.ArgumentParser:
     p = sub.add_parser("show", help="write a Meshcat HTML of a task's poses")
     p.add_argument("task", help=task_help)
     p.add_argument("--html", required=True, help="output HTML file")
-    from incapability.diagrams.outputs.camera import VIEWS, ParseCameraView
-
-    camera_help = (
-        f"the view: one of {', '.join(VIEWS)} or an eye:target pair "
-        "EX,EY,EZ:TX,TY,TZ in m (default: task, framed on x_f, x_d and "
-        "the robot)"
-    )
-    p.add_argument(
-        "--camera",
-        type=ParseCameraView,
-        default=ParseCameraView("task"),
-        metavar="VIEW",
-        help=camera_help,
-    )
+    _AddCameraOption(p)
     _AddRobotOption(p)
     p.set_defaults(run=_Show)
 
@@ -760,13 +761,7 @@ def MakeParser() -> argparse.ArgumentParser:
         action="store_true",
         help="no title, legend or phase captions in the recording",
     )
-    p.add_argument(
-        "--camera",
-        type=ParseCameraView,
-        default=ParseCameraView("task"),
-        metavar="VIEW",
-        help=camera_help,
-    )
+    _AddCameraOption(p)
     p.add_argument(
         "--options",
         metavar="FILE",
