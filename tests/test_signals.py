@@ -110,3 +110,24 @@ def test_signal_in_the_middle_of_the_work(tmp_path, name, signum, delay):
     """Moments when the command is surely still working (the random ones
     above may land after it has finished)."""
     assert _Check(name, signum, delay, tmp_path) == 128 + signum
+
+
+def test_a_closed_stdout_ends_quietly():
+    """``incapability tasks | head -1`` when the reader has gone away: no
+    BrokenPipeError traceback, exit 141 (128 + SIGPIPE). The pipe's read
+    end is closed before the command writes, so its first write fails."""
+    read_end, write_end = os.pipe()
+    os.close(read_end)
+    try:
+        process = subprocess.run(
+            [str(ENTRY), "tasks"],
+            stdout=write_end,
+            stderr=subprocess.PIPE,
+            text=True,
+            timeout=120,
+        )
+    finally:
+        os.close(write_end)
+    assert "Traceback" not in process.stderr, process.stderr
+    assert "BrokenPipe" not in process.stderr, process.stderr
+    assert process.returncode == 128 + signal.SIGPIPE
