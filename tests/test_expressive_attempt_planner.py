@@ -111,3 +111,49 @@ def test_a_crashing_planner_gives_a_fallback_plan(lift):
     simulator.AdvanceTo(0.05)
     plan = dut.GetOutputPort("plan").Eval(context)
     assert plan.fallback and "RuntimeError: injected" in plan.status
+
+
+def test_a_replan_is_seeded_with_the_previous_xi_T(lift, monkeypatch):
+    """A warm-started re-plan (receding horizon) has the measured
+    configuration as its only ξ_0 candidate and the previous plan's ξ_T —
+    not its ξ_0 — as the guess of the final knot."""
+    import incapability.systems.reaction_planning as planning
+
+    scenario, scene, q_f = lift
+    kwargs = dict(
+        x_f=scenario.x_f,
+        x_d=scenario.x_d,
+        base_free=False,
+        options=planning.AttemptOptions(),
+    )
+    first = PlanReaction(
+        scene, q_measured=q_f, plan_id=1, repetition=1, **kwargs
+    )
+    assert first.success
+    seen = []
+    real = planning.PlanAttempt
+
+    def Spy(problem, options):
+        seen.append((problem, options))
+        return real(problem, options)
+
+    monkeypatch.setattr(planning, "PlanAttempt", Spy)
+    q_now = first.knots[0] + 0.01  # The arm came back a little off ξ_0.
+    second = PlanReaction(
+        scene,
+        q_measured=q_now,
+        plan_id=2,
+        repetition=2,
+        warm_start=first,
+        **kwargs,
+    )
+    ((problem, options),) = seen
+    np.testing.assert_array_equal(problem.xi_T_guess, first.knots[-1])
+    assert not np.allclose(problem.xi_T_guess, first.knots[0])
+    assert options.num_seeds == 0
+    np.testing.assert_array_equal(problem.initial_configurations[0], q_now)
+    assert second.success
+    # Seeded there, the new ξ_T lands near the old one.
+    change = np.linalg.norm(second.knots[-1] - first.knots[-1])
+    travel = np.linalg.norm(first.knots[-1] - first.knots[0])
+    assert change < 0.5 * travel, (change, travel)
