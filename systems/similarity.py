@@ -40,10 +40,12 @@ def DistanceProj(v1: np.ndarray, v2: np.ndarray, k: float):
     c = a / (n1 * n2)
     ck = abs(c) ** (k - 1.0)
     d = -a * ck
-    # ∂c/∂v1 = v2/(n1 n2) − a v1/(n1³ n2); ∂|c|^(k−1)/∂c = (k−1)|c|^(k−2) sgn c
+    # ∂c/∂v1 = v2/(n1 n2) − a v1/(n1³ n2); ∂|c|^(k−1)/∂c = (k−1)|c|^(k−2)
+    # sgn c. With a = c n1 n2, a (k−1)|c|^(k−2) sgn c = (k−1) n1 n2 |c|^(k−1)
+    # = (k−1) n1 n2 ck: finite for every k ≥ 1, also at c = 0 (written
+    # with |c|^(k−2) it was inf · 0 = NaN there for 1 < k < 2).
     dc = v2 / (n1 * n2) - a * v1 / (n1**3 * n2)
-    dck = (k - 1.0) * abs(c) ** (k - 2.0) * np.sign(c) if k != 1.0 else 0.0
-    grad = -(ck * v2 + a * dck * dc)
+    grad = -ck * (v2 + (k - 1.0) * n1 * n2 * dc)
     return d, grad
 
 

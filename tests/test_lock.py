@@ -116,3 +116,62 @@ def test_an_unlocked_object_is_never_held():
     dut.get_joint_state_input_port().FixValue(context, [0.01, 0.0])
     assert _Output(dut, context) == (0.0, 0.0)
     assert dut.ReleaseTime(context) is None
+
+
+def test_ports_are_scalars():
+    # The actuation feeds a one-joint actuator; engaged is a single flag.
+    dut = mut.Lock(parameters=_Parameters())
+    assert dut.get_actuation_output_port().size() == 1
+    assert dut.get_engaged_output_port().size() == 1
+    assert dut.get_joint_state_input_port().size() == 2
+    assert dut.get_release_input_port().size() == 1
+
+
+def test_release_needs_more_than_half():
+    dut = mut.Lock(parameters=_Parameters())
+    context = dut.CreateDefaultContext()
+    dut.get_joint_state_input_port().FixValue(context, [0.0, 0.0])
+    dut.get_release_input_port().FixValue(context, [0.5])
+    Simulator(dut, context).AdvanceTo(0.1)
+    assert _Output(dut, context)[1] == 1.0
+    assert dut.ReleaseTime(context) is None
+
+
+def test_the_give_way_time_is_the_release_time_between_updates():
+    dut = mut.Lock(parameters=_Parameters(give_way_time=0.5))
+    context = dut.CreateDefaultContext()
+    dut.get_joint_state_input_port().FixValue(context, [0.002, 0.0])
+    # No update has run: the release is known from the time alone.
+    for t in (0.5, 0.7):
+        context.SetTime(t)
+        assert dut.ReleaseTime(context) == 0.5
+        assert _Output(dut, context) == (0.0, 0.0)
+    context.SetTime(0.49)
+    assert dut.ReleaseTime(context) is None
+
+
+def test_an_unlocked_object_never_records_a_release():
+    dut = mut.Lock(parameters=_Parameters(engaged=False, give_way_time=0.05))
+    context = dut.CreateDefaultContext()
+    dut.get_joint_state_input_port().FixValue(context, [0.01, 0.0])
+    Simulator(dut, context).AdvanceTo(0.1)
+    assert _Output(dut, context) == (0.0, 0.0)
+    assert dut.ReleaseTime(context) is None
+
+
+def test_a_give_way_time_just_below_zero_is_rejected():
+    kwargs = dict(holding=50.0, deflection=0.01, inertia=0.005, time_step=1e-3)
+    with pytest.raises(InputError, match="give-way"):
+        mut.LockParametersFor(**kwargs, engaged=True, give_way_time=-0.5)
+    for t in (0.0, 0.5, 2.5):
+        p, _ = mut.LockParametersFor(**kwargs, engaged=True, give_way_time=t)
+        assert p.give_way_time == t
+
+
+def test_release_is_read_from_the_start_every_period():
+    dut = mut.Lock(parameters=_Parameters(), period=0.3)
+    context = dut.CreateDefaultContext()
+    dut.get_joint_state_input_port().FixValue(context, [0.0, 0.0])
+    dut.get_release_input_port().FixValue(context, [1.0])
+    Simulator(dut, context).AdvanceTo(0.1)
+    assert dut.ReleaseTime(context) == 0.0

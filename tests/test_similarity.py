@@ -50,3 +50,77 @@ def test_zero_motion_is_defined_and_flat():
 def test_unknown_distance_names_the_choices():
     with pytest.raises(ValueError, match="proj, dot, l2"):
         mut.Distance("cosine", np.ones(3), np.ones(3))
+
+
+def test_smoothing_is_negligible_for_micrometre_motions():
+    # The norms are smoothed by ε = 1e-9 m: a 1 µm step along v2 still has
+    # cos θ = 1, so d_proj = −||v1|| ||v2|| for any k.
+    um = np.array([1e-6, 0.0, 0.0])
+    for k in (1.0, 3.0):
+        assert mut.Distance("proj", um, um, k)[0] == pytest.approx(
+            -1e-12, rel=1e-5
+        )
+    # A 1 µm step against a 20 cm desired motion, and the other way round.
+    assert mut.Distance("proj", um, 2e5 * um, 3)[0] == pytest.approx(
+        -2e-7, rel=1e-5
+    )
+    assert mut.Distance("proj", 2e5 * um, um, 3)[0] == pytest.approx(
+        -2e-7, rel=1e-5
+    )
+
+
+@pytest.mark.parametrize("k", [1.0, 3.0])
+def test_no_desired_motion_costs_nothing(k):
+    d, grad = mut.Distance("proj", np.array([0.1, 0.0, 0.0]), np.zeros(3), k)
+    assert d == 0
+    np.testing.assert_array_equal(grad, 0)
+
+
+def test_d_proj_with_k_1_is_d_dot_even_for_orthogonal_motion():
+    v1, v2 = np.array([1.0, 0.0, 0.0]), np.array([0.0, 2.0, 0.0])
+    # cos θ = 0: d = −v1·v2 = 0 and ∂d/∂v1 = −v2, as for d_dot.
+    d, grad = mut.Distance("proj", v1, v2, 1.0)
+    assert d == 0
+    np.testing.assert_array_equal(grad, -v2)
+    np.testing.assert_array_equal(mut.Distance("dot", v1, v2)[1], -v2)
+
+
+def test_the_default_exponent_is_3():
+    v1, v2 = np.array([1.0, 1.0, 0.0]), np.array([2.0, 0.0, 0.0])
+    # −||v1|| ||v2|| cos³θ = −√2 · 2 · (1/√2)³ = −1.
+    assert mut.Distance("proj", v1, v2)[0] == pytest.approx(-1.0)
+
+
+@pytest.mark.parametrize("name", ["projection", "z", "L2", ""])
+def test_a_misspelt_distance_is_rejected(name):
+    with pytest.raises(ValueError, match="unknown distance"):
+        mut.Distance(name, np.ones(3), np.ones(3))
+
+
+@pytest.mark.parametrize("k", [2.0, 1.5])
+def test_gradients_for_even_and_fractional_k(k):
+    # The signed power |c|^(k−1) sgn(c) of an even or fractional k.
+    rng = np.random.default_rng(11)
+    for _ in range(5):
+        v1, v2 = rng.normal(size=3), rng.normal(size=3)
+        _, grad = mut.Distance("proj", v1, v2, k)
+        fd = _FiniteDifference(
+            lambda v, v2=v2: mut.Distance("proj", v, v2, k)[0], v1
+        )
+        np.testing.assert_allclose(grad, fd, atol=1e-6)
+
+
+@pytest.mark.parametrize("k", [1.0, 1.2, 1.5, 1.9, 2.0, 3.0, 9.0])
+@pytest.mark.parametrize(
+    "v1, v2",
+    [([1.0, 0.0, 0.0], [0.0, 1.0, 0.0]), ([0.0, 0.0, 0.0], [0.0, 0.0, 1.0])],
+    ids=["orthogonal", "no_motion"],
+)
+def test_proj_gradient_is_finite_where_cos_is_zero(k, v1, v2):
+    """At cos θ = 0 (orthogonal motion, or none) d_proj's gradient is its
+    limit for every k ≥ 1 (it was NaN for 1 < k < 2: |c|^(k−2) · sgn c =
+    inf · 0). By hand: d = −n1 n2 sgn(c) |c|^k, so for k > 1 the gradient
+    at c = 0 is 0, and for k = 1 (d = −v1·v2) it is −v2."""
+    _, grad = mut.Distance("proj", v1, v2, k)
+    expected = -np.asarray(v2) if k == 1.0 else np.zeros(3)
+    np.testing.assert_allclose(grad, expected, atol=1e-12)

@@ -147,3 +147,176 @@ def test_the_speed_condition_on_its_own(factor, stuck):
         for t in _Times(1)
     ]
     assert not any(m.stuck for m in _Run(obs))
+
+
+def test_the_low_pass_filter_by_hand():
+    # a = h / (τ + h) = 0.005 / 0.035 = 1/7.
+    previous = _Obs(0.0, p_WO=(0.0, 0.0, 0.0), speed=0.0, p_WE=(0, 0, 0))
+    obs = _Obs(0.005, force=7.0, p_WO=(0.7, 0, 0), speed=0.7, p_WE=(0, 1.4, 0))
+    dut = mut.Filter(previous, obs, CONFIG)
+    np.testing.assert_allclose(dut.p_WO, [0.1, 0, 0])
+    np.testing.assert_allclose(dut.p_WE, [0, 0.2, 0])
+    assert dut.object_speed == pytest.approx(0.1)
+    # The contact force is not filtered; the time and the goal pass through.
+    assert (dut.contact_force, dut.time) == (7.0, 0.005)
+    # τ = 0, or no previous observation: no filter.
+    unfiltered = dc.replace(CONFIG, filter_time_constant=0.0)
+    assert mut.Filter(previous, obs, unfiltered) is obs
+    assert mut.Filter(None, obs, CONFIG) is obs
+
+
+def test_sensor_noise_has_the_given_spread_and_is_repeatable():
+    noise = mut.SensorNoise(position_std=0.01, velocity_std=0.02, force_std=2)
+    obs = dc.replace(_Obs(0.0), v_WO=np.array([0.0, 0.0, 0.5]))
+    noisy = [mut.AddNoise(obs, noise, i) for i in range(2000)]
+    for field, std in (("p_WE", 0.01), ("p_WO", 0.01)):
+        values = np.array([getattr(n, field) for n in noisy])
+        error = values - getattr(obs, field)
+        np.testing.assert_allclose(error.mean(axis=0), 0, atol=0.1 * std)
+        np.testing.assert_allclose(error.std(axis=0), std, rtol=0.1)
+    force = np.array([n.contact_force for n in noisy])
+    assert force.mean() == pytest.approx(20.0, abs=0.2)
+    assert force.std() == pytest.approx(2.0, rel=0.1)
+    # The speed is that of the noisy velocity: about 0.5 m/s ± 0.02.
+    speed = np.array([n.object_speed for n in noisy])
+    assert speed.mean() == pytest.approx(0.5, abs=0.002)
+    assert speed.std() == pytest.approx(0.02, rel=0.1)
+    # The same seed and update index give the same noise; a new index not.
+    again = mut.AddNoise(obs, noise, 7)
+    np.testing.assert_array_equal(again.p_WO, noisy[7].p_WO)
+    assert not np.array_equal(noisy[8].p_WO, noisy[7].p_WO)
+    # No noise: the observation itself (its speed is not recomputed).
+    assert mut.AddNoise(obs, mut.SensorNoise(), 7) is obs
+
+
+def test_a_force_at_the_threshold_is_not_contact():
+    # Rule 1 is strict: contact force > min_contact_force.
+    at = [_Obs(t, force=CONFIG.min_contact_force) for t in _Times(1.0)]
+    assert not any(m.stuck for m in _Run(at))
+    above = [_Obs(t, force=1.01 * CONFIG.min_contact_force) for t in _Times(1)]
+    assert _Run(above)[-1].stuck
+
+
+def test_a_fresh_memory_reports_nothing():
+    m = mut.DetectorMemory()
+    assert not m.stuck and m.x_f is None and np.isnan(m.detection_time)
+    assert (m.contact_force, m.lead, m.object_speed, m.object_motion) == (
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    )
+
+
+def test_a_configured_dwell_time_is_honoured():
+    config = mut.DetectorConfig(dwell_time=0.3)
+    history = _Run([_Obs(t) for t in _Times(0.5)], config=config)
+    first = [m.stuck for m in history].index(True)
+    assert _Times(0.5)[first] == pytest.approx(0.3)
+
+
+@pytest.mark.parametrize(
+    "channel", ["position_std", "velocity_std", "force_std"]
+)
+def test_each_noise_channel_on_its_own_is_applied(channel):
+    obs = _Obs(0.0)
+    noisy = mut.AddNoise(obs, mut.SensorNoise(**{channel: 0.5}), 3)
+    assert noisy is not obs
+    changed = {
+        "position_std": not np.array_equal(noisy.p_WO, obs.p_WO),
+        "velocity_std": noisy.object_speed != obs.object_speed,
+        "force_std": noisy.contact_force != obs.contact_force,
+    }
+    assert changed[channel]
+
+
+def test_giving_way_must_exceed_the_release_distance():
+    # Unfiltered, with distances exact in binary: 2⁻⁷ m = 7.8125 mm.
+    config = dc.replace(
+        CONFIG, filter_time_constant=0.0, release_distance=2.0**-7
+    )
+    stuck = _Run(
+        [_Obs(t, p_WO=(0.6, 0, 0.75)) for t in _Times(0.2)], None, config
+    )[-1]
+    assert stuck.stuck
+
+    def After(dz):
+        return _Run([_Obs(0.3, p_WO=(0.6, 0, 0.75 + dz))], stuck, config)[-1]
+
+    assert After(2.0**-7).stuck
+    assert not After(2.0**-7 + 2.0**-20).stuck
+
+
+def test_noise_never_makes_a_negative_force():
+    # No contact (0 N) with 0.5 N of noise: about half the draws are 0 N.
+    obs = _Obs(0.0, force=0.0)
+    noise = mut.SensorNoise(force_std=0.5)
+    force = np.array(
+        [mut.AddNoise(obs, noise, i).contact_force for i in range(400)]
+    )
+    assert force.min() == 0.0
+    assert 0.4 < np.mean(force == 0.0) < 0.6
+
+
+def test_the_motion_diagnostic_starts_at_zero():
+    # The first update at which the conditions hold starts the dwell: the
+    # object has not moved since then.
+    m = _Run([_Obs(0.0, p_WO=(0.6, 0.0, 0.8))])[-1]
+    assert m.since == 0.0 and m.object_motion == 0.0
+
+
+# Values exact in binary, so that "at the threshold" is exact.
+_EXACT = dc.replace(
+    CONFIG,
+    filter_time_constant=0.0,
+    min_lead=2.0**-7,
+    max_object_speed=2.0**-7,
+    max_object_motion=2.0**-9,
+    goal_tolerance=2.0**-5,
+)
+
+
+def _ExactObs(t, *, lead=2.0**-6, speed=0.0, dz_object=0.0, to_goal=0.25):
+    p_WE = np.array([0.5, 0.0, 0.75])
+    return mut.DetectorObservation(
+        time=t,
+        contact_force=20.0,
+        p_WE=p_WE,
+        p_WE_cmd=p_WE + lead * UP,
+        direction=UP,
+        x_d=p_WE + to_goal * UP,
+        p_WO=np.array([0.5, 0.0, 0.5 + dz_object * (t > 0)]),
+        object_speed=speed,
+    )
+
+
+@pytest.mark.parametrize(
+    "condition, at_threshold",
+    [
+        ("lead > min_lead", dict(lead=2.0**-7)),
+        ("speed < max_object_speed", dict(speed=2.0**-7)),
+        ("distance to x_d > goal_tolerance", dict(to_goal=2.0**-5)),
+    ],
+)
+def test_each_condition_is_strict_at_its_threshold(condition, at_threshold):
+    times = _Times(0.3)
+    assert _Run([_ExactObs(t) for t in times], config=_EXACT)[-1].stuck
+    at = [_ExactObs(t, **at_threshold) for t in times]
+    assert not any(m.stuck for m in _Run(at, config=_EXACT)), condition
+
+
+def test_moving_by_the_motion_threshold_restarts_the_dwell():
+    # The object jumps by exactly max_object_motion after t = 0, then stays:
+    # "moved less than" fails at t = h, the dwell restarts at 2 h.
+    h = _EXACT.period
+    obs = [_ExactObs(t, dz_object=2.0**-9) for t in _Times(0.3)]
+    m = _Run(obs, config=_EXACT)[-1]
+    assert m.detection_time == pytest.approx(2 * h + _EXACT.dwell_time)
+
+
+def test_a_light_touch_is_contact():
+    # 1 N is the default threshold: a 1.5 N touch counts, a 0.5 N graze not.
+    assert _Run([_Obs(t, force=1.5) for t in _Times(0.3)])[-1].stuck
+    assert not any(
+        m.stuck for m in _Run([_Obs(t, force=0.5) for t in _Times(1)])
+    )

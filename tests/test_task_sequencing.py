@@ -202,3 +202,234 @@ def test_the_baseline_rewinds_first_along_the_approach():
         mut.Commanded(rewind, rewind.trajectory.end_time()),
         seq.nominal.Opened(seq.nominal.q_pre),
     )
+
+
+def test_coupled_fingers_follow_their_driver():
+    # A follower finger q[3] = −2 q[2] + 0.1 (a mimic joint).
+    nominal = dc.replace(
+        _Sequencing().nominal, fingers=[2], mimics=[(3, 2, -2.0, 0.1)]
+    )
+    q = np.array([0.6, 0.1, 0.5, 0.5])
+    np.testing.assert_allclose(nominal.Closed(q), [0.6, 0.1, 0.0, 0.1])
+    np.testing.assert_allclose(nominal.Opened(q), [0.6, 0.1, 0.04, 0.02])
+    # The argument is not changed.
+    np.testing.assert_array_equal(q, [0.6, 0.1, 0.5, 0.5])
+
+
+@pytest.mark.parametrize(
+    "field, value, message",
+    [
+        ("repetitions", 0, "repetitions: expected at least 1, got 0"),
+        ("attempt_speed", "brisk", "unknown speed 'brisk'"),
+        ("rewind_speed", "brisk", "unknown speed 'brisk'"),
+        ("baseline", "repeated", "unknown baseline 'repeated'"),
+    ],
+)
+def test_bad_options_are_named(field, value, message):
+    with pytest.raises(mut.InputError, match=message):
+        mut.ValidateSequencerOptions(mut.SequencerOptions(**{field: value}))
+
+
+@pytest.mark.parametrize("name", ["slow", "moderate", "fast"])
+@pytest.mark.parametrize("value", [0.0, -0.1, 1.01])
+def test_speeds_are_fractions_of_the_limits(name, value):
+    speeds = dc.replace(mut.SpeedSettings(), **{name: value})
+    with pytest.raises(mut.InputError, match=f"speeds.{name}: expected"):
+        mut.ValidateSequencerOptions(mut.SequencerOptions(speeds=speeds))
+
+
+def test_the_edge_of_valid_options_is_accepted():
+    speeds = mut.SpeedSettings(slow=1e-3, moderate=1.0, fast=1.0)
+    for options in (
+        mut.SequencerOptions(),
+        mut.SequencerOptions(repetitions=1, speeds=speeds),
+        mut.SequencerOptions(baseline="repeated-failure", rewind_speed="slow"),
+    ):
+        mut.ValidateSequencerOptions(options)
+
+
+def test_by_default_three_attempts_then_a_hold():
+    """The paper's N = 3: after rewind_2 the sequencer asks for the re-plan
+    of repetition 3; after rewind_3 it holds."""
+    seq = _Sequencing()
+    fields = dict(plan=_Plan(), knots=KNOTS, replan_request=2)
+    s = _State(seq, "rewind_2", 8.0, repetition=2, **fields)
+    asked = mut.NextSequencerState(s, _Inputs(8.0, stuck=True), seq)
+    assert asked.phase == "rewind_2" and asked.replan_request == 3
+    attempt = mut.NextSequencerState(
+        asked, _Inputs(8.1, stuck=True, plan=_Plan(3, 3)), seq
+    )
+    assert (attempt.phase, attempt.repetition) == ("attempt_3", 3)
+    s = _State(
+        seq, "rewind_3", 8.0, repetition=3, **dict(fields, replan_request=3)
+    )
+    assert mut.NextSequencerState(s, _Inputs(8.0, stuck=True), seq).phase == (
+        "hold"
+    )
+
+
+def test_only_the_re_plan_of_the_next_repetition_is_played():
+    seq = _Sequencing()
+    s = _State(
+        seq,
+        "rewind_1",
+        8.0,
+        plan=_Plan(),
+        knots=KNOTS,
+        repetition=1,
+        replan_request=2,
+    )
+    # A plan for repetition 3 does not answer the request for 2.
+    after = mut.NextSequencerState(
+        s, _Inputs(8.0, stuck=True, plan=_Plan(3, 3)), seq
+    )
+    assert after.phase == "rewind_1"
+
+
+def test_without_re_planning_the_next_attempt_follows_the_rewind():
+    seq = _Sequencing(replan=False)
+    s = _State(seq, "rewind_1", 8.0, plan=_Plan(), knots=KNOTS, repetition=1)
+    after = mut.NextSequencerState(s, _Inputs(8.0, stuck=True), seq)
+    assert (after.phase, after.repetition) == ("attempt_2", 2)
+    assert after.replan_request == 0
+    np.testing.assert_array_equal(after.knots, KNOTS)
+
+
+def test_the_baseline_attempts_n_times_then_holds():
+    """Baseline: rewind_k → attempt_k → rewind_{k+1} …, attempt_N → hold."""
+    seq = _Sequencing(baseline="repeated-failure", repetitions=3)
+    fields = dict(plan=_Plan(), knots=KNOTS, baseline=True)
+    s = _State(seq, "attempt_1", 8.0, repetition=1, **fields)
+    after = mut.NextSequencerState(s, _Inputs(8.0, stuck=True), seq)
+    assert (after.phase, after.repetition) == ("rewind_2", 2)
+    s = _State(seq, "attempt_3", 8.0, repetition=3, **fields)
+    after = mut.NextSequencerState(s, _Inputs(8.0, stuck=True), seq)
+    assert after.phase == "hold"
+
+
+def test_a_failed_first_plan_falls_back_from_where_the_robot_is():
+    """No plan at all: the baseline from the measured configuration, with
+    no transition (in particular, not through q = 0)."""
+    seq = _Sequencing()
+    s = _State(seq, "plan", 5.0)
+    q = np.array([0.62, 0.05, 0.01, 0.01])
+    adopted = mut.NextSequencerState(
+        s, _Inputs(5.0, stuck=True, q=q, plan=_Plan(success=False)), seq
+    )
+    assert adopted.baseline and adopted.next_phase == "rewind_1"
+    xi_0 = seq.nominal.Closed(q)
+    np.testing.assert_allclose(adopted.knots, [xi_0])
+    start = mut.Commanded(s, 5.0)
+    # From the held command straight to ξ_0: every point of the motion
+    # lies between the two.
+    traj = adopted.trajectory
+    for t in np.linspace(traj.start_time(), traj.end_time(), 50):
+        point = traj.value(t).ravel()
+        low, high = np.minimum(start, xi_0), np.maximum(start, xi_0)
+        assert np.all(point >= low - 1e-9) and np.all(point <= high + 1e-9)
+
+
+def test_the_baseline_returns_to_xi_0_after_each_rewind():
+    seq = _Sequencing(baseline="repeated-failure")
+    fields = dict(plan=_Plan(), knots=KNOTS, baseline=True)
+    s = _State(seq, "rewind_2", 8.0, repetition=2, **fields)
+    after = mut.NextSequencerState(s, _Inputs(8.0, stuck=True), seq)
+    assert (after.phase, after.repetition) == ("attempt_2", 2)
+    # Along the approach, back to ξ_0 with the gripper closed.
+    end = after.trajectory.end_time()
+    np.testing.assert_allclose(
+        mut.Commanded(after, end), seq.nominal.Closed(KNOTS[0])
+    )
+    np.testing.assert_allclose(
+        after.trajectory.value(after.trajectory.get_segment_times()[2]).ravel(),
+        seq.nominal.Opened(seq.nominal.q_f),
+    )
+
+
+def test_resumed_is_final():
+    """Once resumed, later updates (also after the motion ended) neither
+    restart the motion nor change the phase."""
+    seq = _Sequencing()
+    s = _State(seq, "attempt_2", 20.0, plan=_Plan(), knots=KNOTS, repetition=2)
+    resumed = mut.NextSequencerState(s, _Inputs(9.0, stuck=False), seq)
+    assert resumed.phase == "resumed"
+    end = resumed.trajectory.end_time()
+    for t in (9.5, end, end + 1.0):
+        after = mut.NextSequencerState(resumed, _Inputs(t, q=KNOTS[1]), seq)
+        assert after.phase == "resumed"
+        assert after.trajectory is resumed.trajectory
+        assert len(after.log) == len(resumed.log)
+        assert after.replan_request == resumed.replan_request
+
+
+def test_the_log_chains_the_phases():
+    seq = _Sequencing()
+    s = seq.InitialState()
+    assert s.log == [mut.PhaseRecord("approach", 0.0)]
+    t1 = s.trajectory.end_time()
+    s = mut.NextSequencerState(s, _Inputs(t1), seq)
+    s = mut.NextSequencerState(s, _Inputs(t1 + 0.3, stuck=True), seq)
+    assert [(r.name, r.start, r.end) for r in s.log] == [
+        ("approach", 0.0, t1),
+        ("task", t1, t1 + 0.3),
+        ("plan", t1 + 0.3, None),
+    ]
+
+
+def test_the_approach_starts_at_zero_and_ends_with_the_grasp():
+    seq = _Sequencing()
+    n = seq.nominal
+    traj = seq.InitialState().trajectory
+    assert traj.start_time() == 0.0
+    np.testing.assert_allclose(traj.value(0.0).ravel(), n.Opened(n.q_s))
+    # The gripper closes at q_f during the last grasp_time = 0.5 s.
+    end = traj.end_time()
+    np.testing.assert_allclose(traj.value(end - 0.5).ravel(), n.Opened(n.q_f))
+    np.testing.assert_allclose(traj.value(end).ravel(), n.Closed(n.q_f))
+    assert mut.SequencerOptions().grasp_time == 0.5
+
+
+def test_the_attempt_is_fast_and_its_rewind_moderate():
+    # The same knots at Fast (0.3) and Moderate (0.15): the rewind takes
+    # twice as long as the attempt.
+    seq = _Sequencing()
+    s = _State(seq, "plan", 5.0, plan=_Plan(), knots=KNOTS, next_phase="x")
+    s = dc.replace(s, trajectory=mut.Hold(seq.nominal.Closed(KNOTS[0]), 4, 1))
+    attempt = mut.NextSequencerState(s, _Inputs(5.0, stuck=True), seq)
+    assert attempt.phase == "attempt_1"
+    t = attempt.trajectory.end_time()
+    rewind = mut.NextSequencerState(attempt, _Inputs(t, stuck=True), seq)
+    assert rewind.phase == "rewind_1"
+    duration = [
+        x.trajectory.end_time() - x.trajectory.start_time()
+        for x in (attempt, rewind)
+    ]
+    assert duration[1] == pytest.approx(2 * duration[0])
+    # The rewind retraces the attempt's knots backwards.
+    traj = rewind.trajectory
+    values = [traj.value(t).ravel() for t in traj.get_segment_times()]
+    np.testing.assert_allclose(values, KNOTS[::-1], atol=1e-12)
+
+
+def test_the_move_to_xi_0_goes_through_the_plans_transition():
+    seq = _Sequencing()
+    s = _State(seq, "plan", 5.0)
+    via = np.array([0.7, 0.2, 0.0, 0.0])
+    knots = KNOTS + [0.0, 0.1, 0.0, 0.0]  # ξ_0 away from the command
+    plan = dc.replace(_Plan(knots=knots), transition=via[None, :])
+    adopted = mut.NextSequencerState(
+        s, _Inputs(5.0, stuck=True, plan=plan), seq
+    )
+    traj = adopted.trajectory
+    values = [traj.value(t).ravel() for t in traj.get_segment_times()]
+    np.testing.assert_allclose(
+        values, [seq.nominal.Closed(seq.nominal.q_f), via, knots[0]]
+    )
+
+
+def test_the_shortest_motion_takes_0_2_s():
+    # SequencerOptions.min_duration: a 1 mm motion still takes 0.2 s.
+    seq = _Sequencing()
+    q = seq.nominal.Closed(seq.nominal.q_f)
+    path = seq.Path([q, q + [1e-3, 0, 0, 0]], "fast", 3.0)
+    assert (path.start_time(), path.end_time()) == (3.0, pytest.approx(3.2))
