@@ -6,35 +6,21 @@ import dataclasses as dc
 import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
+from toy_task import N, ToyNominal
 
 import incapability.systems.task_sequencer as mut
 from incapability.systems.reaction_planning import AttemptPlan
 from incapability.systems.task_sequencing import (
-    NominalTask,
     SequencerOptions,
     TimeScaledPath,
 )
 
-N = 4  # A toy robot: two arm joints and two fingers.
 LIMITS = np.ones(N)
-
-
-def _Nominal(**fields):
-    nominal = NominalTask(
-        q_s=np.array([0.0, 0.0, 0.04, 0.04]),
-        q_pre=np.array([0.5, 0.0, 0.04, 0.04]),
-        q_f=np.array([0.6, 0.0, 0.04, 0.04]),
-        q_goal=np.array([0.8, 0.0, 0.0, 0.0]),
-        fingers=[2, 3],
-        gripper_open=0.04,
-        gripper_command=0.0,
-    )
-    return dc.replace(nominal, **fields)
 
 
 def _Dut(**kwargs):
     dut = mut.TaskSequencer(
-        nominal=kwargs.pop("nominal", _Nominal()),
+        nominal=kwargs.pop("nominal", ToyNominal()),
         velocity_limits=LIMITS,
         options=SequencerOptions(),
         **kwargs,
@@ -120,7 +106,7 @@ def test_ports_have_the_documented_sizes():
 def test_updates_run_every_period_from_zero():
     # A short approach (q_s next to q_pre and q_f): the task begins at the
     # first update at or after the approach's end, on the grid k · 0.3 s.
-    nominal = _Nominal(
+    nominal = ToyNominal(
         q_s=np.array([0.58, 0.0, 0.04, 0.04]),
         q_pre=np.array([0.59, 0.0, 0.04, 0.04]),
     )

@@ -3,25 +3,13 @@
 import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
+from toy_task import N, ToyNominal
 
 import incapability.systems.task_sequencer as mut
 from incapability.systems.reaction_planning import AttemptPlan
-from incapability.systems.task_sequencing import NominalTask, SequencerOptions
+from incapability.systems.task_sequencing import SequencerOptions
 
-N = 4  # A toy robot: two arm joints and two fingers.
 LIMITS = np.ones(N)
-
-
-def _Nominal():
-    return NominalTask(
-        q_s=np.array([0.0, 0.0, 0.04, 0.04]),
-        q_pre=np.array([0.5, 0.0, 0.04, 0.04]),
-        q_f=np.array([0.6, 0.0, 0.04, 0.04]),
-        q_goal=np.array([0.8, 0.0, 0.0, 0.0]),
-        fingers=[2, 3],
-        gripper_open=0.04,
-        gripper_command=0.0,
-    )
 
 
 def _Plan(plan_id=1, repetition=1, fallback=False):
@@ -40,11 +28,11 @@ def _Plan(plan_id=1, repetition=1, fallback=False):
 class _Harness:
     def __init__(self, options):
         self.dut = mut.TaskSequencer(
-            nominal=_Nominal(), velocity_limits=LIMITS, options=options
+            nominal=ToyNominal(), velocity_limits=LIMITS, options=options
         )
         self.context = self.dut.CreateDefaultContext()
         self.simulator = Simulator(self.dut, self.context)
-        self.Set(stuck=False, plan=AttemptPlan(), q=_Nominal().q_s)
+        self.Set(stuck=False, plan=AttemptPlan(), q=ToyNominal().q_s)
 
     def Set(self, *, stuck, plan, q):
         dut, context = self.dut, self.context
@@ -66,7 +54,7 @@ def test_starts_at_q_s_with_the_gripper_open():
     h = _Harness(SequencerOptions())
     x = h.dut.GetOutputPort("desired_state").Eval(h.context)
     np.testing.assert_allclose(
-        x, np.r_[_Nominal().q_s, np.zeros(N)], atol=1e-12
+        x, np.r_[ToyNominal().q_s, np.zeros(N)], atol=1e-12
     )
     assert h.Phase() == "approach"
 
@@ -76,7 +64,7 @@ def test_capable_task_ends_in_hold_at_q_goal():
     h.Run(20.0)
     assert [p.name for p in h.Log()] == ["approach", "task", "hold"]
     x = h.dut.GetOutputPort("desired_state").Eval(h.context)
-    np.testing.assert_allclose(x[:N], _Nominal().q_goal, atol=1e-12)
+    np.testing.assert_allclose(x[:N], ToyNominal().q_goal, atol=1e-12)
 
 
 @pytest.mark.parametrize("replan", [False, True])
@@ -142,7 +130,7 @@ def test_fallback_plays_the_repeated_failure_motion():
 def test_baseline_rewind_goes_back_along_the_approach():
     from incapability.systems.task_sequencing import BaselineRewindKnots
 
-    nominal = _Nominal()
+    nominal = ToyNominal()
     knots = BaselineRewindKnots(nominal, [0.6, 0.0, 0.01, 0.01])
     np.testing.assert_allclose(knots[0], [0.6, 0, 0, 0])
     np.testing.assert_allclose(knots[1], [0.6, 0, 0.04, 0.04])
@@ -162,19 +150,19 @@ def test_object_giving_way_resumes_the_task():
     h.Run(h.context.get_time() + 10.0)
     assert h.Phase() == "resumed"
     x = h.dut.GetOutputPort("desired_state").Eval(h.context)
-    np.testing.assert_allclose(x[:N], _Nominal().q_goal, atol=1e-12)
+    np.testing.assert_allclose(x[:N], ToyNominal().q_goal, atol=1e-12)
 
 
 def test_bad_options_are_named():
     with pytest.raises(ValueError, match="repetitions"):
         mut.TaskSequencer(
-            nominal=_Nominal(),
+            nominal=ToyNominal(),
             velocity_limits=LIMITS,
             options=SequencerOptions(repetitions=0),
         )
     with pytest.raises(ValueError, match="repeated-failure"):
         mut.TaskSequencer(
-            nominal=_Nominal(),
+            nominal=ToyNominal(),
             velocity_limits=LIMITS,
             options=SequencerOptions(baseline="shrug"),
         )

@@ -5,23 +5,14 @@ import dataclasses as dc
 
 import numpy as np
 import pytest
+from toy_task import N, ToyNominal
 
 import incapability.systems.task_sequencing as mut
 from incapability.systems.reaction_planning import AttemptPlan
 
-N = 4  # A toy robot: two arm joints and two fingers.
-
 
 def _Sequencing(**options):
-    nominal = mut.NominalTask(
-        q_s=np.array([0.0, 0.0, 0.04, 0.04]),
-        q_pre=np.array([0.5, 0.0, 0.04, 0.04]),
-        q_f=np.array([0.6, 0.0, 0.04, 0.04]),
-        q_goal=np.array([0.8, 0.0, 0.0, 0.0]),
-        fingers=[2, 3],
-        gripper_open=0.04,
-        gripper_command=0.0,
-    )
+    nominal = ToyNominal()
     return mut.Sequencing(nominal, np.ones(N), mut.SequencerOptions(**options))
 
 
