@@ -30,6 +30,7 @@ from incapability.diagrams.bench.generate import LoadManifest
 from incapability.diagrams.bench.results import VARIANTS, RowsToCsv
 from incapability.diagrams.bench.worker import RunJobIsolated
 from incapability.diagrams.outputs.io import WriteAtomically, WriteJson
+from incapability.diagrams.outputs.progress import FormatProgress
 from incapability.models import InputError
 
 RESULTS_CSV = "results.csv"
@@ -144,23 +145,6 @@ def ReactionSample(manifest, n: int | None) -> set[str] | None:
     k = min(n, len(generated))
     chosen = rng.choice(len(generated), size=k, replace=False)
     return set(builtin) | {generated[i] for i in sorted(chosen)}
-
-
-def _Duration(seconds: float) -> str:
-    seconds = int(round(seconds))
-    h, rest = divmod(seconds, 3600)
-    m, s = divmod(rest, 60)
-    return f"{h}h{m:02d}m{s:02d}s" if h else f"{m}m{s:02d}s"
-
-
-def ProgressLine(done, total, elapsed, last: str) -> str:
-    """'bench: 37/120 (31 %) 1m02s elapsed, ETA 2m15s; <last>'."""
-    eta = elapsed / done * (total - done) if done else float("nan")
-    eta_text = _Duration(eta) if np.isfinite(eta) else "?"
-    return (
-        f"bench: {done}/{total} ({100 * done / max(total, 1):.0f} %) "
-        f"{_Duration(elapsed)} elapsed, ETA {eta_text}; {last}"
-    )
 
 
 def _Store(folder: Path, job: dict, result: dict) -> dict:
@@ -289,7 +273,8 @@ def RunBench(
         if progress is not None:
             reason = f" ({row['reason'][:80]})" if row["reason"] else ""
             progress(
-                ProgressLine(
+                "bench "
+                + FormatProgress(
                     done,
                     len(reachable),
                     time.perf_counter() - start,
