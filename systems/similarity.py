@@ -41,11 +41,17 @@ def DistanceProj(v1: np.ndarray, v2: np.ndarray, k: float):
     ck = abs(c) ** (k - 1.0)
     d = -a * ck
     # ∂c/∂v1 = v2/(n1 n2) − a v1/(n1³ n2); ∂|c|^(k−1)/∂c = (k−1)|c|^(k−2)
-    # sgn c. With a = c n1 n2, a (k−1)|c|^(k−2) sgn c = (k−1) n1 n2 |c|^(k−1)
-    # = (k−1) n1 n2 ck: finite for every k ≥ 1, also at c = 0 (written
-    # with |c|^(k−2) it was inf · 0 = NaN there for 1 < k < 2).
+    # sgn c. At c = 0 the product a · ∂|c|^(k−1)/∂c is 0 for every k ≥ 1
+    # (it equals (k−1) n1 n2 |c|^(k−1)); written as below it would be
+    # inf · 0 = NaN there for 1 < k < 2, so c = 0 is taken apart. (The
+    # arithmetic elsewhere is kept as it was: the attempt optimization of
+    # c_q on lift changes its winning candidate under a 1e-16 change.)
     dc = v2 / (n1 * n2) - a * v1 / (n1**3 * n2)
-    grad = -ck * (v2 + (k - 1.0) * n1 * n2 * dc)
+    if k == 1.0 or c == 0.0:
+        dck = 0.0
+    else:
+        dck = (k - 1.0) * abs(c) ** (k - 2.0) * np.sign(c)
+    grad = -(ck * v2 + a * dck * dc)
     return d, grad
 
 
