@@ -30,8 +30,6 @@ from incapability.systems.timing import SPEED_NAMES
 EXIT_USAGE = 2
 # Exit code when the command ran but could not do its job (no plan found).
 EXIT_FAILED = 1
-# Exit code after Ctrl-C (128 + SIGINT); after SIGTERM it is 143.
-EXIT_INTERRUPTED = 128 + signal.SIGINT
 
 
 def _Tasks(args) -> int:

@@ -4,15 +4,10 @@ import contextlib
 import json
 import math
 import os
-import re
 import tempfile
 from pathlib import Path
 
 from incapability.models import InputError
-
-# A name that becomes part of a file name (a task's, a condition's): no
-# path separators, no leading dot, nothing a shell would need quoted.
-_FILE_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.+-]{0,99}")
 
 # Every file this process has written, in order (for an interrupted
 # command to say exactly what it left behind).
@@ -27,24 +22,6 @@ class OutputError(InputError):
 def WrittenFiles() -> list[Path]:
     """The files written so far by this process, oldest first."""
     return list(_written)
-
-
-def CheckFileName(name: str, what: str = "name") -> str:
-    """Returns ``name`` if it can be used as (part of) a file name inside an
-    output folder, else raises OutputError saying why: a name such as
-    ``../x`` or ``/abs/x`` must not put a file outside the folder."""
-    if not isinstance(name, str) or not _FILE_NAME.fullmatch(name):
-        raise OutputError(
-            f"{what} {name!r} cannot be used in a file name: expected 1 to "
-            "100 letters, digits, '_', '.', '+' or '-', not starting with "
-            "'.', '_', '+' or '-'"
-        )
-    return name
-
-
-def OutputPath(folder: str | os.PathLike, name: str, suffix: str) -> Path:
-    """``folder/name + suffix``, with ``name`` checked by CheckFileName."""
-    return Path(folder) / f"{CheckFileName(name)}{suffix}"
 
 
 def _CannotWrite(path, e: OSError) -> OutputError:
