@@ -9,7 +9,7 @@ import pytest
 import incapability.diagrams.bench.generate as mut
 from incapability.diagrams.bench.families import FAMILIES, DirectionLabel
 from incapability.diagrams.bench.report import Wilson
-from incapability.diagrams.cli import main
+from incapability.diagrams.cli.main import main
 from incapability.diagrams.scene import (
     MakePlanningScene,
     SolveTaskConfigurations,

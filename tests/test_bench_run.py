@@ -14,7 +14,7 @@ from incapability.diagrams.bench.generate import (
 )
 from incapability.diagrams.bench.report import MakeBenchReport
 from incapability.diagrams.bench.results import COLUMNS, LoadResultsCsv
-from incapability.diagrams.cli import main
+from incapability.diagrams.cli.main import main
 
 # Columns that differ between two runs of the same jobs.
 _TIMINGS = ("wall_time_s", "plan_time_s")

@@ -12,7 +12,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from incapability.diagrams.cli import Bounded, MakeParser
+from incapability.diagrams.cli.main import MakeParser
+from incapability.diagrams.cli.options import Bounded
 
 # (command prefix, option): every numeric option of every command.
 NUMERIC = [

@@ -29,7 +29,7 @@ import yaml
 from hypothesis import HealthCheck, Phase, given, seed, settings
 from hypothesis import strategies as st
 
-from incapability.diagrams.cli import main
+from incapability.diagrams.cli.main import main
 from incapability.diagrams.outputs.reaction_log import ReactionRunToJson
 from incapability.diagrams.reaction import (
     LoadReactionOptions,
@@ -535,10 +535,10 @@ def test_the_fuzz_cases_add_up():
 def test_runner_catches_what_it_claims(tmp_path_factory, monkeypatch):
     """The harness itself fails on an exception and on a file written
     outside the output folder (so a green fuzz run means something)."""
-    import incapability.diagrams.cli as cli
+    import incapability.diagrams.cli.robots as robots
 
     work = _Folder(tmp_path_factory)
-    monkeypatch.setattr(cli, "_Robots", lambda args: 1 / 0)
+    monkeypatch.setattr(robots, "Run", lambda args: 1 / 0)
     with pytest.raises(pytest.fail.Exception, match="ZeroDivisionError"):
         Run(["robots"], work)
 
@@ -546,7 +546,7 @@ def test_runner_catches_what_it_claims(tmp_path_factory, monkeypatch):
         (work.parent / "escaped.txt").write_text("x")
         return 0
 
-    monkeypatch.setattr(cli, "_Robots", _WritesOutside)
+    monkeypatch.setattr(robots, "Run", _WritesOutside)
     with pytest.raises(AssertionError, match="escaped"):
         Run(["robots"], work)
     shutil.rmtree(work.parent)

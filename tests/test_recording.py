@@ -10,7 +10,8 @@ import pytest
 from browser import RecordingPage, XdPixels
 
 import incapability.diagrams.outputs.recording as mut
-from incapability.diagrams import cli
+from incapability.diagrams.cli import exits
+from incapability.diagrams.cli import main as cli
 from incapability.diagrams.outputs.camera import (
     MESHCAT_FOV_Y,
     CameraView,
@@ -68,7 +69,7 @@ def test_camera_views_parse_and_bad_ones_are_usage_errors():
     parser = cli.MakeParser()
     with pytest.raises(SystemExit) as exit_:
         parser.parse_args(["show", "lift", "--html", "x", "--camera", "up"])
-    assert exit_.value.code == cli.EXIT_USAGE
+    assert exit_.value.code == exits.EXIT_USAGE
 
 
 def test_capsys_names_the_camera_option(capsys):

@@ -273,7 +273,7 @@ def test_busy_port_is_not_an_error():
 def test_an_explicit_busy_port_is_a_clear_error(capsys):
     """--port names a port: if it is taken, exit 2 saying so (not another
     port silently, not a traceback)."""
-    from incapability.diagrams.cli import main
+    from incapability.diagrams.cli.main import main
 
     blocker = socket.socket()
     blocker.bind(("127.0.0.1", 0))

@@ -4,8 +4,8 @@ body points named, in headless Chromium."""
 import numpy as np
 from browser import Greens, RecordingPage, XdPixels
 
-import incapability.diagrams.show as mut
-from incapability.diagrams import cli
+import incapability.diagrams.outputs.show as mut
+from incapability.diagrams.cli import main as cli
 from incapability.diagrams.outputs.recording import MakeMeshcat
 from incapability.models.scenario import LoadScenario
 

@@ -65,7 +65,8 @@ def JobScenario(job: dict):
 def RunPlanJob(job: dict) -> dict:
     """``incapability plan`` on the task, measured like the paper's Sec. 4
     comparison (MeasureAttempt) and read by the goal observer."""
-    from incapability.diagrams.planning import AttemptToJson, MakeAttemptProblem
+    from incapability.diagrams.outputs.plan_json import AttemptToJson
+    from incapability.diagrams.planning import MakeAttemptProblem
     from incapability.diagrams.studies.comparison import MeasureAttempt
     from incapability.systems.attempt_optimization import (
         AttemptOptions,

@@ -3,7 +3,8 @@
 Loading Drake takes a second or two; a Ctrl-C or SIGTERM in that time ends
 the command at once with exit code 128 + the signal and a one-line
 message (nothing has been written yet), instead of a traceback from inside
-an import. Then ``incapability.diagrams.cli.main`` takes over the signals.
+an import. Then ``incapability.diagrams.cli.main`` takes over the signals
+(``exits.CommandRun``).
 """
 
 import os
@@ -27,7 +28,7 @@ def _ExitNow(signum, frame):
 def main(argv=None) -> int:
     for s in (signal.SIGINT, signal.SIGTERM):
         signal.signal(s, _ExitNow)
-    from incapability.diagrams.cli import main as cli_main
+    from incapability.diagrams.cli.main import main as cli_main
 
     return cli_main(argv)
 

@@ -5,13 +5,12 @@ incompletable tasks (issue 14).
     incapability bench run bench/ --workers 2
     incapability bench report bench/ --out bench/report
 
-``AddBenchCommands(sub)`` adds the commands to the main parser
-(diagrams/cli.py), whose ``main`` runs them (errors, signals and exit
-codes as for every command).
+Errors, signals and exit codes as for every command (``exits``).
 """
 
-import argparse
 import sys
+
+from incapability.diagrams.cli.options import AddRobotOption, Bounded
 
 
 def _Stderr(message: str):
@@ -38,7 +37,7 @@ def _Generate(args) -> int:
     return 0
 
 
-def _Run(args) -> int:
+def _RunJobs(args) -> int:
     from incapability.diagrams.bench.runner import RunBench
 
     variants = ("plan",) if args.only_plan else ("plan", "incapable", "capable")
@@ -69,15 +68,14 @@ def _Report(args) -> int:
     return 0
 
 
-def AddBenchCommands(sub) -> argparse.ArgumentParser:
-    """Adds ``bench`` and its subcommands to ``sub`` (the main parser's
-    subparsers); returns the ``bench`` parser."""
-    from incapability.diagrams.cli import Bounded
+def Run(args) -> int:
+    return {"generate": _Generate, "run": _RunJobs, "report": _Report}[
+        args.bench_command
+    ](args)
 
-    p = sub.add_parser(
-        "bench", help="a benchmark of generated incompletable tasks"
-    )
-    bench = p.add_subparsers(dest="bench_command", required=True)
+
+def Add(parser):
+    bench = parser.add_subparsers(dest="bench_command", required=True)
 
     q = bench.add_parser("generate", help="write a folder of generated tasks")
     q.add_argument(
@@ -92,13 +90,7 @@ def AddBenchCommands(sub) -> argparse.ArgumentParser:
         default=0,
         help="random seed (default 0)",
     )
-    q.add_argument(
-        "--robot",
-        default="pr2_like",
-        metavar="NAME|FILE",
-        help="a built-in robot (see `incapability robots`) or a robot YAML "
-        "file (default pr2_like)",
-    )
+    AddRobotOption(q, default="pr2_like")
     q.add_argument("--out", required=True, help="the bench folder to write")
     q.add_argument(
         "--no-builtin",
@@ -108,7 +100,6 @@ def AddBenchCommands(sub) -> argparse.ArgumentParser:
     q.add_argument(
         "--verbose", action="store_true", help="a line per task to stderr"
     )
-    q.set_defaults(run=_Generate)
 
     q = bench.add_parser("run", help="plan and simulate every task")
     q.add_argument("folder", help="a folder from `bench generate`")
@@ -148,7 +139,6 @@ def AddBenchCommands(sub) -> argparse.ArgumentParser:
         action="store_true",
         help="run failed, timed-out and crashed jobs again",
     )
-    q.set_defaults(run=_Run)
 
     q = bench.add_parser("report", help="rates, plots and worst cases")
     q.add_argument("folder", help="a folder from `bench run`")
@@ -159,5 +149,3 @@ def AddBenchCommands(sub) -> argparse.ArgumentParser:
         help="compare with another bench folder's results",
     )
     q.add_argument("--out", required=True, help="output directory")
-    q.set_defaults(run=_Report)
-    return p

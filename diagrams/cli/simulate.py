@@ -1,0 +1,216 @@
+"""``incapability simulate``: a task and the robot's reaction, simulated;
+optionally recorded, logged or served live in Meshcat."""
+
+import sys
+
+from incapability.diagrams.cli.options import (
+    TASK_HELP,
+    AddCameraOption,
+    AddRobotOption,
+    AddRunOptions,
+    Bounded,
+    RunOptionsFrom,
+)
+
+
+def Add(parser):
+    parser.add_argument("task", help=TASK_HELP)
+    AddRunOptions(parser)
+    parser.add_argument(
+        "--give-way",
+        type=Bounded(float, 0.0, 1e4),
+        default=None,
+        metavar="T",
+        help="the object gives way at simulated time T (s)",
+    )
+    parser.add_argument("--record", help="write a Meshcat HTML recording")
+    parser.add_argument("--log", help="write the run as JSON")
+    parser.add_argument(
+        "--meshcat",
+        action="store_true",
+        help="serve a live Meshcat on localhost until Ctrl-C",
+    )
+    parser.add_argument(
+        "--port",
+        type=Bounded(int, 1, 65535),
+        default=None,
+        help="Meshcat's port (default: the first free one from 7000)",
+    )
+    parser.add_argument(
+        "--compare-baseline",
+        action="store_true",
+        help="record the repeated-failure baseline beside the attempt",
+    )
+    parser.add_argument(
+        "--no-goal", action="store_true", help="no x_f, x_d marks"
+    )
+    parser.add_argument(
+        "--no-arrows", action="store_true", help="no body-point arrows"
+    )
+    parser.add_argument(
+        "--no-ghost", action="store_true", help="no ghost at ξ_0"
+    )
+    parser.add_argument(
+        "--no-captions",
+        action="store_true",
+        help="no title, legend or phase captions in the recording",
+    )
+    AddCameraOption(parser)
+    parser.add_argument(
+        "--options",
+        metavar="FILE",
+        help="ReactionOptions as YAML (plant, detector, timing, random_seed "
+        "…); the flags above override it",
+    )
+    AddRobotOption(parser)
+
+
+def Run(args) -> int:
+    import dataclasses as dc
+
+    from incapability.diagrams.reaction import (
+        LoadReactionOptions,
+        ReactionOptions,
+    )
+    from incapability.models.scenario import LoadScenario, ScenarioError
+
+    if args.compare_baseline and not (args.record or args.meshcat):
+        raise ScenarioError("--compare-baseline needs --record or --meshcat")
+    scenario = LoadScenario(args.task, robot=args.robot)
+    defaults = (
+        LoadReactionOptions(args.options) if args.options else ReactionOptions()
+    )
+    options = dc.replace(
+        RunOptionsFrom(args, defaults), give_way_time=args.give_way
+    )
+    with args.command_run.Polling() as should_stop:
+        if args.record or args.meshcat:
+            meshcat, logs = _Record(args, scenario, options, should_stop)
+            html = logs.Html(meshcat) if args.record else None
+        else:
+            from incapability.diagrams.outputs.reaction_log import (
+                ReactionRunToJson,
+            )
+            from incapability.diagrams.reaction_run import RunReaction
+
+            run = RunReaction(
+                scenario,
+                capable=args.capable,
+                options=options,
+                should_stop=should_stop,
+            )
+            logs, html = [ReactionRunToJson(run)], None
+        _PrintRun(scenario, logs[0])
+        if not logs[0].get("finished", True):
+            print(
+                "  warning: cut short at the time limit "
+                f"({options.max_duration:g} s of simulated time) before the "
+                "reaction finished; raise max_duration with --options",
+                file=sys.stderr,
+            )
+        if args.compare_baseline:
+            print("beside it, the baseline:")
+            _PrintRun(scenario, logs[1], indent="  ")
+        _Write(args, logs[0], html)
+    if args.meshcat:
+        _ServeUntilInterrupted(meshcat, args.command_run)
+    return 0
+
+
+def _Record(args, scenario, options, should_stop):
+    """Runs the reaction into a Meshcat (live or for a recording); returns
+    the Meshcat and the runs' logs."""
+    from incapability.diagrams.outputs.recording import (
+        MakeMeshcat,
+        RecordReaction,
+        VisualAids,
+    )
+
+    meshcat = MakeMeshcat(args.port, live=args.meshcat)
+    if args.meshcat:
+        print(f"Meshcat is at {meshcat.web_url()}", flush=True)
+    else:
+        print(
+            f"recording {scenario.name} into {args.record} …",
+            file=sys.stderr,
+            flush=True,
+        )
+    aids = VisualAids(
+        goal=not args.no_goal,
+        body_arrows=not args.no_arrows,
+        ghost=not args.no_ghost,
+        captions=not args.no_captions,
+        view=args.camera,
+    )
+    logs = RecordReaction(
+        scenario,
+        meshcat,
+        capable=args.capable,
+        options=options,
+        aids=aids,
+        compare_baseline=args.compare_baseline,
+        live=args.meshcat,
+        should_stop=should_stop,
+    )
+    return meshcat, logs
+
+
+def _PrintRun(scenario, log, indent=""):
+    """A run's phases, detection, plans and motion. A baseline plays no
+    plan (it only moves to the plan's ξ_0) and makes no attempt: it has no
+    plan or drift line."""
+    phases = ", ".join(p["name"] for p in log["phases"])
+    detected = log["detection_time"]
+    stuck = f"stuck at t = {detected:.3f} s" if detected else "not stuck"
+    print(
+        f"{indent}{scenario.name} ({log['variant']}"
+        + (f", {log['baseline']} baseline" if log["baseline"] else "")
+        + f"): simulated {log['sim_time']:.2f} s; {stuck}; "
+        f"phases: {phases}"
+    )
+    if not log["baseline"]:
+        for plan in log["plans"]:
+            print(
+                f"{indent}  plan {plan['plan_id']} (repetition "
+                f"{plan['repetition']}): {plan['status']} in "
+                f"{plan['planning_time_s']:.3f} s"
+            )
+    if log["max_ee_drift_attempt"] is not None and not log["baseline"]:
+        print(
+            f"{indent}  end-effector drift during the attempts: "
+            f"{1000 * log['max_ee_drift_attempt']:.1f} mm"
+        )
+    print(
+        f"{indent}  object moved at most "
+        f"{1000 * log['max_object_displacement']:.1f} mm"
+    )
+
+
+def _Write(args, log, html):
+    """The log and the recording appear together or not at all."""
+    from incapability.diagrams.outputs.io import (
+        WriteAtomically,
+        WriteJson,
+        WrittenTogether,
+    )
+
+    written = []
+    with WrittenTogether():
+        if args.log:
+            written.append(WriteJson(args.log, log))
+        if args.record:
+            written.append(WriteAtomically(args.record, html))
+    for path in written:
+        print(f"wrote {path}")
+
+
+def _ServeUntilInterrupted(meshcat, command_run):
+    import time
+
+    print(f"serving {meshcat.web_url()}; press Ctrl-C to stop", flush=True)
+    try:
+        while True:
+            time.sleep(1.0)
+    except KeyboardInterrupt:
+        command_run.Forget()
+        print("stopped")

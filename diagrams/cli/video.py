@@ -1,0 +1,62 @@
+"""``incapability video``: a task simulated and its run rendered as a
+video (H.264 MP4 or GIF)."""
+
+from incapability.diagrams.cli.options import (
+    TASK_HELP,
+    AddRobotOption,
+    AddRunOptions,
+    AddVideoOptions,
+    RunOptionsFrom,
+    Size,
+)
+
+
+def Add(parser):
+    parser.add_argument("task", help=TASK_HELP)
+    parser.add_argument("--out", required=True, help="output .mp4 or .gif")
+    AddRunOptions(parser)
+    parser.add_argument(
+        "--side-by-side",
+        action="store_true",
+        help="the attempt and the repeated-failure baseline side by side",
+    )
+    AddVideoOptions(parser)
+    parser.add_argument(
+        "--no-caption", action="store_true", help="no phase text"
+    )
+    parser.add_argument("--no-markers", action="store_true", help="no x_f, x_d")
+    AddRobotOption(parser)
+
+
+def Run(args) -> int:
+    from incapability.diagrams.outputs.reaction_log import ReactionRunToJson
+    from incapability.diagrams.outputs.video import RenderRunVideo
+    from incapability.diagrams.reaction import ReactionOptions
+    from incapability.diagrams.reaction_run import RunReaction
+    from incapability.models.scenario import LoadScenario
+
+    scenario = LoadScenario(args.task, robot=args.robot)
+    size = Size(args.size)
+
+    def Log(**sequencer):
+        options = RunOptionsFrom(args, ReactionOptions(), **sequencer)
+        return ReactionRunToJson(
+            RunReaction(scenario, capable=args.capable, options=options)
+        )
+
+    log = Log()
+    baseline_log = (
+        Log(baseline="repeated-failure") if args.side_by_side else None
+    )
+    path = RenderRunVideo(
+        log=log,
+        scenario=scenario,
+        out=args.out,
+        fps=args.fps,
+        size=size,
+        caption=not args.no_caption,
+        markers=not args.no_markers,
+        baseline_log=baseline_log,
+    )
+    print(f"wrote {path}")
+    return 0
