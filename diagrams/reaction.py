@@ -101,6 +101,38 @@ class ReactionOptions:
     log_period: float = 0.02
 
 
+@dc.dataclass(frozen=True)
+class ReactionParts:
+    """The subsystems of a reaction diagram that its readers reach."""
+
+    plant: object
+    sequencer: TaskSequencer
+    detector: StuckObjectDetector
+    planner: ExpressiveAttemptPlanner
+    # The object's Lock, or None for a free object.
+    lock: object | None
+    # The VectorLogSinks of "state", "command", "diagnostics" and "stuck".
+    loggers: dict
+    # The MeshcatVisualizer, or None without a Meshcat.
+    visualizer: object | None
+
+
+@dc.dataclass(frozen=True)
+class ReactionTask:
+    """What the reaction diagram was built for."""
+
+    scenario: Scenario
+    # The capable variant (the task succeeds).
+    capable: bool
+    options: ReactionOptions
+    # The nominal task's configurations.
+    nominal: NominalTask
+    # The planning scene (object welded) the planner plans in.
+    planning_scene: object
+    # The task plant and its handles (incapability.diagrams.task_execution).
+    task_plant: object
+
+
 class ReactionDiagram(Diagram):
     """The reaction diagram (see the module docstring).
 
@@ -127,40 +159,46 @@ class ReactionDiagram(Diagram):
     the subsystems have accessors, for readers of a run's context.
     """
 
-    def __init__(self, builder: DiagramBuilder, *, parts: dict, info: dict):
+    def __init__(
+        self,
+        builder: DiagramBuilder,
+        *,
+        parts: ReactionParts,
+        task: ReactionTask,
+    ):
         Diagram.__init__(self)
         builder.BuildInto(self)
         self._parts = parts
-        self.scenario: Scenario = info["scenario"]
-        self.capable: bool = info["capable"]
-        self.options: ReactionOptions = info["options"]
-        self.nominal: NominalTask = info["nominal"]
-        self.planning_scene = info["planning_scene"]
-        self.task_plant = info["task_plant"]
+        self.scenario: Scenario = task.scenario
+        self.capable: bool = task.capable
+        self.options: ReactionOptions = task.options
+        self.nominal: NominalTask = task.nominal
+        self.planning_scene = task.planning_scene
+        self.task_plant = task.task_plant
 
     def plant(self):
-        return self._parts["plant"]
+        return self._parts.plant
 
     def sequencer(self) -> TaskSequencer:
-        return self._parts["sequencer"]
+        return self._parts.sequencer
 
     def detector(self) -> StuckObjectDetector:
-        return self._parts["detector"]
+        return self._parts.detector
 
     def planner(self) -> ExpressiveAttemptPlanner:
-        return self._parts["planner"]
+        return self._parts.planner
 
     def lock(self):
         """The object's Lock, or None for a free object."""
-        return self._parts["lock"]
+        return self._parts.lock
 
     def logger(self, name: str):
         """The VectorLogSink of ``state``, ``command``, ``diagnostics`` or
         ``stuck``."""
-        return self._parts["loggers"][name]
+        return self._parts.loggers[name]
 
     def visualizer(self):
-        return self._parts["visualizer"]
+        return self._parts.visualizer
 
 
 def _RobotVelocityLimits(plant, robot) -> np.ndarray:
@@ -194,6 +232,73 @@ def MakeReactionDiagram(
         meshcat: a Meshcat to visualize in (None in tests).
         plan_function: replaces the planner's PlanReaction (fault tests).
     """
+    options = _CheckedOptions(scenario, options, baseline)
+    planning_scene = MakePlanningScene(scenario)
+    nominal = MakeNominalTask(planning_scene, scenario)
+    builder = DiagramBuilder()
+    # The plant, its scene and the object's lock; the experiment starts at
+    # q_s with the gripper open.
+    task_plant = AddTaskPlant(
+        builder,
+        scenario,
+        capable=capable,
+        plant_config=options.plant,
+        give_way_time=options.give_way_time,
+    )
+    plant, handles = task_plant.plant, task_plant.handles
+    plant.SetDefaultPositions(handles.robot, nominal.Opened(nominal.q_s))
+    # The robot's controller, and the three systems of the method.
+    controller = AddRobotController(builder, plant, handles, nominal.q_s)
+    sequencer = _AddSequencer(builder, plant, handles, nominal, options)
+    detector = _AddDetector(builder, plant, handles, scenario, options)
+    planner = _AddPlanner(
+        builder, planning_scene, scenario, options, plan_function
+    )
+    _Connect(builder, plant, handles, controller, sequencer, detector, planner)
+    _ExportPorts(builder, plant, handles, sequencer, detector, planner)
+    lock = task_plant.lock
+    if lock is not None:
+        builder.ExportInput(lock.get_release_input_port(), "lock.release")
+        builder.ExportOutput(lock.get_engaged_output_port(), "lock.engaged")
+    # What a run's record reads, and what a viewer sees.
+    loggers = _AddLoggers(builder, plant, sequencer, detector, options)
+    visualizer = None
+    if meshcat is not None:
+        visualizer = MeshcatVisualizer.AddToBuilder(
+            builder,
+            task_plant.scene_graph,
+            meshcat,
+            MeshcatVisualizerParams(
+                role=Role.kIllustration, prefix=visualizer_prefix
+            ),
+        )
+    diagram = ReactionDiagram(
+        builder,
+        parts=ReactionParts(
+            plant=plant,
+            sequencer=sequencer,
+            detector=detector,
+            planner=planner,
+            lock=lock,
+            loggers=loggers,
+            visualizer=visualizer,
+        ),
+        task=ReactionTask(
+            scenario=scenario,
+            capable=capable,
+            options=options,
+            nominal=nominal,
+            planning_scene=planning_scene,
+            task_plant=task_plant,
+        ),
+    )
+    diagram.set_name(f"reaction_{scenario.name}")
+    return diagram
+
+
+def _CheckedOptions(scenario, options, baseline) -> ReactionOptions:
+    """``options`` (default ReactionOptions()) with ``baseline``, checked
+    against their bounds and against the scenario."""
     options = options or ReactionOptions()
     if baseline is not None:
         options = dc.replace(
@@ -209,31 +314,24 @@ def MakeReactionDiagram(
             f"{scenario.name!r} is free and has no lock to give way (its "
             "capable variant is a different object: --capable)"
         )
-    planning_scene = MakePlanningScene(scenario)
-    nominal = MakeNominalTask(planning_scene, scenario)
+    return options
 
-    builder = DiagramBuilder()
-    task_plant = AddTaskPlant(
-        builder,
-        scenario,
-        capable=capable,
-        plant_config=options.plant,
-        give_way_time=options.give_way_time,
-    )
-    plant, handles = task_plant.plant, task_plant.handles
-    robot = handles.robot
-    # The experiment starts at q_s with the gripper open.
-    plant.SetDefaultPositions(robot, nominal.Opened(nominal.q_s))
-    controller = AddRobotController(builder, plant, handles, nominal.q_s)
-    sequencer = builder.AddNamedSystem(
+
+def _AddSequencer(builder, plant, handles, nominal, options) -> TaskSequencer:
+    return builder.AddNamedSystem(
         "sequencer",
         TaskSequencer(
             nominal=nominal,
-            velocity_limits=_RobotVelocityLimits(plant, robot),
+            velocity_limits=_RobotVelocityLimits(plant, handles.robot),
             options=options.sequencer,
         ),
     )
-    detector = builder.AddNamedSystem(
+
+
+def _AddDetector(
+    builder, plant, handles, scenario, options
+) -> StuckObjectDetector:
+    return builder.AddNamedSystem(
         "detector",
         StuckObjectDetector(
             robot_model=handles.robot_model,
@@ -247,10 +345,15 @@ def MakeReactionDiagram(
             noise=dc.replace(options.noise, seed=options.random_seed),
         ),
     )
+
+
+def _AddPlanner(
+    builder, planning_scene, scenario, options, plan_function
+) -> ExpressiveAttemptPlanner:
     planner_kwargs = {}
     if plan_function is not None:
         planner_kwargs["plan_function"] = plan_function
-    planner = builder.AddNamedSystem(
+    return builder.AddNamedSystem(
         "planner",
         ExpressiveAttemptPlanner(
             planning_scene=planning_scene,
@@ -264,7 +367,11 @@ def MakeReactionDiagram(
             **planner_kwargs,
         ),
     )
-    robot_state = plant.get_state_output_port(robot)
+
+
+def _Connect(builder, plant, handles, controller, sequencer, detector, planner):
+    """The wiring of the module docstring's figure."""
+    robot_state = plant.get_state_output_port(handles.robot)
     desired = sequencer.get_desired_state_output_port()
     stuck = detector.get_stuck_output_port()
     builder.Connect(desired, controller.get_desired_state_input_port())
@@ -295,69 +402,37 @@ def MakeReactionDiagram(
         planner.get_plan_output_port(), sequencer.get_plan_input_port()
     )
 
-    builder.ExportOutput(robot_state, "robot.state")
-    builder.ExportOutput(plant.get_state_output_port(), "plant.state")
-    builder.ExportOutput(
-        plant.get_contact_results_output_port(), "plant.contact_results"
-    )
-    builder.ExportOutput(desired, "sequencer.desired_state")
-    builder.ExportOutput(sequencer.get_phase_output_port(), "sequencer.phase")
-    builder.ExportOutput(stuck, "detector.stuck")
-    builder.ExportOutput(detector.get_x_f_output_port(), "detector.x_f")
-    builder.ExportOutput(
-        detector.get_diagnostics_output_port(), "detector.diagnostics"
-    )
-    builder.ExportOutput(planner.get_plan_output_port(), "planner.plan")
-    lock = task_plant.lock
-    if lock is not None:
-        builder.ExportInput(lock.get_release_input_port(), "lock.release")
-        builder.ExportOutput(lock.get_engaged_output_port(), "lock.engaged")
 
-    period = options.log_period
-    loggers = {
-        "state": LogVectorOutput(
-            plant.get_state_output_port(), builder, period
-        ),
-        "command": LogVectorOutput(desired, builder, period),
-        "diagnostics": LogVectorOutput(
-            detector.get_diagnostics_output_port(), builder, period
-        ),
-        "stuck": LogVectorOutput(stuck, builder, period),
+def _ExportPorts(builder, plant, handles, sequencer, detector, planner):
+    """The dotted output ports of ReactionDiagram's docstring."""
+    exported = {
+        "robot.state": plant.get_state_output_port(handles.robot),
+        "plant.state": plant.get_state_output_port(),
+        "plant.contact_results": plant.get_contact_results_output_port(),
+        "sequencer.desired_state": sequencer.get_desired_state_output_port(),
+        "sequencer.phase": sequencer.get_phase_output_port(),
+        "detector.stuck": detector.get_stuck_output_port(),
+        "detector.x_f": detector.get_x_f_output_port(),
+        "detector.diagnostics": detector.get_diagnostics_output_port(),
+        "planner.plan": planner.get_plan_output_port(),
     }
-    for name, logger in loggers.items():
-        logger.set_name(f"log_{name}")
-    visualizer = None
-    if meshcat is not None:
-        visualizer = MeshcatVisualizer.AddToBuilder(
-            builder,
-            task_plant.scene_graph,
-            meshcat,
-            MeshcatVisualizerParams(
-                role=Role.kIllustration, prefix=visualizer_prefix
-            ),
-        )
-    diagram = ReactionDiagram(
-        builder,
-        parts=dict(
-            plant=plant,
-            sequencer=sequencer,
-            detector=detector,
-            planner=planner,
-            lock=lock,
-            loggers=loggers,
-            visualizer=visualizer,
-        ),
-        info=dict(
-            scenario=scenario,
-            capable=capable,
-            options=options,
-            nominal=nominal,
-            planning_scene=planning_scene,
-            task_plant=task_plant,
-        ),
-    )
-    diagram.set_name(f"reaction_{scenario.name}")
-    return diagram
+    for name, port in exported.items():
+        builder.ExportOutput(port, name)
+
+
+def _AddLoggers(builder, plant, sequencer, detector, options) -> dict:
+    """The signals a run's record reads, at ``options.log_period``."""
+    signals = {
+        "state": plant.get_state_output_port(),
+        "command": sequencer.get_desired_state_output_port(),
+        "diagnostics": detector.get_diagnostics_output_port(),
+        "stuck": detector.get_stuck_output_port(),
+    }
+    loggers = {}
+    for name, port in signals.items():
+        loggers[name] = LogVectorOutput(port, builder, options.log_period)
+        loggers[name].set_name(f"log_{name}")
+    return loggers
 
 
 def LoadReactionOptions(filename: str) -> ReactionOptions:
