@@ -9,7 +9,13 @@ that every actuated joint is controlled. D gives each joint critical
 damping for its own inertia at the start configuration. The gravity model
 is a robot-only plant: the controller knows nothing of the task object, so
 whether the robot can do the task is decided by physics and by the effort
-limits (``<effort>`` in the model file).
+limits (``<effort>`` in the model file, or the description's
+``effort_limits``).
+
+A counterbalance (the description's ``counterbalance``, systems/
+counterbalance.py) carries its share of the robot's own gravity τ_cb
+outside the actuators: the actuators are asked for τ − τ_cb, and τ_cb is
+an output of its own, applied to the plant as a generalized force.
 
 Actuators are matched to joints through the plant's own actuator list
 (their names need not match). A base whose joints have no actuator (a
@@ -33,6 +39,7 @@ from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import Adder, MatrixGain, Saturation
 
 from incapability.models.robot import RobotConfig
+from incapability.systems.counterbalance import Counterbalance
 from incapability.systems.robot_model import MakeRobotOnlyModel, RobotModel
 
 log = logging.getLogger(__name__)
@@ -104,6 +111,7 @@ class RobotController(Diagram):
         - actuation
         - base_force
         - actuator_desired_state
+        - counterbalance_force
 
     ``estimated_state`` and ``desired_state`` are the robot's [q; v],
     ``desired_acceleration`` its v̇_d; ``actuation`` is for the robot's
@@ -111,7 +119,9 @@ class RobotController(Diagram):
     generalized force on each robot velocity that no actuator drives (the
     base of a PlanarJoint robot; zero elsewhere), and
     ``actuator_desired_state`` the desired state of the plant's
-    PD-controlled actuators (the gripper's, see ImplicitPdJoints).
+    PD-controlled actuators (the gripper's, see ImplicitPdJoints), and
+    ``counterbalance_force`` the counterbalance's generalized force on each
+    robot velocity (zero without one).
 
     It owns its robot-only plant (the gravity model), which must live as
     long as the diagram.
@@ -140,6 +150,9 @@ class RobotController(Diagram):
 
     def get_actuator_desired_state_output_port(self):
         return self.GetOutputPort("actuator_desired_state")
+
+    def get_counterbalance_force_output_port(self):
+        return self.GetOutputPort("counterbalance_force")
 
 
 def MakeRobotController(
@@ -183,7 +196,14 @@ def MakeRobotController(
             plant, InverseDynamics.InverseDynamicsMode.kInverseDynamics
         ),
     )
-    total = builder.AddNamedSystem("sum", Adder(2, n))
+    total = builder.AddNamedSystem("sum", Adder(3, n))
+    counterbalance = builder.AddNamedSystem(
+        "counterbalance", Counterbalance(robot_model=robot_model)
+    )
+    # The actuators leave the counterbalance's share to it: τ − τ_cb.
+    minus = builder.AddNamedSystem(
+        "minus_counterbalance", MatrixGain(-np.eye(n))
+    )
     B = plant.MakeActuationMatrix()
     to_actuation = builder.AddNamedSystem("to_actuation", MatrixGain(B.T))
     u_max = np.array(
@@ -211,6 +231,11 @@ def MakeRobotController(
         feedforward.get_output_port_generalized_force(),
         total.get_input_port(1),
     )
+    builder.Connect(
+        counterbalance.get_generalized_force_output_port(),
+        minus.get_input_port(),
+    )
+    builder.Connect(minus.get_output_port(), total.get_input_port(2))
     builder.Connect(total.get_output_port(), to_actuation.get_input_port())
     builder.Connect(to_actuation.get_output_port(), saturation.get_input_port())
     builder.Connect(total.get_output_port(), to_base.get_input_port())
@@ -218,6 +243,9 @@ def MakeRobotController(
     builder.ExportInput(pid.get_input_port_estimated_state(), "estimated_state")
     builder.ConnectInput(
         "estimated_state", feedforward.get_input_port_estimated_state()
+    )
+    builder.ConnectInput(
+        "estimated_state", counterbalance.get_state_input_port()
     )
     builder.ExportInput(
         feedforward.get_input_port_desired_acceleration(),
@@ -234,4 +262,8 @@ def MakeRobotController(
     )
     builder.ExportOutput(saturation.get_output_port(), "actuation")
     builder.ExportOutput(base_saturation.get_output_port(), "base_force")
+    builder.ExportOutput(
+        counterbalance.get_generalized_force_output_port(),
+        "counterbalance_force",
+    )
     return RobotController(plant, builder)

@@ -34,12 +34,16 @@ from incapability.models.robot import LoadRobotConfig, RobotConfig
 from incapability.models.scenario import ObjectVariant, Scenario, ScenarioError
 from incapability.systems.kinematics import (
     IkProblem,
-    MaxToolForce,
     SolveIkFromSeeds,
     WhyUnreachable,
 )
 from incapability.systems.lock import LockParameters, LockParametersFor
-from incapability.systems.robot_model import AddRobot, RobotModel
+from incapability.systems.robot_model import (
+    AddRobot,
+    CollidingPairs,
+    RobotModel,
+)
+from incapability.systems.statics import CalcStaticStrength, StaticStrength
 
 OBJECT_JOINT_NAME = "task_object_joint"
 
@@ -411,6 +415,7 @@ def SolveTaskConfigurations(
     drawn with a fixed seed; the solution nearest to q_s wins.
     """
     robot_model = planning_scene.robot
+    CheckBaseFree(robot_model, scenario)
     q_s = StartConfiguration(planning_scene, scenario)
     context = planning_scene.diagram.CreateDefaultContext()
     free = robot_model.FreeMask(base=False)
@@ -459,15 +464,63 @@ def StartConfiguration(planning_scene, scenario: Scenario) -> np.ndarray:
                 f"scenario {scenario.name!r}: field {field!r}: {problem} "
                 f"(robot {robot_model.config.name!r})"
             )
-    return robot_model.FollowMimics(q_s)
+    q_s = robot_model.FollowMimics(q_s)
+    CheckStartPose(planning_scene, scenario, q_s)
+    return q_s
+
+
+def CheckBaseFree(robot_model: RobotModel, scenario: Scenario):
+    """A task that frees a base the robot does not have is refused."""
+    if scenario.base_free and not robot_model.has_base():
+        name = robot_model.config.name
+        raise ScenarioError(
+            f"scenario {scenario.name!r}: field 'base_free': robot "
+            f"{name!r} has a fixed base (base.type 'none'), so the base "
+            "cannot move; set base_free: false (for this robot only: "
+            f"per_robot: {{{name}: {{base_free: false}}}})"
+        )
+
+
+def CheckStartPose(planning_scene, scenario: Scenario, q_s: np.ndarray):
+    """The start pose q_s (the robot's held and start positions under the
+    scenario's) must be free of collision; the error names every pair."""
+    plant = planning_scene.plant
+    root = planning_scene.diagram.CreateDefaultContext()
+    context = plant.GetMyMutableContextFromRoot(root)
+    plant.SetPositions(context, q_s)
+    pairs = [
+        p
+        for p in CollidingPairs(
+            plant, context, instance=planning_scene.handles.robot
+        )
+        if p.distance < 0
+    ]
+    if pairs:
+        raise ScenarioError(
+            f"scenario {scenario.name!r}: field 'start_positions': the "
+            f"start pose of robot {planning_scene.robot.config.name!r} "
+            f"(its held_positions and start_positions under the "
+            f"scenario's) is in collision: "
+            f"{'; '.join(map(str, pairs))}; move the joints, or filter "
+            "pairs that overlap by construction (collision_filter_groups "
+            "in the robot's description)"
+        )
 
 
 def TaskStrength(scenario: Scenario) -> float:
     """The arm's largest static force along x_d − x_f at q_f, N (see
-    MaxToolForce; base and torso are taken as strong enough)."""
+    MaxToolForce; base and torso are taken as strong enough; 0 when the
+    arm cannot hold itself there)."""
+    return TaskStatics(scenario).max_force
+
+
+def TaskStatics(scenario: Scenario) -> StaticStrength:
+    """The arm's statics at q_f pushing toward x_d: whether it holds
+    itself against gravity at x_f (counterbalance included), joint by
+    joint, and its largest static force along x_d − x_f."""
     planning_scene = MakePlanningScene(scenario)
     q_f = SolveTaskConfigurations(planning_scene, scenario).q_f
-    return MaxToolForce(
+    return CalcStaticStrength(
         planning_scene.robot,
         planning_scene.plant.CreateDefaultContext(),
         q_f,

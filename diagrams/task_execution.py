@@ -19,6 +19,7 @@ from pydrake.multibody.tree import JointActuatorIndex, PdControllerGains
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import (
+    Adder,
     ConstantVectorSource,
     MatrixGain,
     TrajectorySource,
@@ -73,26 +74,34 @@ def AddRobotController(
             controller.get_actuator_desired_state_output_port(),
             plant.get_desired_state_input_port(robot),
         )
-    # The controller's base force is over the robot's velocities; the
-    # plant's port is over all of them.
+    # The controller's base force and counterbalance force are over the
+    # robot's velocities; the plant's port is over all of them.
     robot_model = handles.robot_model
-    if (
-        robot_model.has_base()
-        and not np.isfinite(
+    base_force = robot_model.has_base() and (
+        not np.isfinite(
             robot_model.EffortLimits()[robot_model.base_velocities]
         ).all()
-    ):
+    )
+    counterbalance = bool(robot_model.counterbalance.any())
+    if base_force or counterbalance:
         n_robot = plant.num_velocities(robot)
         S = np.zeros((plant.num_velocities(), n_robot))
         for i in range(n_robot):
             column = np.zeros(plant.num_velocities())
             plant.SetVelocitiesInArray(robot, np.eye(n_robot)[i], column)
             S[:, i] = column
-        to_plant = builder.AddNamedSystem("base_force_to_plant", MatrixGain(S))
+        forces = builder.AddNamedSystem("robot_forces", Adder(2, n_robot))
         builder.Connect(
-            controller.get_base_force_output_port(),
-            to_plant.get_input_port(),
+            controller.get_base_force_output_port(), forces.get_input_port(0)
         )
+        builder.Connect(
+            controller.get_counterbalance_force_output_port(),
+            forces.get_input_port(1),
+        )
+        to_plant = builder.AddNamedSystem(
+            "robot_forces_to_plant", MatrixGain(S)
+        )
+        builder.Connect(forces.get_output_port(), to_plant.get_input_port())
         builder.Connect(
             to_plant.get_output_port(),
             plant.get_applied_generalized_force_input_port(),

@@ -47,6 +47,22 @@ class FrameSpec:
 
 
 @dc.dataclass
+class MountSpec:
+    """Where a fixed base stands: the model's root body welded to the world
+    at the pose (``xyz``, ``rpy``) of the body's frame in the world (an arm
+    on a table or a pedestal)."""
+
+    # The root body (link) to weld; empty: the model's one body that no
+    # joint of the file moves (its root).
+    body: str = ""
+    # Position of the root body's frame in the world, m.
+    xyz: list[float] = dc.field(default_factory=lambda: [0.0, 0.0, 0.0])
+    # Orientation of the root body's frame in the world, roll-pitch-yaw,
+    # rad.
+    rpy: list[float] = dc.field(default_factory=lambda: [0.0, 0.0, 0.0])
+
+
+@dc.dataclass
 class BaseSpec:
     """How the robot's base moves in the plane."""
 
@@ -56,13 +72,18 @@ class BaseSpec:
     type: str = "none"
     # The joints: three names for "joints", one for "planar".
     joints: list[str] = dc.field(default_factory=list)
-    # For a base whose joints have no actuators (a PlanarJoint cannot have
-    # one in Drake): the force and torque limits of the drive that moves
-    # it, [x N, y N, yaw N·m]; the controller applies them as generalized
-    # forces.
+    # The force and torque limits of the drive that moves the base, [x N,
+    # y N, yaw N·m], for any base type: a base whose joints have no
+    # actuators (a PlanarJoint cannot have one in Drake) is driven by
+    # generalized forces within them, and a base joint whose actuator is
+    # unlimited (a URDF joint without <limit effort=>) gets its limit.
     effort: list[float] = dc.field(
         default_factory=lambda: [2000.0, 2000.0, 1000.0]
     )
+    # For type "none": where the model's root is welded to the world. A
+    # model whose root no joint holds (a bare arm URDF) needs one; a model
+    # that welds its root itself (to a "world" link) must not have one.
+    mount: MountSpec | None = None
 
 
 @dc.dataclass
@@ -136,6 +157,19 @@ class RobotConfig:
     # Extra collision filter groups: each a list of bodies that never
     # collide with each other.
     collision_filter_groups: list[list[str]] = dc.field(default_factory=list)
+    # Arm (or torso) joints whose gravity load a passive mechanism carries,
+    # as PR2's spring counterbalance does: joint -> the share of the
+    # robot's own gravity torque on that joint it carries (1.0: all of
+    # it). Applied as a generalized force that is not drawn from the
+    # actuators' effort limits (the controller's feedforward leaves that
+    # share to it). Empty (the default): no counterbalance.
+    counterbalance: dict[str, float] = dc.field(default_factory=dict)
+    # Effort limits by joint name, N or N·m, overriding the model file's
+    # (the joint must have an actuator).
+    effort_limits: dict[str, float] = dc.field(default_factory=dict)
+    # Velocity limits by joint name, m/s or rad/s (symmetric), overriding
+    # the model file's.
+    velocity_limits: dict[str, float] = dc.field(default_factory=dict)
     # Set by LoadRobotConfig: the file this description was read from (for
     # error messages); leave empty in YAML.
     source_file: str = ""
@@ -195,6 +229,7 @@ def ValidateRobotConfig(config: RobotConfig, where: str = "<robot>"):
             "base.effort",
             f"expected 3 positive limits, got {config.base.effort!r}",
         )
+    _CheckMount(config, where)
     if not config.arm_joints:
         _Fail(where, "arm_joints", "at least one arm joint")
     for name in ("open", "closed", "squeeze"):
@@ -238,6 +273,58 @@ def ValidateRobotConfig(config: RobotConfig, where: str = "<robot>"):
             "held_positions",
             f"joint(s) that move cannot be held: {', '.join(held_twice)}",
         )
+    _CheckPhysicsTables(config, where)
+
+
+def _CheckMount(config: RobotConfig, where: str):
+    mount = config.base.mount
+    if mount is None:
+        return
+    if config.base.type != "none":
+        _Fail(
+            where,
+            "base.mount",
+            f"a mount fixes the base; a {config.base.type!r} base moves "
+            "(use base.type: none, or remove the mount)",
+        )
+    for name in ("xyz", "rpy"):
+        value = getattr(mount, name)
+        if len(value) != 3 or not all(math.isfinite(v) for v in value):
+            _Fail(
+                where,
+                f"base.mount.{name}",
+                f"expected 3 finite numbers, got {value!r}",
+            )
+
+
+def _CheckPhysicsTables(config: RobotConfig, where: str):
+    """counterbalance, effort_limits and velocity_limits (names are
+    checked on the plant, see systems/robot_model.py)."""
+    moving = set(config.arm_joints) | (
+        {config.torso_joint} if config.torso_joint else set()
+    )
+    for joint, share in config.counterbalance.items():
+        if joint not in moving:
+            _Fail(
+                where,
+                f"counterbalance.{joint}",
+                "a counterbalance carries an arm or torso joint "
+                "(arm_joints, torso_joint)",
+            )
+        if not (math.isfinite(share) and 0.0 <= share <= 1.0):
+            _Fail(
+                where,
+                f"counterbalance.{joint}",
+                f"expected the share of gravity carried, 0 to 1, got {share}",
+            )
+    for table in ("effort_limits", "velocity_limits"):
+        for joint, value in getattr(config, table).items():
+            if not (math.isfinite(value) and value > 0):
+                _Fail(
+                    where,
+                    f"{table}.{joint}",
+                    f"expected a finite limit > 0, got {value}",
+                )
 
 
 def _Resolve(path: str, folder: Path) -> str:

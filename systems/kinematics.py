@@ -9,8 +9,10 @@ import dataclasses as dc
 import numpy as np
 from pydrake.math import RotationMatrix
 from pydrake.multibody.inverse_kinematics import InverseKinematics
-from pydrake.multibody.tree import JacobianWrtVariable
 from pydrake.solvers import SnoptSolver, Solve, SolverOptions
+
+from incapability.systems.robot_model import CollidingPairs
+from incapability.systems.statics import CalcStaticStrength
 
 # SNOPT's major iteration limit for one IK solve.
 IK_MAX_ITERATIONS = 100
@@ -121,38 +123,11 @@ def SolveIk(planning_scene, context, problem: IkProblem) -> IkResult:
 
 
 def MaxToolForce(robot_model, context, q, direction) -> float:
-    """The largest static force f the end-effector can exert along
-    ``direction`` at configuration q, holding the arm against gravity
-    within the effort limits of the arm's actuators.
-
-    Holding and pushing needs τ = −τ_g(q) + J(q)ᵀ d f; for each arm joint i,
-    |τ_i| ≤ τ_max,i bounds f by (τ_max,i + sgn(a_i) τ_g,i) / |a_i| with
-    a = Jᵀ d. The base and torso are taken as strong enough; an arm joint
-    with no actuator (a passive joint) would make the bound 0.
-    """
-    plant = robot_model.plant
-    plant.SetPositions(context, q)
-    d = np.asarray(direction, dtype=float)
-    d = d / np.linalg.norm(d)
-    tau_g = plant.CalcGravityGeneralizedForces(context)
-    J = plant.CalcJacobianTranslationalVelocity(
-        context,
-        JacobianWrtVariable.kV,
-        robot_model.ee_frame,
-        np.zeros(3),
-        plant.world_frame(),
-        plant.world_frame(),
-    )
-    a = J.T @ d
-    effort = robot_model.EffortLimits()
-    f = np.inf
-    for name in robot_model.config.arm_joints:
-        joint = plant.GetJointByName(name, robot_model.instance)
-        i = joint.velocity_start()
-        if abs(a[i]) < 1e-12:
-            continue
-        f = min(f, (effort[i] + np.sign(a[i]) * tau_g[i]) / abs(a[i]))
-    return float(max(f, 0.0))
+    """The largest static force the end-effector can exert along
+    ``direction`` at configuration q while holding the arm against gravity
+    within its effort limits, counterbalance included (0 when it cannot
+    hold itself); see incapability.systems.statics.CalcStaticStrength."""
+    return CalcStaticStrength(robot_model, context, q, direction).max_force
 
 
 def SolveIkFromSeeds(
@@ -210,9 +185,20 @@ def WhyUnreachable(
     if problem.min_distance is None:
         return "out of reach in that orientation"
     free = dc.replace(problem, min_distance=None)
-    if SolveIkFromSeeds(planning_scene, context, free, **kwargs).success:
+    result = SolveIkFromSeeds(planning_scene, context, free, **kwargs)
+    if result.success:
+        plant = planning_scene.plant
+        plant_context = plant.GetMyMutableContextFromRoot(context)
+        plant.SetPositions(plant_context, result.q)
+        pairs = CollidingPairs(
+            plant,
+            plant_context,
+            max_distance=problem.min_distance,
+            instance=planning_scene.robot.instance,
+        )
+        named = "; ".join(map(str, pairs[:3])) or "no pair found"
         return (
-            "reachable only in collision (with the scene or the robot "
-            "itself); move it or change the orientation"
+            "reachable only in collision (nearest such configuration: "
+            f"{named}); move it or change the orientation"
         )
     return "out of reach in that orientation, even ignoring collisions"

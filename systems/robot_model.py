@@ -18,7 +18,11 @@ import numpy as np
 from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
-from pydrake.multibody.tree import FixedOffsetFrame, ModelInstanceIndex
+from pydrake.multibody.tree import (
+    FixedOffsetFrame,
+    JointActuatorIndex,
+    ModelInstanceIndex,
+)
 
 from incapability.models import PackageXml
 from incapability.models.robot import FrameSpec, RobotConfig, RobotConfigError
@@ -49,8 +53,21 @@ def MakeRobotParser(plant: MultibodyPlant, config: RobotConfig) -> Parser:
         except RuntimeError as e:
             _Fail(config, f"package_xmls[{i}]", f"{path}: {e}")
     for name, folder in config.packages.items():
+        # A name the map already knows (pydrake's own remote drake_models,
+        # or incapability) is replaced: the description's folder wins, and
+        # nothing is downloaded for it.
         if package_map.Contains(name):
-            continue
+            try:
+                package_map.Remove(name)
+            except RuntimeError as e:
+                _Fail(
+                    config,
+                    f"packages.{name}",
+                    f"pydrake already knows a package {name!r} and it "
+                    f"cannot be replaced by {folder}: {e}; rename the "
+                    "package in the model file",
+                )
+            log.info("package %r: %s replaces pydrake's own", name, folder)
         try:
             package_map.Add(name, folder)
         except RuntimeError as e:
@@ -109,7 +126,130 @@ def AddRobot(plant: MultibodyPlant, config: RobotConfig) -> ModelInstanceIndex:
                 RigidTransform(RollPitchYaw(spec.rpy), spec.xyz),
             )
         )
+    _MountRoot(plant, robot, config)
+    _OverrideLimits(plant, robot, config)
     return robot
+
+
+def RootBodies(plant: MultibodyPlant, robot) -> list:
+    """The robot's bodies that no joint of the (unfinalized) plant moves:
+    each becomes a free body at Finalize unless something welds it."""
+    children = {
+        plant.get_joint(i).child_body().index() for i in plant.GetJointIndices()
+    }
+    return [
+        plant.get_body(i)
+        for i in plant.GetBodyIndices(robot)
+        if i not in children
+    ]
+
+
+def _MountRoot(plant: MultibodyPlant, robot, config: RobotConfig):
+    """Welds the root to the world at base.mount; a fixed base whose root
+    would float without one is an error naming the field."""
+    mount = config.base.mount
+    roots = RootBodies(plant, robot)
+    if mount is None:
+        if roots and config.base.type == "none":
+            _Fail(
+                config,
+                "base.mount",
+                f"base.type is 'none' but no joint of {config.model} holds "
+                f"{', '.join(repr(b.name()) for b in roots)} to the world "
+                "(it would float); give the pose where the robot is "
+                "mounted, e.g. base: {type: none, mount: {xyz: [0, 0, "
+                "0.7], rpy: [0, 0, 0]}}",
+            )
+        if roots:
+            _Fail(
+                config,
+                "base.joints",
+                f"the base joints do not hold "
+                f"{', '.join(repr(b.name()) for b in roots)} to the world "
+                f"in {config.model} (it would float)",
+            )
+        return
+    if mount.body:
+        named = [b for b in roots if b.name() == mount.body]
+        if not named:
+            if plant.HasBodyNamed(mount.body, robot):
+                why = "a joint of the model already holds it"
+            else:
+                why = "there is no such body"
+            _Fail(
+                config,
+                "base.mount.body",
+                f"cannot weld {mount.body!r} to the world: {why}; the "
+                f"model's free root bodies: "
+                f"{', '.join(b.name() for b in roots) or 'none'}",
+            )
+        root = named[0]
+    elif len(roots) == 1:
+        root = roots[0]
+    elif not roots:
+        _Fail(
+            config,
+            "base.mount",
+            f"{config.model} already fixes its root to the world; remove "
+            "the mount (or the file's joint to the world)",
+        )
+    else:
+        _Fail(
+            config,
+            "base.mount.body",
+            f"{config.model} has several free root bodies "
+            f"({', '.join(b.name() for b in roots)}); name the one to weld",
+        )
+    plant.WeldFrames(
+        plant.world_frame(),
+        root.body_frame(),
+        RigidTransform(RollPitchYaw(mount.rpy), mount.xyz),
+    )
+
+
+def _Actuators(plant: MultibodyPlant, robot) -> dict:
+    """Joint name -> the robot's actuator driving it (unfinalized plant:
+    GetJointActuatorIndices is empty before Finalize)."""
+    out = {}
+    for i in range(plant.num_actuators()):
+        actuator = plant.get_joint_actuator(JointActuatorIndex(i))
+        if actuator.model_instance() == robot:
+            out[actuator.joint().name()] = actuator
+    return out
+
+
+def _OverrideLimits(plant: MultibodyPlant, robot, config: RobotConfig):
+    """The description's effort and velocity limits over the model file's;
+    an unlimited base actuator gets base.effort."""
+    actuators = _Actuators(plant, robot)
+    if config.base.type == "joints":
+        for name, limit in zip(
+            config.base.joints, config.base.effort, strict=False
+        ):
+            actuator = actuators.get(name)
+            if actuator is not None and not np.isfinite(
+                actuator.effort_limit()
+            ):
+                actuator.set_effort_limit(limit)
+    for name, limit in config.effort_limits.items():
+        field = f"effort_limits.{name}"
+        if not plant.HasJointNamed(name, robot):
+            _Fail(config, field, f"no joint {name!r} in {config.model}")
+        if name not in actuators:
+            _Fail(
+                config,
+                field,
+                f"no actuator drives {name!r} in {config.model} (a "
+                "URDF joint needs a <transmission>)",
+            )
+        actuators[name].set_effort_limit(limit)
+    for name, limit in config.velocity_limits.items():
+        field = f"velocity_limits.{name}"
+        if not plant.HasJointNamed(name, robot):
+            _Fail(config, field, f"no joint {name!r} in {config.model}")
+        joint = plant.GetJointByName(name, robot)
+        n = joint.num_velocities()
+        joint.set_velocity_limits(np.full(n, -limit), np.full(n, limit))
 
 
 @dc.dataclass
@@ -204,6 +344,12 @@ class RobotModel:
             for i in plant.GetJointIndices(robot)
             if plant.get_joint(i).num_positions() > 0
         ]
+        # The share of the robot's own gravity a counterbalance carries,
+        # per velocity of the plant (0 where none).
+        self.counterbalance = np.zeros(plant.num_velocities())
+        for name, share in config.counterbalance.items():
+            joint = self._OneDof(f"counterbalance.{name}", name)
+            self.counterbalance[joint.velocity_start()] = share
         self.continuous = np.zeros(plant.num_positions(), dtype=bool)
         for j in self.robot_joints:
             if j.num_positions() == 1 and j.num_velocities() == 1:
@@ -323,6 +469,35 @@ class RobotModel:
             out.append((actuator.joint(), actuator))
         return out
 
+    def UnlistedJoints(self) -> list:
+        """The robot's joints with positions that the description gives
+        no role or held position (they are held at their default: mid-range,
+        or 0 within the limits); a description should list each."""
+        c = self.config
+        listed = (
+            set(c.base.joints)
+            | set(c.arm_joints)
+            | set(c.gripper.joints)
+            | set(c.held_positions)
+            | {c.torso_joint}
+        )
+        followers = {f.follower for f in self.couplers}
+        return [
+            j
+            for j in self.robot_joints
+            if j.name() not in listed and j.position_start() not in followers
+        ]
+
+    def CounterbalanceForce(self, context) -> np.ndarray:
+        """The counterbalance's generalized force at the context's q, per
+        velocity of the plant: τ_cb = −s ⊙ τ_g(q), s the carried shares
+        (RobotConfig.counterbalance) and τ_g the robot's own gravity
+        (no payload; the plant should be the robot alone)."""
+        if not self.counterbalance.any():
+            return np.zeros(self.plant.num_velocities())
+        tau_g = self.plant.CalcGravityGeneralizedForces(context)
+        return -self.counterbalance * tau_g
+
     def EffortLimits(self) -> np.ndarray:
         """Effort limit per velocity of the plant (inf where no actuator
         of the robot drives it)."""
@@ -425,6 +600,107 @@ def ReadMimics(model_file: str) -> list[tuple[str, str, float, float]]:
                     mimic.attrib["joint"],
                     float(mimic.attrib.get("multiplier", 1.0)),
                     float(mimic.attrib.get("offset", 0.0)),
+                )
+            )
+    return out
+
+
+@dc.dataclass
+class BodyPair:
+    """Two bodies and the signed distance between their collision
+    geometries, m (negative: they overlap)."""
+
+    body_a: str
+    body_b: str
+    distance: float
+
+    def __str__(self) -> str:
+        what = "overlap by" if self.distance < 0 else "apart by"
+        return (
+            f"{self.body_a} ↔ {self.body_b} ({what} "
+            f"{1000 * abs(self.distance):.1f} mm)"
+        )
+
+
+def _BodyName(plant, inspector, geometry_id) -> str:
+    body = plant.GetBodyFromFrameId(inspector.GetFrameId(geometry_id))
+    if body is None:
+        return inspector.GetName(geometry_id)
+    instance = plant.GetModelInstanceName(body.model_instance())
+    return f"{instance}::{body.name()}"
+
+
+def CollidingPairs(
+    plant, plant_context, *, max_distance: float = 0.0, instance=None
+) -> list[BodyPair]:
+    """The unfiltered pairs of bodies whose collision geometries are
+    closer than ``max_distance`` at the context's configuration (nearest
+    first), one entry per body pair; with ``instance``, only pairs with a
+    body of that model instance. The plant must be connected to a
+    SceneGraph."""
+    query = plant.get_geometry_query_input_port().Eval(plant_context)
+    inspector = query.inspector()
+    try:
+        results = query.ComputeSignedDistancePairwiseClosestPoints(max_distance)
+        pairs = [(r.id_A, r.id_B, r.distance) for r in results]
+    except RuntimeError:
+        # Shapes without signed distance: penetrations only.
+        pairs = [
+            (p.id_A, p.id_B, -p.depth)
+            for p in query.ComputePointPairPenetration()
+        ]
+    best = {}
+    for id_a, id_b, distance in pairs:
+        if instance is not None:
+            bodies = [
+                plant.GetBodyFromFrameId(inspector.GetFrameId(i))
+                for i in (id_a, id_b)
+            ]
+            if not any(
+                b is not None and b.model_instance() == instance for b in bodies
+            ):
+                continue
+        key = tuple(
+            sorted(
+                (
+                    _BodyName(plant, inspector, id_a),
+                    _BodyName(plant, inspector, id_b),
+                )
+            )
+        )
+        if key not in best or distance < best[key]:
+            best[key] = distance
+    return sorted(
+        (BodyPair(a, b, float(d)) for (a, b), d in best.items()),
+        key=lambda p: p.distance,
+    )
+
+
+def AdjacentOverlaps(plant, plant_context, instance) -> list[BodyPair]:
+    """The pairs of the robot's bodies joined by a joint whose collision
+    geometries overlap at the context's configuration (Drake filters such
+    pairs, so they never count as collisions; a link without collision
+    geometry between two overlapping ones is not such a pair)."""
+    query = plant.get_geometry_query_input_port().Eval(plant_context)
+    out = []
+    for i in plant.GetJointIndices(instance):
+        joint = plant.get_joint(i)
+        parent = plant.GetCollisionGeometriesForBody(joint.parent_body())
+        child = plant.GetCollisionGeometriesForBody(joint.child_body())
+        distance = np.inf
+        for a in parent:
+            for b in child:
+                try:
+                    r = query.ComputeSignedDistancePairClosestPoints(a, b)
+                except RuntimeError:
+                    continue
+                distance = min(distance, r.distance)
+        if distance < 0:
+            out.append(
+                BodyPair(
+                    joint.parent_body().name(),
+                    joint.child_body().name(),
+                    float(distance),
                 )
             )
     return out
