@@ -5,10 +5,14 @@
 done and ``settle_time`` has passed, and polls ``should_stop`` (Ctrl-C).
 What happened is read afterwards from the context alone: the loggers'
 samples, the sequencer's phase log, the detector's memory, the planner's
-plans and the lock's release time, into a ``ReactionRun``.
+plans and the lock's release time, into a ``ReactionRun``;
+``JudgeRun(run)`` then says whether the run did what it was built to do
+(a ``RunVerdict``, whose ``exit_code`` ``incapability simulate`` returns).
 """
 
 import dataclasses as dc
+import enum
+import logging
 import time
 
 import numpy as np
@@ -19,8 +23,16 @@ from incapability.diagrams.reaction import (
     MakeReactionDiagram,
     ReactionDiagram,
 )
+from incapability.models import InputError
 from incapability.systems.reaction_planning import AttemptPlan
 from incapability.systems.task_sequencing import PhaseRecord
+
+log = logging.getLogger(__name__)
+
+
+class SimulationFailed(InputError):
+    """Drake stopped the simulation (a model it cannot step: a massless
+    link, a solver failure); the message names the time and the cause."""
 
 
 @dc.dataclass
@@ -155,8 +167,20 @@ def SimulateReaction(
 
     simulator.set_monitor(Monitor)
     start = time.perf_counter()
-    simulator.Initialize()
-    simulator.AdvanceTo(diagram.options.max_duration)
+    try:
+        simulator.Initialize()
+        simulator.AdvanceTo(diagram.options.max_duration)
+    except RuntimeError as e:
+        if stopped:
+            raise KeyboardInterrupt from None
+        t = simulator.get_context().get_time()
+        first = str(e).strip().splitlines()[0] if str(e).strip() else ""
+        raise SimulationFailed(
+            f"{diagram.scenario.name}: the simulation failed at t = "
+            f"{t:.3f} s (robot "
+            f"{diagram.planning_scene.robot.config.name!r}): "
+            f"{first or type(e).__name__}"
+        ) from e
     if stopped:
         raise KeyboardInterrupt
     return MakeReactionRun(
@@ -261,3 +285,143 @@ def MakeReactionRun(
         wall_time=wall_time,
         finished=ReactionDone(diagram, context),
     )
+
+
+class Outcome(enum.Enum):
+    """What a run did, judged against what it was built to do (README,
+    "What simulate reports"). The value is the exit status of
+    ``incapability simulate``."""
+
+    # Incapable: stuck at x_f, the attempts played, the reaction finished;
+    # capable: the task done, the hand at x_d.
+    AS_DESIGNED = 0
+    # The hand never came within reach_tolerance of the scenario's x_f
+    # (an arm that cannot hold itself up, or cannot get there).
+    NEVER_REACHED_X_F = 3
+    # The detector declared the task stuck, but at a point far from the
+    # scenario's x_f (the hand lagging its command elsewhere).
+    X_F_FAR = 4
+    # Incapable: the hand reached x_f but the task was never detected as
+    # stuck (the object moved, or nothing held it).
+    NOT_STUCK = 5
+    # Capable: the run ended with the hand away from x_d.
+    AWAY_FROM_X_D = 6
+    # The run reached options.max_duration before it was done.
+    CUT_SHORT = 7
+
+    @property
+    def exit_code(self) -> int:
+        return self.value
+
+
+@dc.dataclass
+class VerdictConfig:
+    """Tolerances of JudgeRun, m."""
+
+    # The hand reached x_f if it came this close to it.
+    reach_tolerance: float = 0.02
+    # A detected x_f this far from the scenario's is "far".
+    x_f_tolerance: float = 0.05
+    # A capable run must end with the hand this close to x_d.
+    goal_tolerance: float = 0.03
+
+
+@dc.dataclass
+class RunVerdict:
+    """JudgeRun's verdict: the outcome first in Outcome's order of
+    diagnosis, every outcome that applies, and the numbers behind them."""
+
+    outcome: Outcome
+    # Every outcome that applies (empty: as designed), most telling first.
+    problems: list[Outcome]
+    # Closest approach of the hand to the scenario's x_f, m.
+    closest_to_x_f: float
+    # Detected x_f minus the scenario's, m (None: never stuck).
+    x_f_error: float | None
+    # Distance of the hand from x_d at the end, m.
+    final_ee_error: float
+    # One line per problem, saying by how much.
+    messages: list[str]
+
+    @property
+    def exit_code(self) -> int:
+        return self.outcome.exit_code
+
+    def Describe(self) -> str:
+        if not self.problems:
+            return "verdict: as designed"
+        return f"verdict: {self.outcome.name.lower()}: " + "; ".join(
+            self.messages
+        )
+
+    def ToJson(self) -> dict:
+        return {
+            "outcome": self.outcome.name.lower(),
+            "exit_code": self.exit_code,
+            "problems": [p.name.lower() for p in self.problems],
+            "closest_to_x_f": self.closest_to_x_f,
+            "x_f_error": self.x_f_error,
+            "final_ee_error": self.final_ee_error,
+            "messages": list(self.messages),
+        }
+
+
+def JudgeRun(
+    run: ReactionRun, config: VerdictConfig | None = None
+) -> RunVerdict:
+    """Whether ``run`` did what its variant was built to do, and if not,
+    what went wrong (Outcome), each with its number. Problems are listed
+    in the order of Outcome: a hand that never reached x_f explains a
+    far x_f, which explains no reaction, and so on."""
+    config = config or VerdictConfig()
+    closest = float(
+        np.min(np.linalg.norm(run.ee_positions - run.x_f_scenario, axis=1))
+    )
+    x_f_error = (
+        None
+        if run.x_f is None
+        else float(np.linalg.norm(run.x_f - run.x_f_scenario))
+    )
+    final = run.final_ee_error()
+    found = {}
+    if closest > config.reach_tolerance:
+        found[Outcome.NEVER_REACHED_X_F] = (
+            f"the hand never reached x_f: it came within "
+            f"{1000 * closest:.0f} mm of it (tolerance "
+            f"{1000 * config.reach_tolerance:.0f} mm); can the arm hold "
+            "itself there? (incapability tasks --strength)"
+        )
+    incapable = run.variant == "incapable"
+    if x_f_error is not None and x_f_error > config.x_f_tolerance:
+        found[Outcome.X_F_FAR] = (
+            f"stuck detected at {np.round(run.x_f, 3).tolist()}, "
+            f"{1000 * x_f_error:.0f} mm from the scenario's x_f "
+            f"{np.round(run.x_f_scenario, 3).tolist()}"
+        )
+    if incapable and run.detection_time is None:
+        found[Outcome.NOT_STUCK] = (
+            "never detected as stuck (the object moved at most "
+            f"{1000 * run.max_object_displacement():.0f} mm)"
+        )
+    if not incapable and final > config.goal_tolerance:
+        found[Outcome.AWAY_FROM_X_D] = (
+            f"the capable run ended {1000 * final:.0f} mm from x_d "
+            f"(tolerance {1000 * config.goal_tolerance:.0f} mm)"
+        )
+    if not run.finished:
+        found[Outcome.CUT_SHORT] = (
+            f"cut short at {run.sim_time:.1f} s of simulated time before "
+            "the reaction (or the task) was done"
+        )
+    problems = [o for o in Outcome if o in found]
+    verdict = RunVerdict(
+        outcome=problems[0] if problems else Outcome.AS_DESIGNED,
+        problems=problems,
+        closest_to_x_f=closest,
+        x_f_error=x_f_error,
+        final_ee_error=final,
+        messages=[found[o] for o in problems],
+    )
+    if problems:
+        log.warning("%s (%s): %s", run.task, run.variant, verdict.Describe())
+    return verdict

@@ -80,7 +80,12 @@ def AddRobot(plant: MultibodyPlant, config: RobotConfig) -> ModelInstanceIndex:
     unfinalized plant; returns the robot's model instance."""
     parser = MakeRobotParser(plant, config)
     try:
-        instances = parser.AddModels(config.model)
+        if config.model.startswith("package://"):
+            instances = parser.AddModels(
+                parser.package_map().ResolveUrl(config.model)
+            )
+        else:
+            instances = parser.AddModels(config.model)
     except RuntimeError as e:
         _Fail(config, "model", f"{config.model} does not load: {e}")
     if config.model_instance:

@@ -1,0 +1,218 @@
+"""The corpus of robot-description pathologies (tests/robots/): each
+fixture has one thing real descriptions do; its fix is the lines marked
+"# fix". With the fix it loads, plans and (some) simulate; without it the
+error names the field, or the verdict says what went wrong."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from incapability.diagrams.reaction_run import JudgeRun, Outcome, RunReaction
+from incapability.diagrams.scene import TaskStatics
+from incapability.models.robot import LoadRobotConfig, RobotConfigError
+from incapability.models.scenario import LoadScenario, ScenarioError
+from incapability.systems.robot_model import MakeRobotOnlyModel
+
+CORPUS = Path(__file__).resolve().parent / "robots"
+
+
+def Fixture(name: str, tmp_path: Path, *, fixed: bool = True) -> str:
+    """A copy of the fixture description beside its model files (relative
+    paths must resolve): as written, or without its "# fix" lines."""
+    text = (CORPUS / f"{name}.yaml").read_text()
+    if fixed:
+        return str(CORPUS / f"{name}.yaml")
+    assert "# fix" in text, f"{name} has no fix to remove"
+    lines = [ln for ln in text.splitlines() if not ln.endswith("# fix")]
+    # Beside the original, so that its relative paths hold.
+    path = CORPUS / f"_unfixed_{name}_{tmp_path.name}.yaml"
+    path.write_text("\n".join(lines) + "\n")
+    return str(path)
+
+
+@pytest.fixture(autouse=True)
+def _RemoveUnfixed(tmp_path):
+    yield
+    for p in CORPUS.glob(f"_unfixed_*_{tmp_path.name}.yaml"):
+        p.unlink()
+
+
+FIXTURES = sorted(p.stem for p in CORPUS.glob("*.yaml"))
+
+
+def test_the_corpus_is_there():
+    assert FIXTURES == [
+        "no_collision_link",
+        "pedestal_arm",
+        "second_arm",
+        "shadowing_package",
+        "unlimited_base",
+        "weak_shoulder",
+    ]
+
+
+@pytest.mark.parametrize("name", FIXTURES)
+def test_fixed_descriptions_bind_and_hold_at_x_f(name):
+    statics = TaskStatics(
+        LoadScenario("lift", robot=str(CORPUS / f"{name}.yaml"))
+    )
+    assert statics.holds() and statics.max_force > 5.0
+
+
+def test_floating_root_needs_a_mount(tmp_path):
+    with pytest.raises(RobotConfigError) as e:
+        MakeRobotOnlyModel(
+            LoadRobotConfig(Fixture("pedestal_arm", tmp_path, fixed=False))
+        )
+    assert "'base.mount'" in str(e.value) and "base_link" in str(e.value)
+    # Mounted, the root is welded where the mount says.
+    config = LoadRobotConfig(Fixture("pedestal_arm", tmp_path))
+    config.base.mount.xyz = [0.1, -0.2, 0.3]
+    robot = MakeRobotOnlyModel(config)
+    assert robot.plant.num_positions() == 10  # torso, 7 arm, 2 fingers
+    context = robot.plant.CreateDefaultContext()
+    np.testing.assert_allclose(
+        robot.body_point_frames["base"].CalcPoseInWorld(context).translation(),
+        [0.1, -0.2, 0.3],
+        atol=1e-12,
+    )
+
+
+def test_a_mount_on_a_model_fixed_to_the_world_is_refused(tmp_path):
+    text = (
+        (CORPUS / "weak_shoulder.yaml")
+        .read_text()
+        .replace(
+            "base: {type: joints, joints: [base_x, base_y, base_yaw]}",
+            "base: {type: joints, joints: [base_x, base_y, base_yaw], "
+            "mount: {xyz: [0, 0, 0]}}",
+        )
+    )
+    path = CORPUS / f"_unfixed_mount_{tmp_path.name}.yaml"
+    path.write_text(text)
+    with pytest.raises(RobotConfigError, match="'base.mount'"):
+        LoadRobotConfig(str(path))
+
+
+def test_unlimited_base_actuators_get_base_effort(tmp_path):
+    for fixed, expected in (
+        (True, [1500, 1500, 600]),
+        (False, [2000, 2000, 1000]),
+    ):
+        config = LoadRobotConfig(
+            Fixture("unlimited_base", tmp_path, fixed=fixed)
+        )
+        robot = MakeRobotOnlyModel(config)
+        effort = robot.EffortLimits()[robot.base_velocities]
+        np.testing.assert_array_equal(effort, expected)
+
+
+@pytest.mark.parametrize(
+    "name, pair",
+    [
+        ("no_collision_link", ("r_forearm_roll_link", "r_upper_arm_roll_link")),
+        ("second_arm", ("base_link", "l_arm_tucked")),
+    ],
+)
+def test_a_start_pose_in_collision_names_the_pair(tmp_path, name, pair):
+    with pytest.raises(ScenarioError) as e:
+        TaskStatics(
+            LoadScenario("lift", robot=Fixture(name, tmp_path, fixed=False))
+        )
+    message = str(e.value)
+    assert (
+        "'start_positions'" in message and "collision_filter_groups" in message
+    )
+    assert f"{name}::{pair[0]} ↔ {name}::{pair[1]}" in message
+    assert "mm" in message
+
+
+def test_a_package_that_shadows_pydrakes_replaces_it():
+    # pydrake knows drake_models as a remote package; without the
+    # replacement the parser would try to download it (no network here).
+    robot = MakeRobotOnlyModel(
+        LoadRobotConfig(str(CORPUS / "shadowing_package.yaml"))
+    )
+    assert robot.plant.num_positions() == 10
+
+
+def test_without_a_counterbalance_the_arm_cannot_hold_itself(tmp_path):
+    statics = TaskStatics(
+        LoadScenario(
+            "lift", robot=Fixture("weak_shoulder", tmp_path, fixed=False)
+        )
+    )
+    assert not statics.holds() and statics.max_force == 0.0
+    (weak,) = statics.failing()
+    assert weak.joint == "r_shoulder_lift" and weak.effort_limit == 8.0
+    assert "cannot hold itself" in statics.Describe()
+    assert "r_shoulder_lift needs 12." in statics.Describe()
+
+
+@pytest.mark.parametrize("name", ["pedestal_arm", "weak_shoulder"])
+def test_fixed_descriptions_plan_lift(name):
+    from incapability.diagrams.planning import MakeAttemptProblem
+    from incapability.systems.attempt_optimization import (
+        AttemptOptions,
+        PlanAttempt,
+    )
+
+    scenario = LoadScenario("lift", robot=str(CORPUS / f"{name}.yaml"))
+    result = PlanAttempt(MakeAttemptProblem(scenario), AttemptOptions())
+    assert result.success
+    # The elbow rises (the lift attempt of paper Fig. 5).
+    assert result.displacements["elbow"][2] > 0.05
+
+
+def test_a_fixed_base_refuses_a_task_that_frees_the_base():
+    with pytest.raises(ScenarioError, match="'base_free'.*fixed base"):
+        TaskStatics(
+            LoadScenario("push", robot=str(CORPUS / "pedestal_arm.yaml"))
+        )
+
+
+def _LagTime(run) -> float:
+    """When the hand first lagged its command toward x_d by the
+    detector's min_lead."""
+    lead = run.diagnostics[:, run.diagnostic_names.index("lead")]
+    return float(run.times[np.argmax(lead >= 0.01)])
+
+
+@pytest.mark.slow
+def test_a_counterbalanced_weak_arm_plays_the_whole_reaction():
+    run = RunReaction(
+        LoadScenario("lift", robot=str(CORPUS / "weak_shoulder.yaml"))
+    )
+    verdict = JudgeRun(run)
+    assert verdict.outcome is Outcome.AS_DESIGNED, verdict.Describe()
+    assert run.detection_time is not None
+    assert 0.0 <= run.detection_time - _LagTime(run) <= 0.5
+    names = [p.name for p in run.phases]
+    for k in (1, 2, 3):
+        assert f"attempt_{k}" in names and f"rewind_{k}" in names
+    assert run.max_ee_drift_attempt() <= 0.005
+
+
+@pytest.mark.slow
+def test_without_the_counterbalance_the_hand_never_reaches_x_f(tmp_path):
+    run = RunReaction(
+        LoadScenario(
+            "lift", robot=Fixture("weak_shoulder", tmp_path, fixed=False)
+        )
+    )
+    verdict = JudgeRun(run)
+    assert verdict.outcome is Outcome.NEVER_REACHED_X_F
+    assert verdict.exit_code == 3
+    assert verdict.closest_to_x_f > 0.02
+    assert "never reached x_f" in verdict.Describe()
+
+
+@pytest.mark.slow
+def test_a_fixed_arm_on_a_mount_simulates_lift():
+    run = RunReaction(
+        LoadScenario("lift", robot=str(CORPUS / "pedestal_arm.yaml"))
+    )
+    verdict = JudgeRun(run)
+    assert verdict.outcome is Outcome.AS_DESIGNED, verdict.Describe()
+    assert run.max_ee_drift_attempt() <= 0.005
