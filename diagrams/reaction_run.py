@@ -27,7 +27,7 @@ from incapability.models import InputError
 from incapability.systems.reaction_planning import AttemptPlan
 from incapability.systems.task_sequencing import PhaseRecord
 
-log = logging.getLogger(__name__)
+_log = logging.getLogger(__name__)
 
 
 class SimulationFailed(InputError):
@@ -369,20 +369,40 @@ class RunVerdict:
 def JudgeRun(
     run: ReactionRun, config: VerdictConfig | None = None
 ) -> RunVerdict:
-    """Whether ``run`` did what its variant was built to do, and if not,
-    what went wrong (Outcome), each with its number. Problems are listed
-    in the order of Outcome: a hand that never reached x_f explains a
-    far x_f, which explains no reaction, and so on."""
+    """JudgeLog of the run's record (the same fields its JSON log has)."""
+    return JudgeLog(
+        {
+            "task": run.task,
+            "variant": run.variant,
+            "ee_positions": run.ee_positions,
+            "x_f": run.x_f,
+            "x_f_scenario": run.x_f_scenario,
+            "x_d": run.x_d,
+            "detection_time": run.detection_time,
+            "finished": run.finished,
+            "sim_time": run.sim_time,
+            "max_object_displacement": run.max_object_displacement(),
+        },
+        config,
+    )
+
+
+def JudgeLog(log: dict, config: VerdictConfig | None = None) -> RunVerdict:
+    """Whether the run of ``log`` (a simulate log, README "The simulate
+    log", or JudgeRun's fields) did what its variant was built to do, and
+    if not, what went wrong (Outcome), each with its number. Problems are
+    listed in the order of Outcome: a hand that never reached x_f explains
+    a far x_f, which explains no reaction, and so on."""
     config = config or VerdictConfig()
-    closest = float(
-        np.min(np.linalg.norm(run.ee_positions - run.x_f_scenario, axis=1))
-    )
+    ee = np.asarray(log["ee_positions"], dtype=float).reshape(-1, 3)
+    x_f_scenario = np.asarray(log["x_f_scenario"], dtype=float)
+    x_d = np.asarray(log["x_d"], dtype=float)
+    x_f = None if log["x_f"] is None else np.asarray(log["x_f"], dtype=float)
+    closest = float(np.min(np.linalg.norm(ee - x_f_scenario, axis=1)))
     x_f_error = (
-        None
-        if run.x_f is None
-        else float(np.linalg.norm(run.x_f - run.x_f_scenario))
+        None if x_f is None else float(np.linalg.norm(x_f - x_f_scenario))
     )
-    final = run.final_ee_error()
+    final = float(np.linalg.norm(ee[-1] - x_d))
     found = {}
     if closest > config.reach_tolerance:
         found[Outcome.NEVER_REACHED_X_F] = (
@@ -391,27 +411,27 @@ def JudgeRun(
             f"{1000 * config.reach_tolerance:.0f} mm); can the arm hold "
             "itself there? (incapability tasks --strength)"
         )
-    incapable = run.variant == "incapable"
+    incapable = log["variant"] == "incapable"
     if x_f_error is not None and x_f_error > config.x_f_tolerance:
         found[Outcome.X_F_FAR] = (
-            f"stuck detected at {np.round(run.x_f, 3).tolist()}, "
+            f"stuck detected at {np.round(x_f, 3).tolist()}, "
             f"{1000 * x_f_error:.0f} mm from the scenario's x_f "
-            f"{np.round(run.x_f_scenario, 3).tolist()}"
+            f"{np.round(x_f_scenario, 3).tolist()}"
         )
-    if incapable and run.detection_time is None:
+    if incapable and log["detection_time"] is None:
         found[Outcome.NOT_STUCK] = (
             "never detected as stuck (the object moved at most "
-            f"{1000 * run.max_object_displacement():.0f} mm)"
+            f"{1000 * log['max_object_displacement']:.0f} mm)"
         )
     if not incapable and final > config.goal_tolerance:
         found[Outcome.AWAY_FROM_X_D] = (
             f"the capable run ended {1000 * final:.0f} mm from x_d "
             f"(tolerance {1000 * config.goal_tolerance:.0f} mm)"
         )
-    if not run.finished:
+    if not log.get("finished", True):
         found[Outcome.CUT_SHORT] = (
-            f"cut short at {run.sim_time:.1f} s of simulated time before "
-            "the reaction (or the task) was done"
+            f"cut short at {log['sim_time']:.1f} s of simulated time "
+            "before the reaction (or the task) was done"
         )
     problems = [o for o in Outcome if o in found]
     verdict = RunVerdict(
@@ -423,5 +443,7 @@ def JudgeRun(
         messages=[found[o] for o in problems],
     )
     if problems:
-        log.warning("%s (%s): %s", run.task, run.variant, verdict.Describe())
+        _log.warning(
+            "%s (%s): %s", log["task"], log["variant"], verdict.Describe()
+        )
     return verdict

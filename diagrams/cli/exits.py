@@ -6,6 +6,10 @@ code        meaning
 0           done
 1           the command ran but could not do its job (no plan found)
 2           bad input: a usage error, a malformed file, a wrong field
+3 to 7      ``simulate`` only: the run did not do what it was built to do
+            (its verdict, ``diagrams.reaction_run.Outcome``: 3 the hand
+            never reached x_f, 4 x_f detected far from the scenario's,
+            5 never stuck, 6 a capable run away from x_d, 7 cut short)
 128 + N     ended by signal N: 130 SIGINT, 143 SIGTERM, 141 a closed
             stdout; nothing is half-written, and the message lists what
             was written before the signal

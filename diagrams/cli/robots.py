@@ -1,13 +1,34 @@
-"""``incapability robots``: the built-in robots."""
+"""``incapability robots``: the built-in robots; ``robots check FILE``
+reports on a robot description (README, "Your own robot")."""
 
 from pathlib import Path
 
 
 def Add(parser):
-    pass
+    sub = parser.add_subparsers(dest="robots_command", metavar="{check}")
+    check = sub.add_parser(
+        "check",
+        help="load a robot description and report what a user should read "
+        "before anything else",
+        description="Loads the description and prints its frames, joints "
+        "(continuous ones marked), actuators with their effort limits, held "
+        "joints, the start pose's collisions and overlapping adjacent "
+        "pairs, and per task whether the arm holds itself at q_f and its "
+        "largest static force toward x_d. Exit 2 naming the field on a "
+        "malformed description, 1 when something needs attention.",
+    )
+    check.add_argument("file", help="a robot YAML file or a built-in name")
+    check.add_argument(
+        "--task",
+        action="append",
+        default=None,
+        help="check this task only (repeatable; default: the built-in ones)",
+    )
 
 
 def Run(args) -> int:
+    if getattr(args, "robots_command", None) == "check":
+        return _Check(args)
     from incapability.models.robot import BuiltinRobotNames, LoadRobotConfig
 
     for name in BuiltinRobotNames():
@@ -23,3 +44,21 @@ def Run(args) -> int:
             f"{Path(config.model).name}"
         )
     return 0
+
+
+def _Check(args) -> int:
+    from incapability.diagrams.robot_check import (
+        CheckRobot,
+        FormatReport,
+        ReportProblems,
+    )
+
+    report = CheckRobot(args.file, tasks=args.task)
+    for line in FormatReport(report):
+        print(line)
+    problems = ReportProblems(report)
+    if problems:
+        print(f"{len(problems)} thing(s) to fix:")
+        for p in problems:
+            print(f"  {p}")
+    return 1 if problems else 0

@@ -1,5 +1,9 @@
 """``incapability simulate``: a task and the robot's reaction, simulated;
-optionally recorded, logged or served live in Meshcat."""
+optionally recorded, logged or served live in Meshcat. Its exit status is
+the run's verdict (``incapability.diagrams.reaction_run.Outcome``): 0 as
+designed, 3 the hand never reached x_f, 4 a detected x_f far from the
+scenario's, 5 never stuck, 6 a capable run that ended away from x_d, 7 cut
+short; 2 bad input (a description Drake cannot simulate included)."""
 
 import sys
 
@@ -101,6 +105,7 @@ def Run(args) -> int:
             )
             logs, html = [ReactionRunToJson(run)], None
         _PrintRun(scenario, logs[0])
+        verdict = _Judge(logs[0])
         if not logs[0].get("finished", True):
             print(
                 "  warning: cut short at the time limit "
@@ -111,10 +116,22 @@ def Run(args) -> int:
         if args.compare_baseline:
             print("beside it, the baseline:")
             _PrintRun(scenario, logs[1], indent="  ")
+            _Judge(logs[1], indent="  ")
         _Write(args, logs[0], html)
     if args.meshcat:
         _ServeUntilInterrupted(meshcat, args.command_run)
-    return 0
+    # The verdict's exit status (README, "What simulate reports").
+    return verdict.exit_code
+
+
+def _Judge(log, indent=""):
+    """Prints the run's verdict and adds it to its log."""
+    from incapability.diagrams.reaction_run import JudgeLog
+
+    verdict = JudgeLog(log)
+    log["verdict"] = verdict.ToJson()
+    print(f"{indent}  {verdict.Describe()}")
+    return verdict
 
 
 def _Record(args, scenario, options, should_stop):
