@@ -3,40 +3,15 @@ fixture has one thing real descriptions do; its fix is the lines marked
 "# fix". With the fix it loads, plans and (some) simulate; without it the
 error names the field, or the verdict says what went wrong."""
 
-from pathlib import Path
-
 import numpy as np
 import pytest
+from robot_corpus import CORPUS, Fixture
 
 from incapability.diagrams.reaction_run import JudgeRun, Outcome, RunReaction
 from incapability.diagrams.scene import TaskStatics
 from incapability.models.robot import LoadRobotConfig, RobotConfigError
 from incapability.models.scenario import LoadScenario, ScenarioError
 from incapability.systems.robot_model import MakeRobotOnlyModel
-
-CORPUS = Path(__file__).resolve().parent / "robots"
-
-
-def Fixture(name: str, tmp_path: Path, *, fixed: bool = True) -> str:
-    """A copy of the fixture description beside its model files (relative
-    paths must resolve): as written, or without its "# fix" lines."""
-    text = (CORPUS / f"{name}.yaml").read_text()
-    if fixed:
-        return str(CORPUS / f"{name}.yaml")
-    assert "# fix" in text, f"{name} has no fix to remove"
-    lines = [ln for ln in text.splitlines() if not ln.endswith("# fix")]
-    # Beside the original, so that its relative paths hold.
-    path = CORPUS / f"_unfixed_{name}_{tmp_path.name}.yaml"
-    path.write_text("\n".join(lines) + "\n")
-    return str(path)
-
-
-@pytest.fixture(autouse=True)
-def _RemoveUnfixed(tmp_path):
-    yield
-    for p in CORPUS.glob(f"_unfixed_*_{tmp_path.name}.yaml"):
-        p.unlink()
-
 
 FIXTURES = sorted(p.stem for p in CORPUS.glob("*.yaml"))
 
@@ -79,20 +54,29 @@ def test_floating_root_needs_a_mount(tmp_path):
     )
 
 
-def test_a_mount_on_a_model_fixed_to_the_world_is_refused(tmp_path):
-    text = (
-        (CORPUS / "weak_shoulder.yaml")
-        .read_text()
-        .replace(
-            "base: {type: joints, joints: [base_x, base_y, base_yaw]}",
-            "base: {type: joints, joints: [base_x, base_y, base_yaw], "
+@pytest.mark.parametrize(
+    "base, when",
+    [
+        # A mount fixes a base; this one moves.
+        (
+            "{type: joints, joints: [base_x, base_y, base_yaw], "
             "mount: {xyz: [0, 0, 0]}}",
-        )
-    )
-    path = CORPUS / f"_unfixed_mount_{tmp_path.name}.yaml"
+            "load",
+        ),
+        # The model's joints already hold its root to the world.
+        ("{type: none, mount: {xyz: [0, 0, 0]}}", "bind"),
+    ],
+)
+def test_a_mount_where_none_can_be_is_refused(tmp_path, base, when):
+    text = (CORPUS / "weak_shoulder.yaml").read_text()
+    text = text.replace(
+        "base: {type: joints, joints: [base_x, base_y, base_yaw]}",
+        f"base: {base}",
+    ).replace("../../models/", f"{CORPUS}/../../models/")
+    path = tmp_path / "mounted.yaml"
     path.write_text(text)
     with pytest.raises(RobotConfigError, match="'base.mount'"):
-        LoadRobotConfig(str(path))
+        MakeRobotOnlyModel(LoadRobotConfig(str(path)))
 
 
 def test_unlimited_base_actuators_get_base_effort(tmp_path):

@@ -1,0 +1,116 @@
+"""`robots check`, `tasks --strength` and simulate's verdict on the
+command line, on the corpus of description pathologies (tests/robots/)."""
+
+import json
+
+import pytest
+from robot_corpus import CORPUS, Fixture
+
+from incapability.diagrams.cli.main import main
+
+
+def test_robots_check_reports_a_description(capsys):
+    code = main(
+        [
+            "robots",
+            "check",
+            str(CORPUS / "unlimited_base.yaml"),
+            "--task",
+            "lift",
+        ]
+    )
+    out = capsys.readouterr().out
+    assert code == 0, out
+    for text in (
+        "frames:",
+        "ee: tool_frame",
+        "r_forearm_roll (revolute, arm): continuous",
+        "base_x (prismatic, base): [-10, 10]; effort 1500 (base.effort; "
+        "the model file says unlimited)",
+        "start pose collisions:\n  none",
+        "r_upper_arm_roll_link ↔ r_elbow_flex_link (overlap by 5.0 mm)",
+        "lift: arm force toward x_d at x_f ≤ 38 N",
+    ):
+        assert text in out
+
+
+def test_robots_check_lists_what_to_fix(capsys, tmp_path):
+    code = main(
+        [
+            "robots",
+            "check",
+            Fixture("second_arm", tmp_path, fixed=False),
+            "--task",
+            "lift",
+        ]
+    )
+    out = capsys.readouterr().out
+    assert code == 1
+    assert (
+        "l_arm_lift (prismatic, unlisted): [0, 0.3]; effort 500, held at 0"
+        in out
+    )
+    assert "second_arm::base_link ↔ second_arm::l_arm_tucked (overlap by" in out
+    assert "thing(s) to fix:" in out
+
+
+def test_robots_check_names_the_field_of_a_malformed_description(
+    capsys, tmp_path
+):
+    code = main(
+        ["robots", "check", Fixture("pedestal_arm", tmp_path, fixed=False)]
+    )
+    assert code == 2
+    assert "field 'base.mount'" in capsys.readouterr().err
+
+
+def test_tasks_strength_says_when_the_arm_cannot_hold_itself(capsys, tmp_path):
+    code = main(
+        [
+            "tasks",
+            "--strength",
+            "--robot",
+            Fixture("weak_shoulder", tmp_path, fixed=False),
+        ]
+    )
+    out = capsys.readouterr().out.splitlines()
+    assert code == 1
+    assert len(out) == 5
+    assert "lift" in out[0] and "the arm cannot hold itself at x_f" in out[0]
+    assert "r_shoulder_lift needs 12." in out[0]
+
+
+def test_tasks_strength_does_not_stop_at_a_task_that_fails(capsys):
+    code = main(
+        ["tasks", "--strength", "--robot", str(CORPUS / "pedestal_arm.yaml")]
+    )
+    out = capsys.readouterr().out.splitlines()
+    assert code == 1 and len(out) == 5
+    lines = dict(line.split(maxsplit=1) for line in out)
+    assert "arm force toward x_d at x_f ≤ 38 N" in lines["lift"]
+    assert (
+        "cannot be set up" in lines["push"] and "'base_free'" in lines["push"]
+    )
+
+
+@pytest.mark.slow
+def test_simulate_exits_with_the_verdict(capsys, tmp_path):
+    log = tmp_path / "run.json"
+    code = main(
+        [
+            "simulate",
+            "lift",
+            "--robot",
+            Fixture("weak_shoulder", tmp_path, fixed=False),
+            "--log",
+            str(log),
+        ]
+    )
+    out = capsys.readouterr().out
+    assert code == 3
+    assert "verdict: never_reached_x_f: the hand never reached x_f" in out
+    verdict = json.loads(log.read_text())["verdict"]
+    assert (
+        verdict["outcome"] == "never_reached_x_f" and verdict["exit_code"] == 3
+    )
+    assert verdict["closest_to_x_f"] > 0.02
