@@ -198,9 +198,15 @@ def RunReaction(scenario, **kwargs) -> ReactionRun:
         for k in ("should_stop", "realtime_rate")
         if k in kwargs
     }
-    return SimulateReaction(
-        MakeReactionDiagram(scenario, **kwargs), **run_kwargs
-    )
+    try:
+        diagram = MakeReactionDiagram(scenario, **kwargs)
+    except RuntimeError as e:
+        first = str(e).strip().splitlines()[0] if str(e).strip() else ""
+        raise SimulationFailed(
+            f"{scenario.name}: Drake could not build the reaction diagram "
+            f"(robot {scenario.robot}): {first or type(e).__name__}"
+        ) from e
+    return SimulateReaction(diagram, **run_kwargs)
 
 
 def _OrNone(x) -> float | None:

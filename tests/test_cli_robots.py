@@ -114,3 +114,43 @@ def test_simulate_exits_with_the_verdict(capsys, tmp_path):
         verdict["outcome"] == "never_reached_x_f" and verdict["exit_code"] == 3
     )
     assert verdict["closest_to_x_f"] > 0.02
+
+
+@pytest.mark.parametrize("command", ["plan", "simulate"])
+@pytest.mark.parametrize(
+    "name, field",
+    [
+        ("pedestal_arm", "base.mount"),
+        ("no_collision_link", "start_positions"),
+        ("second_arm", "start_positions"),
+    ],
+)
+def test_without_the_fix_plan_and_simulate_name_the_field(
+    capsys, tmp_path, command, name, field
+):
+    code = main(
+        [command, "lift", "--robot", Fixture(name, tmp_path, fixed=False)]
+    )
+    err = capsys.readouterr().err
+    assert code == 2
+    assert f"field '{field}'" in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize(
+    "name", ["no_collision_link", "second_arm", "shadowing_package"]
+)
+def test_with_the_fix_plan_works(capsys, name):
+    code = main(["plan", "lift", "--robot", str(CORPUS / f"{name}.yaml")])
+    assert code == 0, capsys.readouterr()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "name",
+    ["no_collision_link", "second_arm", "shadowing_package", "unlimited_base"],
+)
+def test_with_the_fix_simulate_plays_the_reaction(capsys, name):
+    code = main(["simulate", "lift", "--robot", str(CORPUS / f"{name}.yaml")])
+    out = capsys.readouterr().out
+    assert code == 0, out
+    assert "verdict: as designed" in out and "rewind_3" in out
