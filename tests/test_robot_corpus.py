@@ -200,3 +200,21 @@ def test_a_fixed_arm_on_a_mount_simulates_lift():
     verdict = JudgeRun(run)
     assert verdict.outcome is Outcome.AS_DESIGNED, verdict.Describe()
     assert run.max_ee_drift_attempt() <= 0.005
+
+
+def test_reachable_only_in_collision_names_the_pairs():
+    from incapability.diagrams.scene import (
+        MakePlanningScene,
+        SolveTaskConfigurations,
+    )
+
+    # The lift's x_f 6 cm lower: the hand reaches it only inside the table.
+    scenario = LoadScenario("lift")
+    scenario.x_f = [0.65, -0.20, 0.70]
+    with pytest.raises(ScenarioError) as e:
+        SolveTaskConfigurations(MakePlanningScene(scenario), scenario)
+    message = str(e.value)
+    assert (
+        "reachable only in collision (nearest such configuration: " in message
+    )
+    assert "pr2_like::" in message and " ↔ " in message and "mm)" in message
