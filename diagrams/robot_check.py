@@ -58,6 +58,33 @@ class TaskLine:
     # None when the task could not be set up for the robot (see error).
     statics: StaticStrength | None
     error: str = ""
+    # What the incapable variant resists with, along x_d − x_f: the
+    # weight of a heavy object lifted, or a prismatic lock's strength, N
+    # (None where it is not a force along the motion: a hinge's lock).
+    resistance: float | None = None
+
+    def WithinStrength(self) -> bool:
+        """Whether the arm alone could overcome the incapable variant (the
+        task would then not fail as designed)."""
+        return (
+            self.statics is not None
+            and self.resistance is not None
+            and self.statics.holds()
+            and self.statics.max_force >= self.resistance
+        )
+
+
+def Resistance(scenario) -> float | None:
+    """See TaskLine.resistance. The weight counts in proportion to the
+    upward part of the motion (a pure lift: all of it)."""
+    variant = scenario.incapable
+    d = np.asarray(scenario.displacement, dtype=float)
+    d = d / np.linalg.norm(d)
+    if variant.locked and scenario.task_object.joint == "prismatic":
+        return float(scenario.task_object.lock_strength)
+    if variant.mass is not None and d[2] > 0:
+        return float(variant.mass * 9.81 * d[2])
+    return None
 
 
 @dc.dataclass
@@ -107,8 +134,11 @@ def CheckRobot(robot: str, *, tasks: list[str] | None = None) -> RobotReport:
     lines = []
     for task in tasks if tasks is not None else BuiltinTaskNames():
         try:
-            statics = TaskStatics(LoadScenario(task, robot=robot))
-            lines.append(TaskLine(task, statics))
+            scenario = LoadScenario(task, robot=robot)
+            statics = TaskStatics(scenario)
+            lines.append(
+                TaskLine(task, statics, resistance=Resistance(scenario))
+            )
         except InputError as e:
             lines.append(TaskLine(task, None, str(e)))
     return RobotReport(
@@ -236,7 +266,12 @@ def FormatReport(report: RobotReport) -> list[str]:
         if t.statics is None:
             out.append(f"  {t.task}: cannot be set up: {t.error}")
         else:
-            out.append(f"  {t.task}: {t.statics.Describe()}")
+            against = (
+                ""
+                if t.resistance is None
+                else f" against {t.resistance:.0f} N (incapable variant)"
+            )
+            out.append(f"  {t.task}: {t.statics.Describe()}{against}")
     return out
 
 
@@ -252,5 +287,12 @@ def ReportProblems(report: RobotReport) -> list[str]:
         f"task {t.task}: {t.statics.Describe()}"
         for t in report.tasks
         if t.statics is not None and not t.statics.holds()
+    ]
+    problems += [
+        f"task {t.task}: the arm could do it ({t.statics.max_force:.0f} N "
+        f"≥ {t.resistance:.0f} N): its incapable variant would not fail; "
+        "are the model's effort limits the robot's? (effort_limits)"
+        for t in report.tasks
+        if t.WithinStrength()
     ]
     return problems

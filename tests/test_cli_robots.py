@@ -2,6 +2,7 @@
 command line, on the corpus of description pathologies (tests/robots/)."""
 
 import json
+from pathlib import Path
 
 import pytest
 from robot_corpus import CORPUS, Fixture
@@ -154,3 +155,33 @@ def test_with_the_fix_simulate_plays_the_reaction(capsys, name):
     out = capsys.readouterr().out
     assert code == 0, out
     assert "verdict: as designed" in out and "rewind_3" in out
+
+
+def test_robots_check_says_when_the_task_would_not_fail(capsys, tmp_path):
+    # Efforts as the Jaco's URDF claims them (2000 N·m): the 15 kg cup is
+    # within the arm's strength, and the check says so.
+    path = Fixture("weak_shoulder", tmp_path, fixed=False)
+    arm = [
+        "r_shoulder_pan",
+        "r_shoulder_lift",
+        "r_upper_arm_roll",
+        "r_elbow_flex",
+        "r_forearm_roll",
+        "r_wrist_flex",
+        "r_wrist_roll",
+    ]
+    text = (
+        Path(path)
+        .read_text()
+        .replace(
+            "effort_limits: {r_shoulder_lift: 8.0}",
+            "effort_limits: {" + ", ".join(f"{j}: 2000" for j in arm) + "}",
+        )
+    )
+    Path(path).write_text(text)
+    code = main(["robots", "check", path, "--task", "lift"])
+    out = capsys.readouterr().out
+    assert code == 1
+    assert "against 147 N (incapable variant)" in out
+    assert "task lift: the arm could do it (" in out
+    assert "its incapable variant would not fail" in out
