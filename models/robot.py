@@ -144,7 +144,8 @@ class RobotConfig:
     gripper: GripperSpec = dc.field(default_factory=GripperSpec)
     # Every other joint's position (a second arm, a head): held there by
     # the controller and fixed in planning. Joints not listed anywhere are
-    # held at mid-range (or 0 when within limits).
+    # held at mid-range (or 0 when within limits); `robots check` lists
+    # them, and a start pose in collision is refused naming each pair.
     held_positions: dict[str, float] = dc.field(default_factory=dict)
     # The default start configuration q_s by joint name (tasks may
     # override it per robot); unlisted joints as for held_positions.
