@@ -620,6 +620,8 @@ class BodyPair:
     distance: float
 
     def __str__(self) -> str:
+        if abs(self.distance) < 5e-5:
+            return f"{self.body_a} ↔ {self.body_b} (touching)"
         what = "overlap by" if self.distance < 0 else "apart by"
         return (
             f"{self.body_a} ↔ {self.body_b} ({what} "
