@@ -15,6 +15,7 @@ from pydrake.multibody.tree import JointActuatorIndex
 from pydrake.systems.framework import DiagramBuilder
 
 from incapability.diagrams.scene import (
+    START_POSE_TOLERANCE,
     ApplyRobotCollisionFilters,
     DefaultRobotPositions,
     TaskStatics,
@@ -129,7 +130,7 @@ def CheckRobot(robot: str, *, tasks: list[str] | None = None) -> RobotReport:
     collisions = [
         p
         for p in CollidingPairs(plant, context, instance=instance)
-        if p.distance < 0
+        if p.distance < -START_POSE_TOLERANCE
     ]
     lines = []
     for task in tasks if tasks is not None else BuiltinTaskNames():

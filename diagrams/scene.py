@@ -46,6 +46,10 @@ from incapability.systems.robot_model import (
 from incapability.systems.statics import CalcStaticStrength, StaticStrength
 
 OBJECT_JOINT_NAME = "task_object_joint"
+# A start pose whose bodies overlap by less than this (m) is not "in
+# collision": bodies modelled touching (a foot on the floor) may overlap by
+# rounding.
+START_POSE_TOLERANCE = 1e-4
 
 
 @dc.dataclass
@@ -493,7 +497,7 @@ def CheckStartPose(planning_scene, scenario: Scenario, q_s: np.ndarray):
         for p in CollidingPairs(
             plant, context, instance=planning_scene.handles.robot
         )
-        if p.distance < 0
+        if p.distance < -START_POSE_TOLERANCE
     ]
     if pairs:
         raise ScenarioError(
