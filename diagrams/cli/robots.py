@@ -47,7 +47,7 @@ def Run(args) -> int:
 
 
 def _Check(args) -> int:
-    from incapability.diagrams.robot_check import (
+    from incapability.diagrams.outputs.robot_check import (
         CheckRobot,
         FormatReport,
         ReportProblems,
