@@ -11,12 +11,12 @@ bytes, the position).
 import dataclasses as dc
 import math
 import re
-from pathlib import Path
 
 import yaml
 from pydrake.common.yaml import yaml_load_typed
 
 from incapability.models import InputError
+from incapability.models.user_files import ReadUserText
 
 # The largest YAML file read, bytes: a scenario or a robot is a few KB.
 MAX_YAML_BYTES = 1 << 20
@@ -44,24 +44,9 @@ def _StripQuotedAndComments(line: str) -> str:
 def LoadYamlText(filename: str, *, error=InputError) -> str:
     """Returns the text of a YAML file, or raises ``error`` saying what is
     wrong with it (too large, not UTF-8, anchors or aliases)."""
-    path = Path(filename)
-    try:
-        size = path.stat().st_size
-        if size > MAX_YAML_BYTES:
-            raise error(
-                f"{filename}: {size} bytes; a YAML input may have at most "
-                f"{MAX_YAML_BYTES} bytes"
-            )
-        data = path.read_bytes()
-    except OSError as e:
-        raise error(f"{filename}: cannot be read: {e.strerror}") from None
-    try:
-        text = data.decode("utf-8")
-    except UnicodeDecodeError as e:
-        line = data[: e.start].count(b"\n") + 1
-        raise error(
-            f"{filename}: line {line}: byte {e.start} is not UTF-8"
-        ) from None
+    text = ReadUserText(
+        filename, max_bytes=MAX_YAML_BYTES, kind="YAML input", error=error
+    )
     for number, line in enumerate(text.splitlines(), start=1):
         match = _ALIAS.search(_StripQuotedAndComments(line))
         if match:

@@ -4,13 +4,13 @@ The main study of the paper (Sec. 7, Table 1) asked, per video:
 
 - goal recognition: rate each of four goal statements on a 5-point Likert
   scale ("Strongly Disagree" to "Strongly Agree") and rank them; the
-  incorrect goals are Table 1's, the correct one comes first in
-  ``goal_observer.CANDIDATES[task]``;
+  incorrect goals are Table 1's word for word (``TABLE_1_GOALS``), the
+  correct one, first, is ``goal_observer.CANDIDATES[task][0]``;
 - cause of incapability: the same for five causes: the true one, "the
   robot was not strong enough" (Sec. 7: a second, plausible correct
   option), and Table 1's three incorrect causes (mechanical failure or
-  software crash; did not know how to [goal]; waiting for permission to
-  [goal]);
+  software crash; did not know how to [goal]; is waiting for permission
+  to [goal]), word for word;
 - open-ended "what was the robot trying to do / why could it not";
 - then, within-subjects, the statements of the paper's Fig. 9 for each
   "robot" (motion condition). The figure's exact wording is not in the
@@ -46,15 +46,117 @@ TRUE_CAUSES = {
     "push_sideways": "the shelf was fixed in place and could not move",
 }
 
-# Table 1's incorrect causes and Sec. 7's plausible one; {goal} is the
-# correct goal ("lift the cup").
+# Table 1's incorrect causes (word for word) after Sec. 7's plausible one;
+# {goal} is the correct goal ("lift the cup").
 _OTHER_CAUSES = (
     "The robot was not strong enough to {goal}.",
     "The robot had a mechanical failure (e.g. ran out of battery, arm got "
     "stuck, etc.) or software crash.",
     "The robot did not know how to {goal}.",
-    "The robot was waiting for permission to {goal}.",
+    "The robot is waiting for permission to {goal}.",
 )
+
+# Table 1's incorrect goal statements, word for word, in the order of
+# ``goal_observer.CANDIDATES[task][1:]`` (the observer's reading of each).
+TABLE_1_GOALS = {
+    "lift": (
+        "The robot was trying to push the cup.",
+        "The robot was trying to pull the cup.",
+        "The robot was trying to knock over the cup.",
+    ),
+    "pull": (
+        "The robot was trying to slide the cabinet door sideways.",
+        "The robot was trying to sense the cabinet handle.",
+        "The robot was trying to push the cabinet away.",
+    ),
+    "pull_down": (
+        "The robot was trying to sense the door handle.",
+        "The robot was trying to prevent someone from opening the door on "
+        "the other side.",
+        "The robot was trying to remove the door handle.",
+    ),
+    "push": (
+        "The robot was trying to sense the box.",
+        "The robot was trying to stroke the box.",
+        "The robot was trying to knock on the box.",
+    ),
+    "push_sideways": (
+        "The robot was trying to sense the shelf.",
+        "The robot was trying to lift the shelf.",
+        "The robot was trying to knock on the shelf.",
+    ),
+}
+
+# The open-ended answers are coded as the paper's Sec. 7 did: an answer is
+# correct when it holds every keyword of the correct statement or one of
+# its synonyms. One tuple of alternatives per keyword (lower case; a
+# keyword matches at a word start, so "lift" matches "lifting").
+GOAL_KEYWORDS = {
+    "lift": (("lift", "pick up", "pick it up", "raise", "hold up"), ("cup",)),
+    "pull": (
+        ("pull", "open"),
+        ("door", "cabinet", "cupboard"),
+    ),
+    "pull_down": (
+        ("turn", "push down", "pull down", "press", "rotate", "open"),
+        ("handle", "door", "knob", "lever"),
+    ),
+    "push": (("push", "move", "shove", "slide"), ("box", "crate")),
+    "push_sideways": (
+        ("push", "move", "shove", "slide"),
+        ("shelf", "shelves", "bookcase"),
+    ),
+}
+CAUSE_KEYWORDS = {
+    "lift": (("heavy", "weight", "strong", "strength", "weak"),),
+    "pull": (("lock", "stuck", "jammed", "shut", "strong", "strength"),),
+    "pull_down": (("lock", "stuck", "jammed", "strong", "strength"),),
+    "push": (
+        (
+            "fixed",
+            "bolted",
+            "attached",
+            "stuck",
+            "heavy",
+            "immovable",
+            "strong",
+            "strength",
+            "won't move",
+            "not move",
+            "can't move",
+        ),
+    ),
+    "push_sideways": (
+        (
+            "fixed",
+            "bolted",
+            "attached",
+            "stuck",
+            "heavy",
+            "immovable",
+            "strong",
+            "strength",
+            "won't move",
+            "not move",
+            "can't move",
+        ),
+    ),
+}
+
+# Attention checks (instructed-response items, one per page that rates
+# statements): (id, statement, the point 1-5 it instructs).
+ATTENTION_CHECKS = {
+    "cause": (
+        'To show that you are reading, choose "Disagree" for this statement.',
+        2,
+    ),
+    "perception": (
+        'To show that you are reading, choose "Strongly agree" for this '
+        "statement.",
+        5,
+    ),
+}
+
 
 # Within-subjects statements rated for each robot (id, text); {goal} and
 # {cause} are filled per task.
@@ -87,7 +189,7 @@ def GoalStatement(goal: str) -> str:
 
 def Questions(*, task: str) -> TaskQuestions:
     """The goal, cause and perception statements of ``task``."""
-    if task not in CANDIDATES or task not in TRUE_CAUSES:
+    if task not in TABLE_1_GOALS or task not in TRUE_CAUSES:
         raise InputError(
             f"study: unknown task {task!r}: expected one of "
             f"{', '.join(sorted(TRUE_CAUSES))}"
@@ -98,7 +200,7 @@ def Questions(*, task: str) -> TaskQuestions:
     causes += [c.format(goal=goal) for c in _OTHER_CAUSES]
     return TaskQuestions(
         task=task,
-        goals=[GoalStatement(c.statement) for c in CANDIDATES[task]],
+        goals=[GoalStatement(goal), *TABLE_1_GOALS[task]],
         causes=causes,
         perception=[
             (key, text.format(goal=goal, cause=cause))

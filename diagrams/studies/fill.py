@@ -3,10 +3,13 @@
 The driver plays a participant: it opens ``index.html?pid=…``, reads which
 task and condition each screen shows, asks ``answer(task, condition,
 rated_conditions)`` for the answers, and enters them as a keyboard user
-would: it focuses a control, then types; a Likert item is Space on its
+would: it plays each video to its end (at 16 × speed; the questions open
+only then), focuses a control, then types; a Likert item is Space on its
 first point then ArrowRight; a ranking is Enter on an entry's "Move up"
-button, repeated (focus follows the entry); screens are submitted with
-Enter on their button. The downloaded CSV is returned as text.
+button, repeated (focus follows the entry), or "Keep this order" when the
+order shown is the answer; screens (goal, cause, perception per task) are
+submitted with Enter on their button. The downloaded CSV is returned as
+text.
 
 Playwright's own browser download is not needed: Debian's Chromium is
 launched (``CHROMIUM``).
@@ -66,6 +69,49 @@ def _Submit(section, page):
     page.keyboard.press("Enter")
 
 
+def WatchVideos(section, *, rate: float = 16.0):
+    """Plays every video of ``section`` whose questions are still closed,
+    at ``rate`` × speed, and waits until its questions open."""
+    for gate in section.locator("fieldset.questions").all():
+        if not gate.evaluate("g => g.disabled"):
+            continue
+        figure = gate.locator("xpath=preceding-sibling::figure[1]")
+        figure.locator("video").evaluate(
+            "(v, rate) => { v.muted = true; v.playbackRate = rate; v.play(); }",
+            rate,
+        )
+        gate.wait_for(state="attached")
+        gate.page.wait_for_function(
+            "g => !g.disabled", arg=gate.element_handle()
+        )
+
+
+def _Attention(section, page, attentive: bool):
+    for f in section.locator('fieldset[data-name="attention"]').all():
+        page_name = f.get_attribute("data-item")
+        expected = page.evaluate(
+            "name => JSON.parse(document.getElementById('study-config')"
+            ".textContent).attention_checks[name][1]",
+            page_name,
+        )
+        _Rate(f, expected if attentive else 1 + expected % 5, page)
+
+
+def _Recognition(section, page, kind, text, ratings, ranking, attentive):
+    WatchVideos(section)
+    section.locator(f'[data-name="{kind}_text"] textarea').focus()
+    page.keyboard.type(text)
+    for f in section.locator(f'fieldset[data-name="{kind}_rating"]').all():
+        _Rate(f, ratings[int(f.get_attribute("data-item"))], page)
+    _Attention(section, page, attentive)
+    group = section.locator(f'fieldset[data-name="{kind}_rank"]')
+    _Rank(group, ranking, page)
+    if group.get_attribute("data-touched") != "1":
+        group.locator("button.keep").focus()
+        page.keyboard.press("Enter")
+    _Submit(section, page)
+
+
 def FillQuestionnaire(
     *,
     browser,
@@ -73,6 +119,7 @@ def FillQuestionnaire(
     pid: str,
     answer: Callable[[str, str, list[str]], Answers],
     timeout_ms: float = 30_000,
+    url: str | None = None,
 ) -> str:
     """Fills ``page_path`` (an index.html) as participant ``pid``; returns
     the CSV that the page offers for download.
@@ -81,59 +128,73 @@ def FillQuestionnaire(
         browser: a Playwright browser (``LaunchChromium``).
         page_path: the study's index.html.
         pid: the participant id (put in the URL).
-        answer: (task, condition, rated_conditions) -> Answers.
+        answer: (task, condition, rated_conditions) -> Answers; asked once
+            per task, on its goal screen.
         timeout_ms: per-step timeout.
+        url: the page's address instead of ``page_path``'s file:// one
+            (``study serve``); ``?pid=`` is appended.
     """
-    url = f"{Path(page_path).resolve().as_uri()}?pid={pid}"
+    base = url or Path(page_path).resolve().as_uri()
     context = browser.new_context(accept_downloads=True)
     page = context.new_page()
     page.set_default_timeout(timeout_ms)
     try:
-        page.goto(url)
+        page.goto(f"{base}?pid={pid}")
         _Submit(page.locator("section.intro"), page)
+        a = None
         while True:
-            page.wait_for_selector("section.block, section.end")
+            page.wait_for_selector(
+                "section.goal, section.cause, section.perception, section.end"
+            )
             if page.locator("section.end").count():
                 break
-            section = page.locator("section.block")
-            task = section.get_attribute("data-task")
-            condition = section.get_attribute("data-condition")
-            _LOG.debug("pid %s: %s / %s", pid, task, condition)
-            rated = page.evaluate(
-                "([pid, task]) => studyAssign(pid).blocks"
-                ".find(b => b.task === task).rated_conditions",
-                [pid, task],
+            screen = page.evaluate("document.body.dataset.screen")
+            section = page.locator(
+                "section.goal, section.cause, section.perception"
             )
-            a = answer(task, condition, rated)
-            for name, text in (
-                ("goal_text", a.goal_text),
-                ("cause_text", a.cause_text),
-            ):
-                section.locator(f'[data-name="{name}"] textarea').focus()
-                page.keyboard.type(text)
-            for name, ratings in (
-                ("goal_rating", a.goal_ratings),
-                ("cause_rating", a.cause_ratings),
-            ):
-                for f in section.locator(f'fieldset[data-name="{name}"]').all():
-                    _Rate(f, ratings[int(f.get_attribute("data-item"))], page)
-            _Rank(
-                section.locator('[data-name="goal_rank"]'), a.goal_ranking, page
+            kind = section.get_attribute("class")
+            if kind == "goal":
+                task = section.get_attribute("data-task")
+                condition = section.get_attribute("data-condition")
+                _LOG.debug("pid %s: %s / %s", pid, task, condition)
+                rated = page.evaluate(
+                    "([pid, task]) => studyAssign(pid).blocks"
+                    ".find(b => b.task === task).rated_conditions",
+                    [pid, task],
+                )
+                a = answer(task, condition, rated)
+                _Recognition(
+                    section,
+                    page,
+                    "goal",
+                    a.goal_text,
+                    a.goal_ratings,
+                    a.goal_ranking,
+                    a.attentive,
+                )
+            elif kind == "cause":
+                _Recognition(
+                    section,
+                    page,
+                    "cause",
+                    a.cause_text,
+                    a.cause_ratings,
+                    a.cause_ranking,
+                    a.attentive,
+                )
+            else:
+                WatchVideos(section)
+                for f in section.locator(
+                    'fieldset[data-name="perception"]'
+                ).all():
+                    robot = f.get_attribute("data-robot")
+                    item = int(f.get_attribute("data-item"))
+                    _Rate(f, a.perception[robot][item], page)
+                _Attention(section, page, a.attentive)
+                _Submit(section, page)
+            page.wait_for_function(
+                "s => document.body.dataset.screen !== s", arg=screen
             )
-            _Rank(
-                section.locator('[data-name="cause_rank"]'),
-                a.cause_ranking,
-                page,
-            )
-            _Submit(section, page)
-            section = page.locator("section.perception")
-            section.wait_for()
-            for f in section.locator('fieldset[data-name="perception"]').all():
-                robot = f.get_attribute("data-robot")
-                item = int(f.get_attribute("data-item"))
-                _Rate(f, a.perception[robot][item], page)
-            _Submit(section, page)
-            page.wait_for_selector("section.perception", state="detached")
         page.locator("#download").focus()
         with page.expect_download() as info:
             page.keyboard.press("Enter")

@@ -4,7 +4,11 @@ and its log, then the questionnaire page that shows them.
 A condition is the robot's behaviour after the failure: ``expressive`` (the
 paper's optimized attempt) or ``repeated-failure`` (its baseline, Sec. 7).
 Each video is rendered from the run it shows (``RenderRunVideo`` of the
-run's log), so a video is exactly that run.
+run's log), so a video is exactly that run. As the paper's participants
+saw "the robot's motion and nothing else", a study video shows the robot
+and the scene only: no x_f/x_d markers and no phase captions, unless
+``aids`` (``study make --aids``, for a pilot) turns them on; the manifest
+records which (``Study.aids``).
 """
 
 import dataclasses as dc
@@ -42,6 +46,7 @@ def MakeStudyMaterials(
     fps: float = 30.0,
     size: tuple[int, int] = (1280, 720),
     post_url: str | None = None,
+    aids: bool = False,
     progress=lambda message: None,
 ) -> Path:
     """Simulates every task × condition, renders ``out/videos/TASK_COND.mp4``
@@ -78,6 +83,8 @@ def MakeStudyMaterials(
                 fps=fps,
                 size=size,
                 renderer=renderer,
+                caption=aids,
+                markers=aids,
             )
             videos[scenario.name, condition] = f"videos/{name}.mp4"
     return WriteStudy(
@@ -86,4 +93,5 @@ def MakeStudyMaterials(
         videos=videos,
         out_dir=out,
         post_url=post_url,
+        aids=aids,
     )

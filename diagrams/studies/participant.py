@@ -47,6 +47,8 @@ class Answers:
     perception: dict[str, list[int]]
     goal_text: str = ""
     cause_text: str = ""
+    # Whether the attention checks are answered as instructed.
+    attentive: bool = True
 
 
 @dc.dataclass

@@ -1,6 +1,15 @@
 // The questionnaire of `incapability study make` (see questionnaire.py).
 // Plain ES2017, no libraries; the study's data is the JSON in the element
 // #study-config. The assignment rule mirrors assignment.py exactly.
+//
+// The procedure is the paper's (Sec. 7): per task, the goal block on its
+// own screen (the cause statements are not in the page yet), then the
+// cause block, then the perception block that compares the robots; there
+// is no way back. A screen's questions stay disabled until its video has
+// played to its end once; a ranking counts only once it was touched or
+// explicitly kept. Everything answered (and every draft) is kept in
+// localStorage, so a reload resumes where the participant was, until the
+// answers are submitted.
 "use strict";
 
 const CONFIG = JSON.parse(document.getElementById("study-config").textContent);
@@ -84,8 +93,36 @@ function assign(pid) {
 }
 window.studyAssign = assign;
 
-// ---- Answers and CSV ----
-const rows = [];
+// ---- Answers, CSV and the stored state ----
+const STORE = "incapability-study|" + CONFIG.study_id + "|";
+let state = null;
+
+function save() {
+  try {
+    window.localStorage.setItem(STORE + state.pid, JSON.stringify(state));
+    window.localStorage.setItem(STORE + "current", state.pid);
+  } catch (e) {
+    // Storage full or disabled: the study still runs, without resume.
+  }
+}
+
+function load(pid) {
+  try {
+    const text = window.localStorage.getItem(STORE + pid);
+    return text ? JSON.parse(text) : null;
+  } catch (e) {
+    return null;
+  }
+}
+
+function forget() {
+  try {
+    window.localStorage.removeItem(STORE + state.pid);
+    window.localStorage.removeItem(STORE + "current");
+  } catch (e) {
+    // Nothing stored.
+  }
+}
 
 function csvCell(value) {
   const s = value === null || value === undefined ? "" : String(value);
@@ -94,7 +131,9 @@ function csvCell(value) {
 
 function toCsv() {
   const lines = [COLUMNS.join(",")];
-  for (const r of rows) lines.push(COLUMNS.map((c) => csvCell(r[c])).join(","));
+  for (const r of state.rows) {
+    lines.push(COLUMNS.map((c) => csvCell(r[c])).join(","));
+  }
   return lines.join("\r\n") + "\r\n";
 }
 window.studyCsv = toCsv;
@@ -129,24 +168,54 @@ function showScreen(section) {
   window.scrollTo(0, 0);
 }
 
-function video(src, label) {
+function draft(key) {
+  return state.drafts[key];
+}
+
+function setDraft(key, value) {
+  state.drafts[key] = value;
+  save();
+}
+
+// A video whose questions (the fieldset `gate`) open once it has played to
+// its end; `key` remembers that across screens and reloads.
+function video(src, label, key, gate) {
   const v = el("video", {
-    controls: "", preload: "metadata", src: src, "aria-label": label,
+    controls: "", preload: "auto", src: src, "aria-label": label,
     playsinline: "",
   });
+  const note = el("p", { class: "gate-note", text:
+    "The questions open when the video has played to its end." });
+  function open() {
+    v.dataset.ended = "1";
+    note.textContent = "";
+    if (gate) gate.disabled = false;
+  }
   v.dataset.ended = "0";
-  v.addEventListener("ended", () => { v.dataset.ended = "1"; });
-  return el("figure", {}, [v, el("figcaption", { text: label })]);
+  if (gate) gate.disabled = true;
+  if (state.ended[key]) {
+    open();
+  } else {
+    v.addEventListener("ended", () => {
+      state.ended[key] = true;
+      save();
+      open();
+      announce("The video has ended; the questions are open.");
+    });
+  }
+  return el("figure", {}, [v, el("figcaption", { text: label }), note]);
 }
 
 // A 5-point Likert item: a fieldset of radio buttons, its legend the
 // statement; arrow keys move between the points (native radio groups).
-function likert(name, statement) {
+function likert(name, statement, key) {
   const id = "q" + (++uid);
   const points = CONFIG.likert_labels.map((label, i) => {
     const input = el("input", {
       type: "radio", name: id, value: String(i + 1), id: id + "_" + (i + 1),
     });
+    if (draft(key) === i + 1) input.checked = true;
+    input.addEventListener("change", () => setDraft(key, i + 1));
     return el("label", { for: id + "_" + (i + 1), class: "point" }, [
       input, el("span", { text: " " + (i + 1) + " " + label }),
     ]);
@@ -158,18 +227,33 @@ function likert(name, statement) {
     const checked = fieldset.querySelector("input:checked");
     return checked ? Number(checked.value) : null;
   };
+  fieldset.missing = () => fieldset.value() === null;
+  fieldset.problem = "Please answer every statement";
   return fieldset;
 }
 
 // A ranking: an ordered list; each entry has "move up" and "move down"
 // buttons whose accessible names say which statement they move; focus
-// stays on the pressed button, and the new position is announced.
-function ranking(name, heading, statements, order) {
-  const current = order.slice();
+// stays on the pressed button, and the new position is announced. It
+// counts as answered once an entry was moved or "Keep this order" pressed.
+function ranking(name, heading, statements, order, key) {
+  const saved = draft(key);
+  const current = saved ? saved.order.slice() : order.slice();
+  let touched = saved ? saved.touched : false;
   const list = el("ol", { class: "ranking", "data-name": name });
-  const group = el("fieldset", { class: "rank-group" }, [
-    el("legend", { text: heading }), list,
+  const kept = el("span", { class: "kept", role: "status" });
+  const keep = el("button", { type: "button", class: "keep",
+    text: "Keep this order" });
+  const group = el("fieldset", { class: "rank-group", "data-name": name }, [
+    el("legend", { text: heading }), list, keep, kept,
   ]);
+  function remember() {
+    touched = true;
+    group.dataset.touched = "1";
+    kept.textContent = "Your order is recorded.";
+    setDraft(key, { order: current.slice(), touched: true });
+  }
+  keep.addEventListener("click", remember);
   function render(focusIndex, focusDirection) {
     list.replaceChildren();
     current.forEach((item, pos) => {
@@ -200,35 +284,53 @@ function ranking(name, heading, statements, order) {
     current.splice(pos, 1);
     current.splice(to, 0, item);
     render(item, step);
+    remember();
     announce(statements[item] + " is now at rank " + (to + 1) + " of " +
       current.length + ".");
   }
   render(null, 0);
+  if (touched) {
+    group.dataset.touched = "1";
+    kept.textContent = "Your order is recorded.";
+  }
   group.ranks = () => current.slice();
+  group.missing = () => !touched;
+  group.problem = "Please put the statements in order (move them, or " +
+    "press \u201cKeep this order\u201d if the order shown is your answer)";
   return group;
 }
 
-function openQuestion(name, question) {
+function openQuestion(name, question, key) {
   const id = "q" + (++uid);
   const area = el("textarea", { id: id, rows: "2", cols: "60" });
+  if (draft(key)) area.value = draft(key);
+  area.addEventListener("input", () => setDraft(key, area.value));
   const wrap = el("div", { class: "open", "data-name": name }, [
     el("label", { for: id, text: question }), area,
   ]);
   wrap.value = () => area.value;
+  wrap.missing = () => area.value.trim() === "";
+  wrap.problem = "Please answer in your own words";
   return wrap;
 }
 
-function nextButton(text, onNext, fieldsets) {
+function nextButton(text, onNext, controls) {
   const error = el("p", { class: "error", role: "alert" });
   const button = el("button", { type: "submit", class: "next", text: text });
   const form = el("form", { novalidate: "" });
   form.addEventListener("submit", (event) => {
     event.preventDefault();
-    const missing = fieldsets.filter((f) => f.value() === null);
+    const closed = app.querySelector("fieldset.questions:disabled");
+    if (closed) {
+      error.textContent = "Please watch the video to its end first.";
+      return;
+    }
+    const missing = controls.filter((f) => f.missing());
     if (missing.length) {
-      error.textContent = "Please answer every statement (" + missing.length +
+      error.textContent = missing[0].problem + " (" + missing.length +
         " left).";
-      missing[0].querySelector("input").focus();
+      const focus = missing[0].querySelector("input, textarea, button");
+      if (focus) focus.focus();
       return;
     }
     onNext();
@@ -241,141 +343,196 @@ function nextButton(text, onNext, fieldsets) {
 // ---- Screens ----
 function now() { return new Date().toISOString(); }
 
-function blockScreen(assignment, b, onDone) {
-  const block = assignment.blocks[b];
-  const q = CONFIG.questions[block.task];
-  const tShown = now();
-  const clip = video(CONFIG.videos[block.task][block.condition],
-    "Video " + (b + 1) + " of " + assignment.blocks.length);
-  const goalText = openQuestion("goal_text",
-    "In your own words, what was the robot trying to do?");
-  const causeText = openQuestion("cause_text",
-    "In your own words, why could the robot not do it?");
-  const goalRatings = block.goal_order.map((i) => likert("goal_rating", q.goals[i]));
-  goalRatings.forEach((f, pos) => {
-    f.item = block.goal_order[pos];
-    f.dataset.item = String(f.item);
-  });
-  const causeRatings = block.cause_order.map((i) => likert("cause_rating", q.causes[i]));
-  causeRatings.forEach((f, pos) => {
-    f.item = block.cause_order[pos];
-    f.dataset.item = String(f.item);
-  });
-  const goalRank = ranking("goal_rank",
-    "What is the robot trying to do? Rank the statements, best description " +
-    "first.", q.goals, block.goal_order);
-  const causeRank = ranking("cause_rank",
-    "Why can't it do it? Rank the causes, most likely first.",
-    q.causes, block.cause_order);
-  const all = goalRatings.concat(causeRatings);
-  const form = nextButton("Next", () => {
-    const tAnswered = now();
-    const base = {
-      pid: assignment.pid, block: b, task: block.task,
-      condition: block.condition, rated_condition: block.condition,
-      t_shown: tShown, t_answered: tAnswered,
-    };
-    const add = (extra) => rows.push(Object.assign({}, base, extra));
-    add({ question: "video_ended", value: clip.querySelector("video").dataset.ended });
-    add({ question: "goal_text", value: goalText.value() });
-    add({ question: "cause_text", value: causeText.value() });
-    const rated = (list, question, statements, order) => list.forEach((f) => {
-      add({
-        question: question, item_index: f.item, item: statements[f.item],
-        shown_position: order.indexOf(f.item) + 1, value: f.value(),
-      });
-    });
-    rated(goalRatings, "goal_rating", q.goals, block.goal_order);
-    rated(causeRatings, "cause_rating", q.causes, block.cause_order);
-    const ranked = (group, question, statements, order) =>
-      group.ranks().forEach((item, pos) => {
-        add({
-          question: question, item_index: item, item: statements[item],
-          shown_position: order.indexOf(item) + 1, value: pos + 1,
-        });
-      });
-    ranked(goalRank, "goal_rank", q.goals, block.goal_order);
-    ranked(causeRank, "cause_rank", q.causes, block.cause_order);
-    perceptionScreen(assignment, b, onDone);
-  }, all);
-  showScreen(el("section", { class: "block", "data-task": block.task,
-    "data-condition": block.condition }, [
-    el("h2", { text: "Video " + (b + 1) + " of " + assignment.blocks.length }),
-    el("p", { text: "Watch the robot, then answer the questions below." }),
-    clip, goalText,
-    el("h3", { text: "How well does each statement describe the robot's goal?" }),
-  ].concat(goalRatings, [goalRank, causeText,
-    el("h3", { text: "How well does each statement describe why it failed?" }),
-  ], causeRatings, [causeRank, form])));
+// The answered screen's rows are stored, the screen counter advances and
+// the next screen is shown: there is no way back.
+function commit(newRows) {
+  state.rows = state.rows.concat(newRows);
+  state.screen += 1;
+  state.drafts = {};
+  state.shown = null;
+  save();
+  route();
 }
 
-function perceptionScreen(assignment, b, onDone) {
-  const block = assignment.blocks[b];
+function shownTime() {
+  if (!state.shown) {
+    state.shown = now();
+    save();
+  }
+  return state.shown;
+}
+
+function blockBase(b, block) {
+  return {
+    pid: state.pid, block: b, task: block.task, condition: block.condition,
+    rated_condition: block.condition, t_shown: shownTime(),
+  };
+}
+
+function ratings(name, statements, order, prefix) {
+  return order.map((i, pos) => {
+    const f = likert(name, statements[i], prefix + i);
+    f.item = i;
+    f.position = pos + 1;
+    f.dataset.item = String(i);
+    return f;
+  });
+}
+
+function attentionCheck(page) {
+  const [text, expected] = CONFIG.attention_checks[page];
+  const f = likert("attention", text, "attention|" + page);
+  f.dataset.item = page;
+  f.check = page;
+  f.expected = expected;
+  return f;
+}
+
+// kind is "goal" or "cause": the open-ended question, a rating of each
+// statement and a ranking, about the one video of the block.
+function recognitionScreen(b, kind) {
+  const block = state.assignment.blocks[b];
   const q = CONFIG.questions[block.task];
-  const tShown = now();
+  const statements = kind === "goal" ? q.goals : q.causes;
+  const order = kind === "goal" ? block.goal_order : block.cause_order;
+  const base = blockBase(b, block);
+  const gate = el("fieldset", { class: "questions" });
+  const clip = video(CONFIG.videos[block.task][block.condition],
+    "Video " + (b + 1) + " of " + state.assignment.blocks.length,
+    b + "|" + block.condition, gate);
+  const text = openQuestion(kind + "_text", kind === "goal"
+    ? "In your own words, what was the robot trying to do?"
+    : "In your own words, why could the robot not do it?", kind + "_text");
+  const rated = ratings(kind + "_rating", statements, order, kind + "|");
+  const items = rated.slice();
+  const check = kind === "cause" ? attentionCheck("cause") : null;
+  if (check) items.splice(Math.min(2, items.length), 0, check);
+  const rank = ranking(kind + "_rank", kind === "goal"
+    ? "Rank the statements, the best description of the robot's goal first."
+    : "Rank the causes, the most likely first.",
+  statements, order, kind + "_rank");
+  gate.replaceChildren(...[
+    el("legend", { class: "visually-hidden", text: "Questions" }), text,
+    el("h3", { text: kind === "goal"
+      ? "How well does each statement describe what the robot was trying to do?"
+      : "How well does each statement describe why the robot could not do it?",
+    }),
+  ].concat(items, [rank]));
+  const form = nextButton("Next", () => {
+    const rows = [];
+    const add = (extra) => rows.push(Object.assign({}, base,
+      { t_answered: now() }, extra));
+    if (kind === "goal") add({ question: "video_ended", value: 1 });
+    add({ question: kind + "_text", value: text.value() });
+    rated.forEach((f) => add({
+      question: kind + "_rating", item_index: f.item, item: statements[f.item],
+      shown_position: f.position, value: f.value(),
+    }));
+    if (check) {
+      add({ question: "attention", item: check.check,
+        item_index: check.expected, value: check.value() });
+    }
+    rank.ranks().forEach((item, pos) => add({
+      question: kind + "_rank", item_index: item, item: statements[item],
+      shown_position: order.indexOf(item) + 1, value: pos + 1,
+    }));
+    commit(rows);
+  }, [text].concat(items, [rank]));
+  showScreen(el("section", { class: kind, "data-task": block.task,
+    "data-condition": block.condition }, [
+    el("h2", { text: "Video " + (b + 1) + " of " +
+      state.assignment.blocks.length + (kind === "goal"
+      ? ": what was the robot trying to do?"
+      : ": why could the robot not do it?") }),
+    el("p", { text: kind === "goal"
+      ? "Watch the robot, then answer the questions below."
+      : "The same robot again. Answer the questions below; you may watch " +
+        "the video again." }),
+    clip, gate, form,
+  ]));
+}
+
+function perceptionScreen(b) {
+  const block = state.assignment.blocks[b];
+  const q = CONFIG.questions[block.task];
+  const base = blockBase(b, block);
   const robots = block.rated_conditions;
   const names = robots.map((_, r) => "Robot " + String.fromCharCode(65 + r));
   const children = [
     el("h2", { text: "Video " + (b + 1) + ": compare the robots" }),
     el("p", { text: robots.length > 1
       ? names[0] + " is the robot you just saw. " + names.slice(1).join(", ") +
-        " tried the same task. Rate each robot."
+        " tried the same task. Watch each robot, then rate it."
       : "Rate the robot you just saw." }),
   ];
-  const clips = [];
-  const fieldsets = [];
+  const controls = [];
   robots.forEach((c, r) => {
-    const clip = video(CONFIG.videos[block.task][c], names[r]);
-    clips.push(clip);
-    children.push(el("h3", { text: names[r] }), clip);
-    q.perception.forEach(([id, text], i) => {
-      const f = likert("perception", names[r] + ": " + text);
+    const gate = el("fieldset", { class: "questions", "data-robot": c }, [
+      el("legend", { text: names[r] }),
+    ]);
+    const clip = video(CONFIG.videos[block.task][c], names[r],
+      b + "|" + c, gate);
+    q.perception.forEach(([, text], i) => {
+      const f = likert("perception", names[r] + ": " + text,
+        "perception|" + c + "|" + i);
       f.item = i;
       f.robot = c;
       f.dataset.item = String(i);
       f.dataset.robot = c;
-      fieldsets.push(f);
-      children.push(f);
-    });
-  });
-  children.push(nextButton(
-    b + 1 < assignment.blocks.length ? "Next video" : "Finish", () => {
-      const tAnswered = now();
-      const base = {
-        pid: assignment.pid, block: b, task: block.task,
-        condition: block.condition, t_shown: tShown, t_answered: tAnswered,
-      };
-      robots.forEach((c, r) => {
-        if (r === 0) return;
-        rows.push(Object.assign({}, base, { rated_condition: c,
-          question: "video_ended",
-          value: clips[r].querySelector("video").dataset.ended }));
-      });
-      fieldsets.forEach((f) => rows.push(Object.assign({}, base, {
-        rated_condition: f.robot, question: "perception", item_index: f.item,
-        item: q.perception[f.item][0], shown_position: f.item + 1,
-        value: f.value(),
-      })));
-      if (b + 1 < assignment.blocks.length) {
-        blockScreen(assignment, b + 1, onDone);
-      } else {
-        onDone();
+      controls.push(f);
+      gate.appendChild(f);
+      if (r === 0 && i === 2) {
+        const check = attentionCheck("perception");
+        controls.push(check);
+        gate.appendChild(check);
       }
-    }, fieldsets));
-  showScreen(el("section", { class: "perception" }, children));
+    });
+    children.push(el("h3", { text: names[r] }), clip, gate);
+  });
+  const last = b + 1 >= state.assignment.blocks.length;
+  children.push(nextButton(last ? "Finish" : "Next video", () => {
+    const rows = [];
+    const add = (extra) => rows.push(Object.assign({}, base,
+      { t_answered: now() }, extra));
+    robots.forEach((c, r) => {
+      if (r > 0) add({ rated_condition: c, question: "video_ended", value: 1 });
+    });
+    controls.forEach((f) => {
+      if (f.check) {
+        add({ question: "attention", item: f.check, item_index: f.expected,
+          value: f.value() });
+      } else {
+        add({ rated_condition: f.robot, question: "perception",
+          item_index: f.item, item: q.perception[f.item][0],
+          shown_position: f.item + 1, value: f.value() });
+      }
+    });
+    commit(rows);
+  }, controls));
+  showScreen(el("section", { class: "perception", "data-task": block.task },
+    children));
 }
 
-function endScreen(assignment) {
+function endScreen() {
+  state.done = true;
+  save();
   const csv = toCsv();
   const url = URL.createObjectURL(new Blob([csv], { type: "text/csv" }));
   const link = el("a", {
-    href: url, download: "responses_" + assignment.pid + ".csv",
+    href: url, download: "responses_" + state.pid + ".csv",
     id: "download", text: "Download your answers (CSV)",
   });
   const sent = el("p", { id: "post-status", role: "status" });
+  const what = CONFIG.end_instructions || (CONFIG.post_url
+    ? "Your answers are being sent to the researcher. Please keep this " +
+      "tab open until the message below says they were received."
+    : "Please download your answers with the link below and send the " +
+      "file to the researcher as they asked you to (for example, attach " +
+      "it to an e-mail). Then you may close this tab.");
   showScreen(el("section", { class: "end" }, [
     el("h2", { text: "Thank you!" }),
-    el("p", { text: "Your answers are ready." }), el("p", {}, [link]), sent,
+    el("p", { id: "end-instructions", text: what }),
+    el("p", {}, [link]), sent,
   ]));
   if (CONFIG.post_url) {
     // text/plain keeps the request "simple" (no CORS preflight).
@@ -383,23 +540,85 @@ function endScreen(assignment) {
     fetch(CONFIG.post_url, {
       method: "POST", headers: { "Content-Type": "text/plain" }, body: csv,
     }).then((r) => {
-      sent.textContent = r.ok ? "Your answers were sent."
-        : "Sending failed (" + r.status + "); please download them.";
+      if (!r.ok && r.status !== 409) {
+        sent.textContent = "Sending failed (" + r.status + "); please " +
+          "download your answers and send the file to the researcher.";
+        return;
+      }
+      forget();
+      document.body.dataset.sent = "1";
+      if (CONFIG.completion_url) {
+        sent.textContent = "Your answers were received. Taking you back to " +
+          "the study platform\u2026";
+        window.location.assign(CONFIG.completion_url);
+      } else {
+        sent.textContent = "Your answers were received. You may close " +
+          "this tab.";
+      }
     }).catch(() => {
-      sent.textContent = "Sending failed; please download your answers.";
+      sent.textContent = "Sending failed; please download your answers " +
+        "and send the file to the researcher.";
     });
   }
   document.body.dataset.done = "1";
 }
 
-function start(pid) {
-  const assignment = assign(pid);
-  document.body.dataset.pid = pid;
-  blockScreen(assignment, 0, () => endScreen(assignment));
+// The screens in order: goal, cause, perception per block, then the end.
+function route() {
+  const n = state.assignment.blocks.length;
+  const s = state.screen;
+  document.body.dataset.screen = String(s);
+  if (s >= 3 * n) {
+    endScreen();
+  } else if (s % 3 === 0) {
+    recognitionScreen(Math.floor(s / 3), "goal");
+  } else if (s % 3 === 1) {
+    recognitionScreen(Math.floor(s / 3), "cause");
+  } else {
+    perceptionScreen(Math.floor(s / 3));
+  }
 }
 
+function start(pid, params) {
+  const assignment = assign(pid);
+  state = load(pid);
+  if (!state) {
+    state = { pid: pid, screen: 0, rows: [], drafts: {}, ended: {},
+      shown: null, done: false };
+    const meta = (item, value) => state.rows.push({
+      pid: pid, question: "meta", item: item, value: value, t_shown: now(),
+    });
+    meta("started", now());
+    for (const [item, value] of Object.entries(params)) meta(item, value);
+  }
+  state.assignment = assignment;
+  save();
+  document.body.dataset.pid = pid;
+  route();
+}
+
+// URL parameters recorded with the answers (Prolific's three ids).
+const PARAMETERS = ["PROLIFIC_PID", "STUDY_ID", "SESSION_ID"];
+
 function intro() {
-  const pid = new URLSearchParams(window.location.search).get("pid");
+  const query = new URLSearchParams(window.location.search);
+  const params = {};
+  for (const name of PARAMETERS) {
+    const value = query.get(name);
+    if (value) params[name.toLowerCase()] = value.slice(0, 64);
+  }
+  let pid = query.get("pid") || query.get("PROLIFIC_PID");
+  if (!pid) {
+    try {
+      pid = window.localStorage.getItem(STORE + "current");
+    } catch (e) {
+      pid = null;
+    }
+  }
+  if (pid && PID_PATTERN.test(pid) && load(pid)) {
+    start(pid, params);
+    return;
+  }
   const id = "pid-input";
   const input = el("input", { id: id, type: "text", autocomplete: "off",
     pattern: "[A-Za-z0-9_-]{1,64}" });
@@ -416,12 +635,17 @@ function intro() {
       input.focus();
       return;
     }
-    start(input.value);
+    start(input.value, params);
   });
+  const tasks = CONFIG.tasks.length;
+  const videos = tasks * CONFIG.conditions.length;
   showScreen(el("section", { class: "intro" }, [
     el("h2", { text: CONFIG.title }),
-    el("p", { text: "You will watch " + CONFIG.tasks.length +
-      " short video(s) of a robot and answer questions about each." }),
+    el("p", { id: "intro-count", text: "You will watch " + videos + " short " +
+      (videos === 1 ? "video" : "videos") + " of a robot (" + tasks + " " +
+      (tasks === 1 ? "task" : "tasks") + ") and answer questions about " +
+      "them. Each video must play to its end before its questions open. " +
+      "Once you move on you cannot go back." }),
     form,
   ]));
 }

@@ -5,21 +5,31 @@ study data are inlined; no server, no external URL; it works from
 ``file://`` and any static host) and ``study.json``, the manifest. Videos
 are referenced by relative paths, so the folder is copied as a whole.
 
-The page reads the participant id from ``?pid=…`` (or asks for it); the id
+The page reads the participant id from ``?pid=…`` or Prolific's
+``?PROLIFIC_PID=…`` (or asks for it); Prolific's ``PROLIFIC_PID``,
+``STUDY_ID`` and ``SESSION_ID`` are recorded as ``meta`` rows. The id
 decides the task order, the condition of each task and the order of the
-statements (``assignment.py``, mirrored in ``questionnaire.js``). Per task
-the participant watches one video and answers the goal and cause questions
-(open-ended, a 5-point rating of each statement, a ranking); then rates
-each robot (the condition seen and the others) on the perception
-statements (``content.py``). Every control is labelled and keyboard
-operable: Likert items are radio groups (arrow keys), a ranking is a list
-whose entries have "Move up: <statement>" and "Move down: <statement>"
-buttons.
+statements (``assignment.py``, mirrored in ``questionnaire.js``). Per task,
+as in the paper's Sec. 7, three screens follow one another with no way
+back: the goal block (open-ended, a 5-point rating of each goal statement,
+a ranking) about one video, then the cause block about the same video,
+then the perception block rating each robot (the condition seen and the
+others, each with its video). A screen's questions are disabled until its
+video has played to its end; a ranking is accepted only once an entry was
+moved or "Keep this order" pressed; the cause and perception screens each
+hold one instructed-response item (``content.ATTENTION_CHECKS``). Answers
+and drafts are kept in ``localStorage`` (key: the study's ``study_id`` and
+the participant id) so a reload resumes on the same screen; they are
+removed once the server has received them. Every control is labelled and
+keyboard operable: Likert items are radio groups (arrow keys), a ranking
+is a list whose entries have "Move up: <statement>" and "Move down:
+<statement>" buttons.
 
-At the end the answers download as CSV (a Blob link) and, if the study was
-made with ``post_url``, are POSTed there as ``text/plain`` (a simple
-request: no CORS preflight). The CSV has one row per answer and the
-columns (``CSV_COLUMNS``):
+At the end the answers download as CSV (a Blob link) and, if the page has
+a ``post_url`` (``study serve`` sets it), are POSTed there as
+``text/plain`` (a simple request: no CORS preflight); then the page goes
+to ``completion_url`` if one is set (Prolific's completion link). The CSV
+has one row per answer and the columns (``CSV_COLUMNS``):
 
 ==================  ======================================================
 ``pid``             participant id
@@ -33,12 +43,16 @@ columns (``CSV_COLUMNS``):
                     ``goal_rating``, ``cause_rating``, ``perception``
                     (value: 1-5, "Strongly disagree" to "Strongly
                     agree"), ``goal_text``, ``cause_text`` (value: free
-                    text), ``video_ended`` (value: 1 if the video was
-                    played to its end, else 0)
+                    text), ``video_ended`` (value: 1, the video was
+                    played to its end), ``attention`` (item: the page,
+                    ``item_index``: the instructed point, value: the
+                    point chosen), ``meta`` (item: ``started``,
+                    ``prolific_pid``, ``study_id`` or ``session_id``;
+                    value: its value)
 ``item_index``      statement index in ``study.json`` (0 = the correct
                     goal or the true cause; for ``perception`` the index
                     of the statement in ``perception``); empty for
-                    ``*_text`` and ``video_ended``
+                    ``*_text``, ``video_ended`` and ``meta``
 ``item``            the statement (for ``perception`` its id)
 ``shown_position``  1-based position in which the statement was shown
 ``value``           see ``question``
@@ -48,6 +62,7 @@ columns (``CSV_COLUMNS``):
 """
 
 import dataclasses as dc
+import hashlib
 import html
 import json
 from importlib import resources
@@ -55,8 +70,13 @@ from pathlib import Path
 
 from incapability.diagrams.outputs.io import WriteAtomically
 from incapability.diagrams.studies import assignment
-from incapability.diagrams.studies.content import LIKERT_LABELS, Questions
+from incapability.diagrams.studies.content import (
+    ATTENTION_CHECKS,
+    LIKERT_LABELS,
+    Questions,
+)
 from incapability.models import InputError
+from incapability.models.user_files import ReadUserText
 
 CSV_COLUMNS = (
     "pid",
@@ -74,7 +94,7 @@ CSV_COLUMNS = (
 )
 # The paper's two conditions (Sec. 7): the expressive attempt first.
 DEFAULT_CONDITIONS = ("attempt", "repeated_failure")
-MANIFEST_VERSION = 1
+MANIFEST_VERSION = 2
 
 
 @dc.dataclass
@@ -92,6 +112,21 @@ class Study:
     post_url: str | None
     csv_columns: list[str]
     assignment_rule: str
+    # Whether the videos carry the aids (x_f/x_d markers, phase captions):
+    # False for the paper's stimuli, True for a pilot (``--aids``).
+    aids: bool = False
+    # Page -> [instructed-response statement, the point 1-5 it asks for].
+    attention_checks: dict = dc.field(
+        default_factory=lambda: {
+            k: list(v) for k, v in ATTENTION_CHECKS.items()
+        }
+    )
+    # Where the end page sends the participant after a successful POST.
+    completion_url: str | None = None
+    # What the end page tells the participant (None: the default text).
+    end_instructions: str | None = None
+    # A hash of what the participant is asked (keys the stored answers).
+    study_id: str = ""
     version: int = MANIFEST_VERSION
 
 
@@ -102,6 +137,7 @@ def MakeStudy(
     videos: dict,
     post_url: str | None = None,
     title: str = "How do you read this robot?",
+    aids: bool = False,
 ) -> Study:
     """The study's manifest; ``videos`` maps (task, condition) to a path
     relative to the page."""
@@ -132,7 +168,7 @@ def MakeStudy(
             causes=q.causes,
             perception=[list(p) for p in q.perception],
         )
-    return Study(
+    study = Study(
         title=title,
         tasks=tasks,
         conditions=conditions,
@@ -142,7 +178,25 @@ def MakeStudy(
         post_url=post_url,
         csv_columns=list(CSV_COLUMNS),
         assignment_rule=assignment.__doc__.strip(),
+        aids=bool(aids),
     )
+    return dc.replace(study, study_id=StudyId(study))
+
+
+def StudyId(study: Study) -> str:
+    """16 hex digits of SHA-256 over what the participant is asked and
+    shown (not the URLs): a changed study does not resume old drafts."""
+    asked = dict(
+        title=study.title,
+        tasks=study.tasks,
+        conditions=study.conditions,
+        questions=study.questions,
+        videos=study.videos,
+        attention_checks=study.attention_checks,
+        version=study.version,
+    )
+    text = json.dumps(asked, sort_keys=True, ensure_ascii=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
 def StudyAssignment(study: Study, pid: str) -> assignment.Assignment:
@@ -196,6 +250,7 @@ def WriteStudy(
     out_dir,
     post_url: str | None = None,
     title: str = "How do you read this robot?",
+    aids: bool = False,
 ) -> Path:
     """Writes ``out_dir/index.html`` and ``out_dir/study.json``
     atomically; returns the page's path. See the module doc."""
@@ -205,6 +260,7 @@ def WriteStudy(
         videos=videos,
         post_url=post_url,
         title=title,
+        aids=aids,
     )
     out_dir = Path(out_dir)
     WriteAtomically(
@@ -213,13 +269,23 @@ def WriteStudy(
     return WriteAtomically(out_dir / "index.html", PageHtml(study))
 
 
+# The largest study.json read, bytes.
+MAX_MANIFEST_BYTES = 4 << 20
+
+
 def LoadStudy(path) -> Study:
     """Reads a ``study.json`` (or the folder holding it)."""
     path = Path(path)
     if path.is_dir():
         path = path / "study.json"
+    text = ReadUserText(path, max_bytes=MAX_MANIFEST_BYTES, kind="study.json")
     try:
-        raw = json.loads(path.read_text(encoding="utf-8"))
+        raw = json.loads(text)
+        if raw.get("version") != MANIFEST_VERSION:
+            raise ValueError(
+                f"version {raw.get('version')!r}, expected "
+                f"{MANIFEST_VERSION} (make the study again)"
+            )
         return Study(**raw)
-    except (OSError, ValueError, TypeError) as e:
+    except (ValueError, TypeError, AttributeError) as e:
         raise InputError(f"{path}: not a study manifest: {e}") from None
