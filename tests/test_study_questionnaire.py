@@ -8,8 +8,9 @@ import pytest
 from study_browser import LaunchOrSkip
 
 import incapability.diagrams.studies.questionnaire as mut
+from incapability.diagrams.outputs.video import EncodeVideo
 from incapability.diagrams.studies import assignment
-from incapability.diagrams.studies.fill import FillQuestionnaire
+from incapability.diagrams.studies.fill import FillQuestionnaire, WatchVideos
 from incapability.diagrams.studies.participant import SimulateAnswers
 from incapability.models import InputError
 
@@ -24,8 +25,21 @@ def browser():
         yield b
 
 
+def WriteTinyVideos(folder, videos=VIDEOS):
+    """Half-second 32 × 32 H.264 clips at the videos' paths: the page's
+    questions open only once a clip has played to its end."""
+    for path in set(videos.values()):
+        EncodeVideo(
+            (np.full((32, 32, 3), 40 * k, np.uint8) for k in range(4)),
+            out=folder / path,
+            fps=8,
+            size=(32, 32),
+        )
+
+
 @pytest.fixture
 def page_path(tmp_path):
+    WriteTinyVideos(tmp_path)
     return mut.WriteStudy(tasks=TASKS, videos=VIDEOS, out_dir=tmp_path)
 
 
@@ -81,7 +95,7 @@ def _Order(browser, page_path, pid):
     items = page.locator('[data-name="goal_rank"] li').evaluate_all(
         "els => els.map(e => Number(e.dataset.item))"
     )
-    task = page.locator("section.block").get_attribute("data-task")
+    task = page.locator("section.goal").get_attribute("data-task")
     page.close()
     return task, tuple(items)
 
@@ -111,28 +125,40 @@ _FOCUSED = """() => {
     group: f ? f.dataset.name || '' : '',
     answered: f ? !!f.querySelector('input:checked') : false,
     first: li ? li === li.parentElement.firstElementChild : false,
+    ended: e.dataset ? e.dataset.ended || '' : '', value: e.value || '',
     end: !!document.querySelector('section.end')};
 }"""
 
 
 def test_every_question_answerable_with_the_keyboard_alone(browser, page_path):
-    """Only Tab, Space and Enter: Tab through the page, answer each Likert
+    """Only Tab, Space, Enter and letters: Tab through the page, play each
+    video with Space on it, type each open answer, answer each Likert
     group with Space, move each ranking's first entry down with Enter,
     submit with Enter, then download with Enter."""
     page = browser.new_page(accept_downloads=True)
     page.goto(f"{page_path.as_uri()}?pid=5")
+    page.keyboard.press("Tab")
+    page.keyboard.press("Tab")
+    page.keyboard.press("Enter")
     unlabelled = page.evaluate(
         "() => [...document.querySelectorAll('input,textarea')]"
         ".filter(e => !e.labels.length).length"
     )
     assert unlabelled == 0
     moved = 0
-    for _ in range(2000):
+    for _ in range(3000):
         page.keyboard.press("Tab")
         f = page.evaluate(_FOCUSED)
         if f["end"]:
             break
-        if f["type"] == "radio" and not f["answered"]:
+        if f["tag"] == "VIDEO" and f["ended"] == "0":
+            page.keyboard.press("Space")
+            page.wait_for_function(
+                "() => document.activeElement.dataset.ended === '1'"
+            )
+        elif f["tag"] == "TEXTAREA" and not f["value"]:
+            page.keyboard.type("the cup")
+        elif f["type"] == "radio" and not f["answered"]:
             page.keyboard.press("Space")
         elif "down" in f["cls"] and f["first"]:
             page.keyboard.press("Enter")
@@ -160,7 +186,10 @@ def test_every_question_answerable_with_the_keyboard_alone(browser, page_path):
     text = open(info.value.path(), encoding="utf-8").read()
     rows = text.splitlines()
     assert rows[0].split(",") == list(mut.CSV_COLUMNS)
-    assert sum(",perception," in r for r in rows) == len(TASKS) * 2 * 8
+    questions = collections.Counter(r.split(",")[5] for r in rows[1:])
+    assert questions["perception"] == len(TASKS) * 2 * 8
+    # Both attention checks of each task were answered.
+    assert questions["attention"] == len(TASKS) * 2
     page.close()
 
 
@@ -189,6 +218,7 @@ class _Recorder(http.server.BaseHTTPRequestHandler):
 def test_csv_has_the_documented_columns_and_is_posted(browser, tmp_path):
     server = http.server.HTTPServer(("127.0.0.1", 0), _Recorder)
     threading.Thread(target=server.serve_forever, daemon=True).start()
+    WriteTinyVideos(tmp_path)
     try:
         page_path = mut.WriteStudy(
             tasks=TASKS,
@@ -250,3 +280,134 @@ def test_csv_has_the_documented_columns_and_is_posted(browser, tmp_path):
             if r["task"] == task and r["question"] == "goal_text"
         )
         assert text_row["value"] == a.goal_text
+
+
+def _Start(browser, page_path, pid, query=""):
+    page = browser.new_page()
+    page.goto(f"{page_path.as_uri()}?pid={pid}{query}")
+    page.locator("section.intro button.next").click()
+    page.locator("section.goal").wait_for()
+    return page
+
+
+def _Error(page):
+    return page.locator("section .error").text_content()
+
+
+def test_intro_counts_every_video(browser, page_path):
+    page = browser.new_page()
+    page.goto(page_path.as_uri())
+    text = page.locator("#intro-count").text_content()
+    # Per task the video of the condition seen, then the other robot's.
+    assert text.startswith("You will watch 4 short videos of a robot (2 ")
+    page.close()
+
+
+def test_cause_block_absent_until_the_goal_block_is_answered(
+    browser, page_path
+):
+    study = mut.LoadStudy(page_path.parent)
+    page = _Start(browser, page_path, "2")
+    causes = [c for q in study.questions.values() for c in q["causes"]]
+
+    def CausesInPage():
+        # The page's elements (the study's JSON is data in a script, not
+        # shown): no cause control and no cause statement.
+        html = page.locator("#app").inner_html()
+        shown = page.evaluate("document.body.innerText")
+        controls = page.locator('[data-name^="cause"], section.cause')
+        return [c for c in causes if c in html or c in shown] + (
+            ["a cause control"] if controls.count() else []
+        )
+
+    assert CausesInPage() == []
+    page.locator("section.goal button.next").click()
+    assert page.locator("section.goal").count() == 1
+    assert CausesInPage() == []
+    page.close()
+
+
+def test_questions_disabled_until_the_video_has_ended(browser, page_path):
+    page = _Start(browser, page_path, "4")
+    section = page.locator("section.goal")
+    inputs = section.locator("fieldset.questions input, textarea, .keep")
+    n = inputs.count()
+    assert n > 10
+    assert all(inputs.nth(i).is_disabled() for i in range(n))
+    page.locator("section.goal button.next").click()
+    assert "watch the video" in _Error(page)
+    WatchVideos(section)
+    assert not any(inputs.nth(i).is_disabled() for i in range(n))
+    page.close()
+
+
+def _AnswerAllButTheRanking(page, section, kind):
+    WatchVideos(section)
+    section.locator("textarea").fill("something")
+    for f in section.locator("fieldset.likert").all():
+        f.locator('input[value="3"]').check()
+
+
+def test_untouched_ranking_is_refused(browser, page_path):
+    page = _Start(browser, page_path, "6")
+    section = page.locator("section.goal")
+    _AnswerAllButTheRanking(page, section, "goal")
+    section.locator("button.next").click()
+    assert "in order" in _Error(page)
+    assert page.locator("section.goal").count() == 1
+    # Keeping the order shown is an answer, and it is what the CSV holds.
+    shown = section.locator('[data-name="goal_rank"] li').evaluate_all(
+        "els => els.map(e => Number(e.dataset.item))"
+    )
+    section.locator("button.keep").click()
+    section.locator("button.next").click()
+    page.locator("section.cause").wait_for()
+    rows = page.evaluate("studyCsv()").splitlines()
+    ranks = [r.split(",") for r in rows if ",goal_rank," in r]
+    ranked = sorted(ranks, key=lambda r: int(r[9]))
+    assert [int(r[6]) for r in ranked] == shown
+    page.close()
+
+
+def test_a_reload_keeps_the_answers(browser, page_path):
+    page = _Start(browser, page_path, "8")
+    section = page.locator("section.goal")
+    WatchVideos(section)
+    section.locator("textarea").fill("it wanted the cup")
+    first = section.locator("fieldset.likert").first
+    first.locator('input[value="4"]').check()
+    item = first.get_attribute("data-item")
+    page.reload()
+    section = page.locator("section.goal")
+    section.wait_for()
+    # The draft is back and the video need not be watched again.
+    assert section.locator("textarea").input_value() == "it wanted the cup"
+    again = section.locator(f'fieldset.likert[data-item="{item}"]')
+    assert again.locator('input[value="4"]').is_checked()
+    assert not section.locator("fieldset.questions").evaluate("g => g.disabled")
+    _AnswerAllButTheRanking(page, section, "goal")
+    section.locator("button.keep").click()
+    section.locator("button.next").click()
+    page.locator("section.cause").wait_for()
+    before = page.evaluate("studyCsv()")
+    # A reload stays on the cause screen (no way back) with every answer.
+    page.goto(page_path.as_uri())
+    page.locator("section.cause").wait_for()
+    assert page.evaluate("studyCsv()") == before
+    assert before.count(",goal_rating,") == 4
+    page.close()
+
+
+def test_prolific_parameters_are_recorded(browser, page_path):
+    page = _Start(
+        browser,
+        page_path,
+        "5f0a",
+        "&PROLIFIC_PID=5f0a&STUDY_ID=s123&SESSION_ID=x9",
+    )
+    rows = page.evaluate("studyCsv()").splitlines()
+    meta = {r.split(",")[7]: r.split(",")[9] for r in rows if ",meta," in r}
+    assert meta["prolific_pid"] == "5f0a"
+    assert meta["study_id"] == "s123"
+    assert meta["session_id"] == "x9"
+    page.close()

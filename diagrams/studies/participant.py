@@ -122,13 +122,15 @@ def SimulateAnswers(
         r = base + options.noise * rng.normal(size=len(base))
         perception[c] = [int(v) for v in np.clip(np.rint(r), 1, 5)]
     goal_ranking = _Ranking(goal_w, options.noise, rng)
+    cause_ranking = _Ranking(cause_w, options.noise, rng)
     top = CANDIDATES[task][goal_ranking[0]].statement
     return Answers(
         goal_ranking=goal_ranking,
-        cause_ranking=_Ranking(cause_w, options.noise, rng),
+        cause_ranking=cause_ranking,
         goal_ratings=_Ratings(goal_w, options.noise, rng),
         cause_ratings=_Ratings(cause_w, options.noise, rng),
         perception=perception,
         # A comma and quotes exercise the CSV's quoting.
         goal_text=f'"{top}", I think',
+        cause_text=questions.causes[cause_ranking[0]],
     )
