@@ -45,6 +45,9 @@ def _Rows():
                 t_answered="2026-01-01T00:01:00Z",
             )
             rows.append(
+                base | dict(question="video_ended", item_index="", value=1)
+            )
+            rows.append(
                 base | dict(question="goal_rank", item_index=0, value=goal)
             )
             rows.append(
@@ -124,7 +127,7 @@ def test_intervals_bracket_the_estimates(results):
 
 
 def test_p_values_equal_scipy(results):
-    tests = {c.measure: c for c in results.comparisons}
+    tests = {c.measure: c for c in results.comparisons if "ANOVA" not in c.test}
     a, b = FIXTURE["attempt"], FIXTURE["repeated_failure"]
     expected = stats.mannwhitneyu(
         [r[0] for r in a], [r[0] for r in b], alternative="two-sided"
@@ -139,7 +142,7 @@ def test_p_values_equal_scipy(results):
     assert tests["goal_top1"].p_value == pytest.approx(expected.pvalue)
     # Pairs (attempt robot, repeated-failure robot) of each participant.
     pairs = [(r[3], r[4]) for r in a] + [(r[4], r[3]) for r in b]
-    expected = stats.wilcoxon([x for x, _ in pairs], [y for _, y in pairs])
+    expected = stats.wilcoxon([x - y for x, y in pairs])
     assert tests["perception:goal_easy"].p_value == pytest.approx(
         expected.pvalue
     )
@@ -159,15 +162,20 @@ def test_bad_files_name_file_and_line(tmp_path):
     )
     with pytest.raises(InputError, match=r"x\.csv:1: missing columns value"):
         mut.AnalyzeResponses(path)
-    rows[2]["value"] = "seven"
+    rows[3]["value"] = "seven"
     path = _Write(tmp_path / "y.csv", rows)
-    with pytest.raises(InputError, match=r"y\.csv:4: column 'value'"):
+    with pytest.raises(InputError, match=r"y\.csv:5: column 'value'"):
         mut.AnalyzeResponses(path)
-    rows[2]["value"] = 1
-    rows[3]["value"] = 7
+    rows[3]["value"] = 1
+    rows[4]["value"] = 7
     path = _Write(tmp_path / "z.csv", rows)
-    with pytest.raises(InputError, match=r"z\.csv:5: .*outside \[1, 5\]"):
+    with pytest.raises(InputError, match=r"z\.csv:6: .*outside \[1, 5\]"):
         mut.AnalyzeResponses(path)
+    # Not UTF-8: the shared reader names the file and the line.
+    text = _Write(tmp_path / "u.csv", rows[:3]).read_bytes()
+    (tmp_path / "u.csv").write_bytes(text + b"p,0,lift,\xff\xfe\n")
+    with pytest.raises(InputError, match=r"u\.csv: line 5: .* not UTF-8"):
+        mut.AnalyzeResponses(tmp_path / "u.csv")
 
 
 def test_write_results(results, tmp_path):
@@ -178,3 +186,130 @@ def test_write_results(results, tmp_path):
     assert "75 % [" in md and "Fisher exact" in md
     assert paths["png"].read_bytes()[:4] == b"\x89PNG"
     assert "goal_rank,attempt,1.25" in paths["csv"].read_text()
+
+
+def test_anova_equals_hand_computation(results):
+    """One task: the between-subjects ANOVA is the one-way ANOVA, and the
+    repeated-measures ANOVA of two robots is the paired t test squared."""
+    tests = {(c.measure, c.test): c for c in results.comparisons}
+    a, b = FIXTURE["attempt"], FIXTURE["repeated_failure"]
+    anova = tests["goal_rank", "ANOVA"]
+    expected = stats.f_oneway([r[0] for r in a], [r[0] for r in b])
+    assert anova.statistic == pytest.approx(expected.statistic)
+    assert anova.p_value == pytest.approx(expected.pvalue)
+    assert anova.df == (1, 6)
+    f = expected.statistic
+    assert anova.effect == pytest.approx(f / (f + 6))
+    assert anova.effect_low <= anova.effect <= anova.effect_high
+    mine = [r[3] for r in a] + [r[4] for r in b]
+    theirs = [r[4] for r in a] + [r[3] for r in b]
+    t = stats.ttest_rel(mine, theirs)
+    rm = tests["perception:goal_easy", "repeated-measures ANOVA"]
+    assert rm.statistic == pytest.approx(t.statistic**2)
+    assert rm.p_value == pytest.approx(t.pvalue)
+    mwu = tests["goal_rank", "Mann-Whitney U"]
+    u = stats.mannwhitneyu([r[0] for r in a], [r[0] for r in b]).statistic
+    assert mwu.effect == pytest.approx(2 * u / 16 - 1)
+
+
+def _Swapped(rows):
+    """The same answers with the other condition's participants first."""
+    return [r for r in rows if r["condition"] == "repeated_failure"] + [
+        r for r in rows if r["condition"] == "attempt"
+    ]
+
+
+def _Cells(line):
+    return [c.strip() for c in line.strip().strip("|").split("|")]
+
+
+def test_same_table_and_figure_whichever_condition_comes_first(tmp_path):
+    rows = _Rows()
+    for name, order in (("one", rows), ("two", _Swapped(rows))):
+        (tmp_path / name).mkdir()
+        _Write(tmp_path / name / "a.csv", order)
+    outs = []
+    for name in ("one", "two"):
+        r = mut.AnalyzeResponses(tmp_path / name, seed=1, n_resamples=200)
+        assert r.conditions == ["attempt", "repeated_failure"]
+        outs.append(WriteResults(r, tmp_path / f"out_{name}"))
+    for kind in ("markdown", "csv", "png"):
+        assert outs[0][kind].read_bytes() == outs[1][kind].read_bytes(), kind
+    md = outs[0]["markdown"].read_text()
+    head = next(
+        line for line in md.splitlines() if line.startswith("| measure")
+    )
+    assert _Cells(head)[1:5] == [
+        "attempt",
+        "paper (attempt)",
+        "repeated_failure",
+        "paper (repeated failure)",
+    ]
+    top1 = next(line for line in md.splitlines() if "ranked first" in line)
+    cells = _Cells(top1)
+    assert cells[1].startswith("75 %") and cells[2] == "95 %"
+    assert cells[3].startswith("25 %") and cells[4].startswith("60 %")
+
+
+def test_names_of_the_paper_conditions():
+    assert mut.PaperValue("goal_rank", "expressive") == 1.05
+    assert mut.PaperValue("goal_rank", "repeated-failure") == 1.65
+    assert mut.PaperValue("goal_rank", "other") is None
+    assert mut.CanonicalOrder(["repeated-failure", "zzz", "expressive"]) == [
+        "expressive",
+        "repeated-failure",
+        "zzz",
+    ]
+
+
+def test_exclusions_are_applied_and_counted(tmp_path):
+    rows = _Rows()
+    first = rows[0]["pid"]
+    # One participant fails the attention check, another did not watch.
+    rows.append(
+        rows[0]
+        | dict(question="attention", item="cause", item_index=2, value=4)
+    )
+    unwatched = next(r["pid"] for r in rows if r["pid"] != first)
+    rows = [
+        r
+        for r in rows
+        if not (r["pid"] == unwatched and r["question"] == "video_ended")
+    ]
+    _Write(tmp_path / "a.csv", rows)
+    r = mut.AnalyzeResponses(tmp_path, n_resamples=100)
+    assert r.num_participants == 6
+    assert list(r.excluded.values()) == [1, 1]
+    md = WriteResults(r, tmp_path / "out")["markdown"].read_text()
+    assert "1 participants who failed an attention check" in md
+
+
+def test_small_samples_are_warned_about(results):
+    assert len(results.warnings) == 2
+    assert "need" in results.warnings[0]
+
+
+def test_keyword_coding_and_kappa(tmp_path):
+    assert mut.KeywordCode("It tried lifting the cup", [("lift",), ("cup",)])
+    assert not mut.KeywordCode("It pushed the cup", [("lift",), ("cup",)])
+    assert mut.KeywordCode("to pick up a Cup", [("lift", "pick up"), ("cup",)])
+    assert mut.CohensKappa([1, 0, 1, 0], [1, 0, 1, 0]) == 1.0
+    # p_o = 3/4, p_e = 1/2: kappa = 1/2.
+    assert mut.CohensKappa([1, 1, 0, 0], [1, 0, 0, 0]) == pytest.approx(0.5)
+    rows = _Rows()
+    for row in rows:
+        if row["question"] == "goal_text":
+            row["value"] = (
+                "lift the cup" if row["condition"] == "attempt" else "push"
+            )
+    _Write(tmp_path / "a.csv", rows)
+    codes = tmp_path.parent / f"{tmp_path.name}_codes.csv"
+    pids = sorted({r["pid"] for r in rows})
+    codes.write_text(
+        "pid,task,question,code\n"
+        + "".join(f"{p},lift,goal_text,{int(p[0] == 'a')}\n" for p in pids)
+    )
+    r = mut.AnalyzeResponses(tmp_path, n_resamples=100, second_coder=codes)
+    assert r.estimates["goal_text"]["attempt"].mean == 1.0
+    assert r.estimates["goal_text"]["repeated_failure"].mean == 0.0
+    assert r.kappa["goal_text"] == (1.0, 8)
