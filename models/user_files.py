@@ -18,7 +18,7 @@ def DecodeUserBytes(
     except UnicodeDecodeError as e:
         line = data[: e.start].count(b"\n") + 1
         raise error(
-            f"{where}: line {line}: byte {e.start} is not UTF-8 (a {kind} "
+            f"{where}: line {line}: byte {e.start} is not UTF-8 (the {kind} "
             "must be UTF-8 text)"
         ) from None
 

@@ -120,7 +120,11 @@ def FillQuestionnaire(
     answer: Callable[[str, str, list[str]], Answers],
     timeout_ms: float = 30_000,
     url: str | None = None,
-) -> str:
+    query: str = "",
+    setup: Callable | None = None,
+    download: bool = True,
+    leaves_to: str | None = None,
+) -> str | int:
     """Fills ``page_path`` (an index.html) as participant ``pid``; returns
     the CSV that the page offers for download.
 
@@ -132,14 +136,23 @@ def FillQuestionnaire(
             per task, on its goal screen.
         timeout_ms: per-step timeout.
         url: the page's address instead of ``page_path``'s file:// one
-            (``study serve``); ``?pid=`` is appended.
+            (``study serve``); ``?pid=`` and ``query`` are appended.
+        query: more URL parameters ("&PROLIFIC_PID=…").
+        setup: called with the Playwright page before it is opened (to
+            route requests).
+        download: return the downloaded CSV; False (a served page): wait
+            for the page's POST of the answers and return its HTTP status
+            (then, if ``leaves_to`` is given, for the page to go there).
+        leaves_to: the completion URL the page should go to.
     """
     base = url or Path(page_path).resolve().as_uri()
     context = browser.new_context(accept_downloads=True)
     page = context.new_page()
     page.set_default_timeout(timeout_ms)
+    if setup:
+        setup(page)
     try:
-        page.goto(f"{base}?pid={pid}")
+        page.goto(f"{base}?pid={pid}{query}")
         _Submit(page.locator("section.intro"), page)
         a = None
         while True:
@@ -191,6 +204,18 @@ def FillQuestionnaire(
                     item = int(f.get_attribute("data-item"))
                     _Rate(f, a.perception[robot][item], page)
                 _Attention(section, page, a.attentive)
+                last = (
+                    page.evaluate("pid => studyAssign(pid).blocks.length", pid)
+                    == 1 + int(screen) // 3
+                )
+                if last and not download:
+                    with page.expect_response(
+                        lambda r: r.request.method == "POST"
+                    ) as posted:
+                        _Submit(section, page)
+                    if leaves_to:
+                        page.wait_for_url(leaves_to)
+                    return posted.value.status
                 _Submit(section, page)
             page.wait_for_function(
                 "s => document.body.dataset.screen !== s", arg=screen
