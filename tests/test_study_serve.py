@@ -44,7 +44,12 @@ def _Post(server, body: bytes, headers=None):
     host, port = server.server_address[:2]
     c = http.client.HTTPConnection(host, port, timeout=10)
     try:
-        c.request("POST", "/submit", body=body, headers=headers or {})
+        try:
+            c.request("POST", "/submit", body=body, headers=headers or {})
+        except (BrokenPipeError, ConnectionResetError):
+            # The server answered (413) and closed before the body was
+            # sent; its answer is still in the socket.
+            pass
         r = c.getresponse()
         return r.status, r.read()
     finally:
@@ -103,8 +108,18 @@ def test_refused_submissions_write_nothing(served):
     folder, _ = served
     study = LoadStudy(folder)
     good = AnswersCsv(study, "p2")
-    big = good + "," * (mut.MAX_BODY + 1 - len(good))
-    _Refused(served, big.encode(), 413)
+    # Oversized: refused on its Content-Length, before the body is read.
+    folder, server = served
+    host, port = server.server_address[:2]
+    with socket.create_connection((host, port), timeout=5) as s:
+        s.sendall(
+            b"POST /submit HTTP/1.1\r\nHost: x\r\nContent-Length: "
+            + str(mut.MAX_BODY + 1).encode()
+            + b"\r\n\r\n"
+            + good.encode()
+        )
+        assert b" 413 " in s.recv(200).split(b"\r\n")[0]
+    assert not (folder / "answers").exists()
     assert "not UTF-8" in _Refused(served, b"pid\n\xff\xfe\n", 400)
     assert "missing columns" in _Refused(served, b"just text", 400)
     lines = good.splitlines()
@@ -130,8 +145,6 @@ def test_refused_submissions_write_nothing(served):
     swapped = out.getvalue()
     assert "assigns" in _Refused(served, swapped.encode(), 400)
     # No length: refused before anything is read.
-    folder, server = served
-    host, port = server.server_address[:2]
     with socket.create_connection((host, port), timeout=5) as s:
         s.sendall(b"POST /submit HTTP/1.1\r\nHost: x\r\n\r\n")
         assert b" 411 " in s.recv(200).split(b"\r\n")[0]
