@@ -40,6 +40,7 @@ NUMERIC = [
     (["video", "lift", "--out", "x.mp4"], "--repetitions"),
     (["study", "make", "--out", "s"], "--fps"),
     (["study", "analyze", "r.csv", "--out", "s"], "--seed"),
+    (["study", "serve", "s"], "--port"),
     (["bench", "generate", "--out", "b"], "--n"),
     (["bench", "generate", "--out", "b"], "--seed"),
     (["bench", "run", "b"], "--workers"),

@@ -1,5 +1,9 @@
 """``incapability study``: make a user study's stimuli and questionnaire,
-or analyze its answers."""
+serve it and collect the answers, or analyze them.
+
+Lists (``--tasks``, ``--conditions``) are written the same way: names
+separated by spaces (commas work too).
+"""
 
 from pathlib import Path
 
@@ -10,7 +14,13 @@ from incapability.diagrams.cli.options import (
     Bounded,
     Size,
 )
+from incapability.models import InputError
 from incapability.models.scenario import BuiltinTaskNames
+
+
+def _List(values) -> list[str]:
+    """Space- or comma-separated names, in order, without empties."""
+    return [v.strip() for value in values for v in value.split(",") if v]
 
 
 def Add(parser):
@@ -23,21 +33,67 @@ def Add(parser):
     )
     q.add_argument(
         "--conditions",
-        default="expressive,repeated-failure",
-        help="comma-separated, of expressive and repeated-failure "
+        nargs="+",
+        default=["expressive", "repeated-failure"],
+        help="of expressive and repeated-failure, separated by spaces "
         "(default: both; the first is the paper's attempt)",
     )
     q.add_argument("--out", required=True, help="output directory")
     q.add_argument(
-        "--post-url", default=None, help="also POST the answers there"
+        "--aids",
+        action="store_true",
+        help="draw the x_f/x_d markers and phase captions into the videos "
+        "(for a pilot; the paper's participants saw the robot only)",
     )
     AddVideoOptions(q)
     AddRobotOption(q)
+    q = study.add_parser(
+        "serve",
+        help="serve a study's page and store each participant's answers",
+    )
+    q.add_argument("folder", help="a folder made by `study make`")
+    q.add_argument(
+        "--host",
+        default="127.0.0.1",
+        help="address to listen on (default 127.0.0.1: this machine only; "
+        "0.0.0.0 exposes it to the network)",
+    )
+    q.add_argument(
+        "--port",
+        type=Bounded(int, 0, 65535),
+        default=8000,
+        help="TCP port (0: any free port)",
+    )
+    q.add_argument(
+        "--answers",
+        default=None,
+        help="folder of the answers files (default: FOLDER/answers)",
+    )
+    q.add_argument(
+        "--completion-url",
+        default=None,
+        help="where the end page sends a participant whose answers were "
+        "stored, e.g. Prolific's https://app.prolific.com/submissions/"
+        "complete?cc=CODE",
+    )
     q = study.add_parser(
         "analyze", help="the paper-style results of downloaded answers"
     )
     q.add_argument("responses", nargs="+", help="CSV files or folders")
     q.add_argument("--out", required=True, help="output directory")
+    q.add_argument(
+        "--conditions",
+        nargs="+",
+        default=None,
+        help="their order, separated by spaces (default: the paper's "
+        "attempt, its repeated failure, then the others by name)",
+    )
+    q.add_argument(
+        "--second-coder",
+        default=None,
+        help="a CSV (pid, task, question, code) of a second coder's codes "
+        "of the open-ended answers: Cohen's kappa is reported",
+    )
     q.add_argument(
         "--seed",
         type=Bounded(int, 0, 2**32 - 1),
@@ -47,28 +103,69 @@ def Add(parser):
 
 
 def Run(args) -> int:
-    return {"make": _Make, "analyze": _Analyze}[args.study_command](args)
+    return {"make": _Make, "serve": _Serve, "analyze": _Analyze}[
+        args.study_command
+    ](args)
 
 
 def _Make(args) -> int:
     from incapability.diagrams.outputs.io import WrittenTogether
+    from incapability.diagrams.studies.design import DesignText
     from incapability.diagrams.studies.materials import MakeStudyMaterials
 
+    tasks, conditions = _List(args.tasks), _List(args.conditions)
+    print(DesignText(tasks=tasks, conditions=conditions), flush=True)
     with WrittenTogether():
         page = MakeStudyMaterials(
-            tasks=args.tasks,
-            conditions=[c.strip() for c in args.conditions.split(",") if c],
+            tasks=tasks,
+            conditions=conditions,
             out=Path(args.out),
             robot=args.robot,
             fps=args.fps,
             size=Size(args.size),
-            post_url=args.post_url,
+            aids=args.aids,
             progress=lambda message: print(message, flush=True),
         )
         print(
-            f"wrote {page}; open it in a browser, add ?pid=1 for participant 1"
+            f"wrote {page} (videos {'with' if args.aids else 'without'} "
+            "aids); open it in a browser (add ?pid=1 for participant 1), "
+            f"or collect answers with `incapability study serve {args.out}`"
         )
         return 0
+
+
+def _Serve(args) -> int:
+    from incapability.diagrams.studies.serve import MakeServer, ServeOptions
+
+    url = args.completion_url
+    if url is not None and not url.startswith(("https://", "http://")):
+        raise InputError(f"--completion-url {url!r}: expected an http(s) URL")
+    try:
+        server = MakeServer(
+            Path(args.folder),
+            ServeOptions(
+                host=args.host,
+                port=args.port,
+                answers=Path(args.answers) if args.answers else None,
+                completion_url=url,
+            ),
+        )
+    except OSError as e:
+        raise InputError(
+            f"cannot listen on {args.host}:{args.port}: {e.strerror}"
+        ) from None
+    host, port = server.server_address[:2]
+    print(
+        f"serving http://{host}:{port}/ (answers to "
+        f"{Path(args.answers or Path(args.folder) / 'answers')}); "
+        "Ctrl-C stops",
+        flush=True,
+    )
+    try:
+        server.serve_forever()
+    finally:
+        server.server_close()
+    return 0
 
 
 def _Analyze(args) -> int:
@@ -76,8 +173,13 @@ def _Analyze(args) -> int:
     from incapability.diagrams.studies.results import WriteResults
 
     results = AnalyzeResponses(
-        [Path(r) for r in args.responses], seed=args.seed
+        [Path(r) for r in args.responses],
+        conditions=_List(args.conditions) if args.conditions else None,
+        seed=args.seed,
+        second_coder=Path(args.second_coder) if args.second_coder else None,
     )
+    for w in results.warnings:
+        print(f"warning: {w}")
     for path in WriteResults(results, Path(args.out)).values():
         print(f"wrote {path}")
     print((Path(args.out) / "RESULTS.md").read_text())

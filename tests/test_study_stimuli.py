@@ -1,0 +1,188 @@
+"""The study's stimuli as the paper's participants saw them: the robot
+and the scene only. Checked on decoded video frames of `study make`'s
+default output for the five tasks; then simulated participants who read
+what the videos show are fooled the way a person can be: with the aids
+off the expressive attempt conveys the goal better than the repeated
+failure, with the aids on both are at the ceiling."""
+
+import json
+
+import av
+import numpy as np
+import pytest
+from study_browser import LaunchOrSkip
+
+from incapability.diagrams.outputs.video import RenderRunVideo
+from incapability.diagrams.studies.analysis import AnalyzeResponses
+from incapability.diagrams.studies.fill import FillQuestionnaire
+from incapability.diagrams.studies.materials import MakeStudyMaterials
+from incapability.diagrams.studies.participant import (
+    MARKER_RGB,
+    MarkerPixels,
+    ParticipantOptions,
+    SimulateAnswers,
+    VideoEvidence,
+)
+from incapability.diagrams.studies.questionnaire import LoadStudy
+from incapability.models.scenario import BuiltinTaskNames, LoadScenario
+
+CONDITIONS = ["expressive", "repeated-failure"]
+# Smoke size: big enough for a 3-pixel marker disc and a caption box.
+SIZE, FPS = (128, 80), 3.0
+# The caption's box colour (outputs/video.py) and its tolerance.
+CAPTION_RGB, CAPTION_TOLERANCE = (20, 20, 20), 25
+
+
+def _Frames(path):
+    with av.open(str(path)) as video:
+        return [f.to_ndarray(format="rgb24") for f in video.decode(video=0)]
+
+
+def CaptionPixels(frame) -> int:
+    """Pixels of the caption box colour in the top-left corner, where the
+    captions are drawn."""
+    h, w = frame.shape[:2]
+    corner = frame[: h // 4, : w // 2].astype(int)
+    near = np.abs(corner - np.asarray(CAPTION_RGB)).max(axis=-1)
+    return int((near < CAPTION_TOLERANCE).sum())
+
+
+def AidPixels(frames) -> dict:
+    """Per aid, the largest number of its pixels in any frame."""
+    out = {
+        k: max(len(MarkerPixels(f, rgb)) for f in frames)
+        for k, rgb in MARKER_RGB.items()
+    }
+    out["caption"] = max(CaptionPixels(f) for f in frames)
+    return out
+
+
+@pytest.fixture(scope="module")
+def stimuli(tmp_path_factory):
+    """`study make`'s default stimuli of the five tasks, and the same runs
+    rendered with the aids on (from the logs: the same motion)."""
+    out = tmp_path_factory.mktemp("study")
+    tasks = BuiltinTaskNames()
+    MakeStudyMaterials(
+        tasks=tasks, conditions=CONDITIONS, out=out, fps=FPS, size=SIZE
+    )
+    videos = {}
+    for task in tasks:
+        scenario = LoadScenario(task)
+        for c in CONDITIONS:
+            log = json.loads((out / "logs" / f"{task}_{c}.json").read_text())
+            aided = RenderRunVideo(
+                log=log,
+                scenario=scenario,
+                out=out / "aided" / f"{task}_{c}.mp4",
+                fps=FPS,
+                size=SIZE,
+            )
+            videos[task, c] = dict(
+                log=log,
+                scenario=scenario,
+                plain=_Frames(out / "videos" / f"{task}_{c}.mp4"),
+                aided=_Frames(aided),
+            )
+    return out, videos
+
+
+@pytest.mark.slow
+def test_default_study_videos_have_no_marker_or_caption_pixel(stimuli):
+    out, videos = stimuli
+    assert LoadStudy(out).aids is False
+    for key, v in videos.items():
+        assert AidPixels(v["plain"]) == dict(x_f=0, x_d=0, caption=0), key
+        # The check can fail: the same run with the aids shows them all.
+        aided = AidPixels(v["aided"])
+        assert min(aided.values()) >= 3, (key, aided)
+
+
+def _TopOne(videos, kind):
+    """Per condition, the share of tasks whose noiseless simulated
+    participant ranks the correct goal first from what the video shows."""
+    options = ParticipantOptions(noise=0.0)
+    top = {c: [] for c in CONDITIONS}
+    for (task, c), v in videos.items():
+        evidence = {
+            cc: VideoEvidence(
+                task=task,
+                log=videos[task, cc]["log"],
+                scenario=v["scenario"],
+                frames=videos[task, cc][kind],
+                weight=options.marker_weight,
+            )
+            for cc in CONDITIONS
+        }
+        a = SimulateAnswers(
+            task=task,
+            condition=c,
+            displacements={k: e["displacements"] for k, e in evidence.items()},
+            marker_scores={k: e["marker_scores"] for k, e in evidence.items()},
+            rated_conditions=CONDITIONS,
+            seed=0,
+            options=options,
+        )
+        top[c].append(a.goal_ranking[0] == 0)
+    return {c: float(np.mean(v)) for c, v in top.items()}
+
+
+@pytest.mark.slow
+def test_participants_reading_the_video_are_fooled_only_without_aids(stimuli):
+    _, videos = stimuli
+    plain = _TopOne(videos, "plain")
+    aided = _TopOne(videos, "aided")
+    assert plain["expressive"] > plain["repeated-failure"], plain
+    assert aided == {"expressive": 1.0, "repeated-failure": 1.0}, aided
+
+
+@pytest.mark.slow
+def test_end_to_end_in_chromium_on_the_default_stimuli(stimuli, tmp_path):
+    """Two participants (conditions alternate over ids and tasks, so every
+    task is seen in both conditions) fill the real page in Chromium,
+    answering from the videos; the analysis equals their answers."""
+    out, videos = stimuli
+    options = ParticipantOptions(noise=0.0)
+    given = {}
+    with LaunchOrSkip() as browser:
+        for pid in ("0", "1"):
+
+            def Answer(task, condition, rated, pid=pid):
+                evidence = {
+                    c: VideoEvidence(
+                        task=task,
+                        log=videos[task, c]["log"],
+                        scenario=videos[task, c]["scenario"],
+                        frames=videos[task, c]["plain"],
+                        weight=options.marker_weight,
+                    )
+                    for c in rated
+                }
+                a = SimulateAnswers(
+                    task=task,
+                    condition=condition,
+                    displacements={
+                        c: e["displacements"] for c, e in evidence.items()
+                    },
+                    rated_conditions=rated,
+                    seed=int(pid),
+                    options=options,
+                )
+                given[pid, task] = (condition, a)
+                return a
+
+            text = FillQuestionnaire(
+                browser=browser,
+                page_path=out / "index.html",
+                pid=pid,
+                answer=Answer,
+            )
+            (tmp_path / f"{pid}.csv").write_text(text, encoding="utf-8")
+    assert {c for c, _ in given.values()} == set(CONDITIONS)
+    results = AnalyzeResponses(tmp_path, n_resamples=100)
+    assert results.num_blocks == 2 * len(BuiltinTaskNames())
+    for c in CONDITIONS:
+        mine = [a.goal_ranking[0] == 0 for cc, a in given.values() if cc == c]
+        assert results.estimates["goal_top1"][c].mean == pytest.approx(
+            np.mean(mine)
+        )
