@@ -1,5 +1,6 @@
 """Hostile input, generated (Hypothesis): mutated scenario YAML, robot
-YAML, scene SDFormat, reaction options, simulate logs and command lines.
+YAML, scene SDFormat, reaction options, simulate logs, study answers CSVs
+(``study analyze``), POST bodies to ``study serve`` and command lines.
 
 Each case runs one real command in-process (``main(argv)``) in a fresh
 folder and must end with exit 0 or 2 (or, for ``plan``, 1 with a printed
@@ -7,7 +8,8 @@ failed status: the command ran and found no plan), never an exception,
 never longer than ``CASE_TIMEOUT_S``, and never a file outside the
 command's output folder or a temporary file left beside an output.
 
-Every run tries ``EXAMPLES`` cases per kind (six kinds: 240 by default);
+Every run tries ``EXAMPLES`` cases per kind (eight kinds: 320 by
+default);
 ``INCAPABILITY_FUZZ_EXAMPLES=2000`` tries more, and
 ``INCAPABILITY_FUZZ_SEED`` draws other cases (the default is fixed so that
 CI is repeatable).
@@ -422,6 +424,129 @@ def test_mutated_simulate_log(tmp_path_factory, lift_log, data):
 
 
 # ---------------------------------------------------------------------------
+# The study's answers: mutated CSVs for `study analyze`, and mutated POST
+# bodies for `study serve`'s endpoint.
+
+_STUDY_TASKS = ["lift"]
+
+
+def _WriteStudyManifest(folder: Path):
+    from incapability.diagrams.studies.questionnaire import WriteStudy
+
+    videos = {
+        (t, c): f"videos/{t}_{c}.mp4"
+        for t in _STUDY_TASKS
+        for c in ("attempt", "repeated_failure")
+    }
+    WriteStudy(tasks=_STUDY_TASKS, videos=videos, out_dir=folder)
+
+
+def _ValidAnswers(folder: Path, pid: str) -> bytes:
+    from study_answers import AnswersCsv
+
+    from incapability.diagrams.studies.questionnaire import LoadStudy
+
+    return AnswersCsv(LoadStudy(folder), pid).encode()
+
+
+@st.composite
+def MutatedCsv(draw, data: bytes):
+    """A CSV with cells replaced by hostile values, lines dropped,
+    repeated or cut, and bytes that are not UTF-8."""
+    lines = data.split(b"\r\n")
+    for _ in range(draw(st.integers(1, 4))):
+        op = draw(st.sampled_from(["cell", "drop", "repeat", "cut", "bytes"]))
+        i = draw(st.integers(0, max(0, len(lines) - 1)))
+        if op == "cell" and lines:
+            cells = lines[i].split(b",")
+            j = draw(st.integers(0, max(0, len(cells) - 1)))
+            value = draw(HOSTILE)
+            cells[j] = (
+                value if isinstance(value, str) else json.dumps(value)
+            ).encode("utf-8", "surrogatepass")
+            lines[i] = b",".join(cells)
+        elif op == "drop" and lines:
+            del lines[i]
+        elif op == "repeat" and lines:
+            lines.insert(i, lines[i])
+        elif op == "cut" and lines:
+            lines[i] = lines[i][: draw(st.integers(0, len(lines[i])))]
+        else:
+            lines.insert(i, draw(st.binary(max_size=40)))
+    return b"\r\n".join(lines)
+
+
+@FUZZ
+@seed(SEED)
+@given(data=st.data())
+def test_mutated_answers_csv(tmp_path_factory, data):
+    work = _Folder(tmp_path_factory)
+    _WriteStudyManifest(work / "inputs" / "study")
+    good = _ValidAnswers(work / "inputs" / "study", "p1")
+    (work / "inputs" / "answers").mkdir()
+    (work / "inputs" / "answers" / "p1.csv").write_bytes(
+        data.draw(MutatedCsv(good))
+    )
+    Run(["study", "analyze", "inputs/answers", "--out", "out"], work)
+
+
+@pytest.fixture(scope="module")
+def study_server(tmp_path_factory):
+    """A served study whose answers go to work/out/answers."""
+    import threading
+
+    from incapability.diagrams.studies.serve import MakeServer, ServeOptions
+
+    work = _Folder(tmp_path_factory)
+    _WriteStudyManifest(work / "inputs" / "study")
+    server = MakeServer(
+        work / "inputs" / "study",
+        ServeOptions(port=0, answers=work / "out" / "answers"),
+    )
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    yield work, server
+    server.shutdown()
+    server.server_close()
+    thread.join()
+
+
+@FUZZ
+@seed(SEED)
+@given(data=st.data())
+def test_mutated_submissions_to_study_serve(study_server, data):
+    """Every answer is 201 (a valid one, stored) or a 4xx; nothing is
+    written but answers files, each a CSV that `study analyze` reads."""
+    import http.client
+
+    from incapability.diagrams.studies.analysis import ReadResponses
+
+    work, server = study_server
+    root = work.parent
+    pid = data.draw(st.sampled_from(["p1", "p2", "x" * 64]))
+    body = data.draw(MutatedCsv(_ValidAnswers(work / "inputs" / "study", pid)))
+    before = _Files(root)
+    c = http.client.HTTPConnection(*server.server_address[:2], timeout=10)
+    try:
+        c.request("POST", "/submit", body=body)
+        r = c.getresponse()
+        status = r.status
+        r.read()
+    finally:
+        c.close()
+    new = _Files(root) - before
+    assert status == 201 or 400 <= status < 500, status
+    if status == 201:
+        assert len(new) == 1, new
+        (path,) = new
+        assert path.parent == work / "out" / "answers"
+        assert path.suffix == ".csv" and not path.name.startswith(".")
+        ReadResponses(path)
+    else:
+        assert not new, (status, new)
+
+
+# ---------------------------------------------------------------------------
 # Command lines: every command, options with hostile values and paths.
 
 _PATHS = [
@@ -528,8 +653,8 @@ def test_command_lines(tmp_path_factory, argv):
 
 
 def test_the_fuzz_cases_add_up():
-    """Six generated kinds; at least 200 cases a run."""
-    assert 6 * EXAMPLES >= 200 or "INCAPABILITY_FUZZ_EXAMPLES" in os.environ
+    """Eight generated kinds; at least 200 cases a run."""
+    assert 8 * EXAMPLES >= 200 or "INCAPABILITY_FUZZ_EXAMPLES" in os.environ
 
 
 def test_runner_catches_what_it_claims(tmp_path_factory, monkeypatch):

@@ -5,6 +5,7 @@ observer."""
 import numpy as np
 import pytest
 from study_browser import LaunchOrSkip
+from test_study_questionnaire import WriteTinyVideos
 
 from incapability.diagrams.studies.analysis import AnalyzeResponses
 from incapability.diagrams.studies.fill import FillQuestionnaire
@@ -46,6 +47,7 @@ def _Seed(pid, task):
 
 def _Run(tmp_path, options):
     videos = {(t, c): f"{t}_{c}.mp4" for t in TASKS for c in CONDITIONS}
+    WriteTinyVideos(tmp_path / "study", videos)
     page = WriteStudy(tasks=TASKS, videos=videos, out_dir=tmp_path / "study")
     answers = {}
     with LaunchOrSkip() as browser:

@@ -40,7 +40,10 @@ def WriteTinyVideos(folder, videos=VIDEOS):
 @pytest.fixture
 def page_path(tmp_path):
     WriteTinyVideos(tmp_path)
-    return mut.WriteStudy(tasks=TASKS, videos=VIDEOS, out_dir=tmp_path)
+    # Every task per participant: the tests walk through several blocks.
+    return mut.WriteStudy(
+        tasks=TASKS, videos=VIDEOS, out_dir=tmp_path, every_task=True
+    )
 
 
 def test_williams_square_is_balanced():
@@ -57,12 +60,28 @@ def test_williams_square_is_balanced():
 
 
 def test_conditions_are_balanced_over_consecutive_ids():
-    study = mut.MakeStudy(tasks=TASKS, videos=VIDEOS)
+    study = mut.MakeStudy(tasks=TASKS, videos=VIDEOS, every_task=True)
     seen = collections.Counter()
     for k in range(4):
         for b in mut.StudyAssignment(study, str(k)).blocks:
             seen[b.task, b.condition] += 1
     assert set(seen.values()) == {2}
+
+
+def test_one_task_per_participant_fills_every_cell_once():
+    """The paper's design: n tasks × C conditions cells, each filled once
+    by n·C consecutive ids, whichever id the run starts at."""
+    tasks = ["lift", "push", "pull"]
+    videos = {(t, c): f"{t}_{c}.mp4" for t in tasks for c in CONDITIONS}
+    study = mut.MakeStudy(tasks=tasks, videos=videos)
+    assert study.every_task is False
+    for start in (0, 5, 1000):
+        seen = collections.Counter()
+        for k in range(start, start + 6):
+            (b,) = mut.StudyAssignment(study, str(k)).blocks
+            seen[b.task, b.condition] += 1
+            assert b.rated_conditions[0] == b.condition
+        assert seen == {(t, c): 1 for t in tasks for c in CONDITIONS}
 
 
 def test_bad_inputs():
@@ -107,7 +126,18 @@ def test_order_reproducible_and_differs_between_ids(browser, page_path):
     assert others - {first}
 
 
-def test_python_assignment_equals_page(browser, page_path):
+@pytest.mark.parametrize("every_task", [True, False])
+def test_python_assignment_equals_page(browser, tmp_path, every_task):
+    page_path = mut.WriteStudy(
+        tasks=["lift", "push", "pull"],
+        videos={
+            (t, c): f"{t}_{c}.mp4"
+            for t in ("lift", "push", "pull")
+            for c in CONDITIONS
+        },
+        out_dir=tmp_path,
+        every_task=every_task,
+    )
     study = mut.LoadStudy(page_path.parent)
     page = browser.new_page()
     page.goto(page_path.as_uri())
@@ -224,6 +254,7 @@ def test_csv_has_the_documented_columns_and_is_posted(browser, tmp_path):
             tasks=TASKS,
             videos=VIDEOS,
             out_dir=tmp_path,
+            every_task=True,
             post_url=f"http://127.0.0.1:{server.server_port}/answers",
         )
         given = {}
@@ -300,6 +331,13 @@ def test_intro_counts_every_video(browser, page_path):
     text = page.locator("#intro-count").text_content()
     # Per task the video of the condition seen, then the other robot's.
     assert text.startswith("You will watch 4 short videos of a robot (2 ")
+    # One task per participant (the paper's design): its two robots.
+    one = mut.WriteStudy(
+        tasks=TASKS, videos=VIDEOS, out_dir=page_path.parent / "one"
+    )
+    page.goto(one.as_uri())
+    text = page.locator("#intro-count").text_content()
+    assert text.startswith("You will watch 2 short videos of a robot (1 task)")
     page.close()
 
 

@@ -16,7 +16,11 @@ from test_study_questionnaire import VIDEOS, WriteTinyVideos
 import incapability.diagrams.studies.serve as mut
 from incapability.diagrams.studies.fill import FillQuestionnaire
 from incapability.diagrams.studies.participant import Answers
-from incapability.diagrams.studies.questionnaire import LoadStudy, WriteStudy
+from incapability.diagrams.studies.questionnaire import (
+    LoadStudy,
+    StudyAssignment,
+    WriteStudy,
+)
 
 # Two tasks: the assignment gives each participant both, in some order.
 TASKS = ["lift", "push"]
@@ -130,7 +134,11 @@ def test_refused_submissions_write_nothing(served):
         served, "\r\n".join(bad_value).encode(), 400
     )
     # Paths in fields: the participant id, the task, a meta value.
-    for old, new in (("p2,", "../../p2,"), (",lift,", ",../lift,")):
+    (block,) = StudyAssignment(study, "p2").blocks
+    task = f",{block.task},"
+    assert task in good
+    for old, new in (("p2,", "../../p2,"), (task, ",../x,")):
+        assert old in good
         _Refused(served, good.replace(old, new).encode(), 400)
     _Refused(served, good.replace(",t0,", ",../../etc/passwd,").encode(), 400)
     # A condition the study did not assign to this participant.

@@ -138,14 +138,14 @@ def test_participants_reading_the_video_are_fooled_only_without_aids(stimuli):
 
 @pytest.mark.slow
 def test_end_to_end_in_chromium_on_the_default_stimuli(stimuli, tmp_path):
-    """Two participants (conditions alternate over ids and tasks, so every
-    task is seen in both conditions) fill the real page in Chromium,
-    answering from the videos; the analysis equals their answers."""
+    """Ten participants (one task each: ids 0-9 fill every task ×
+    condition cell once) fill the real page in Chromium, answering from
+    the videos; the analysis equals their answers."""
     out, videos = stimuli
     options = ParticipantOptions(noise=0.0)
     given = {}
     with LaunchOrSkip() as browser:
-        for pid in ("0", "1"):
+        for pid in map(str, range(2 * len(BuiltinTaskNames()))):
 
             def Answer(task, condition, rated, pid=pid):
                 evidence = {

@@ -45,6 +45,12 @@ def Add(parser):
         help="draw the x_f/x_d markers and phase captions into the videos "
         "(for a pilot; the paper's participants saw the robot only)",
     )
+    q.add_argument(
+        "--every-task",
+        action="store_true",
+        help="each participant sees every task in a balanced order (the "
+        "paper: one task each, task between-subjects)",
+    )
     AddVideoOptions(q)
     AddRobotOption(q)
     q = study.add_parser(
@@ -114,7 +120,12 @@ def _Make(args) -> int:
     from incapability.diagrams.studies.materials import MakeStudyMaterials
 
     tasks, conditions = _List(args.tasks), _List(args.conditions)
-    print(DesignText(tasks=tasks, conditions=conditions), flush=True)
+    print(
+        DesignText(
+            tasks=tasks, conditions=conditions, every_task=args.every_task
+        ),
+        flush=True,
+    )
     with WrittenTogether():
         page = MakeStudyMaterials(
             tasks=tasks,
@@ -124,6 +135,7 @@ def _Make(args) -> int:
             fps=args.fps,
             size=Size(args.size),
             aids=args.aids,
+            every_task=args.every_task,
             progress=lambda message: print(message, flush=True),
         )
         print(

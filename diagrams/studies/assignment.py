@@ -7,14 +7,17 @@ can recompute what a participant saw:
 - a participant id ``pid`` is 1 to 64 characters of ``[A-Za-z0-9_-]``; its
   number k is the id itself when it is a decimal integer below 2^31, else
   the 32-bit FNV-1a hash of its characters;
-- task order: row ``k mod R`` of a Williams balanced Latin square of the n
-  tasks (R = n rows for even n, 2n for odd n), so that over R consecutive
-  ids every task is in every position equally often and follows every
-  other task equally often;
-- condition of the task with index i in the study's list:
-  ``conditions[(k + i) mod C]``; over C consecutive ids every task is seen
-  in every condition equally often (the paper's between-subjects factor,
-  Sec. 7; a study of one task is exactly the paper's design);
+- one task per participant (``every_task`` false, the paper's design,
+  Sec. 7: task and condition between-subjects): the task with index
+  ``k mod n`` of the n tasks, in condition ``conditions[(k // n) mod C]``;
+  over n·C consecutive ids every (task, condition) cell is filled once;
+- every task (``every_task`` true): the task order is row ``k mod R`` of
+  a Williams balanced Latin square of the n tasks (R = n rows for even n,
+  2n for odd n), so that over R consecutive ids every task is in every
+  position equally often and follows every other task equally often; the
+  condition of the task with index i in the study's list is
+  ``conditions[(k + i) mod C]``; over C consecutive ids every task is
+  seen in every condition equally often;
 - order of the statements shown for a question: a Fisher-Yates shuffle
   driven by mulberry32 seeded with FNV-1a of ``"{pid}|{task}|{question}"``.
 """
@@ -122,15 +125,19 @@ def Assign(
     conditions: list[str],
     num_goals: dict[str, int],
     num_causes: dict[str, int],
+    every_task: bool = False,
 ) -> Assignment:
     """What participant ``pid`` sees (the rule of the module doc)."""
     k = PidNumber(pid)
-    square = WilliamsSquare(len(tasks))
-    row = square[k % len(square)]
+    n, c = len(tasks), len(conditions)
+    if every_task:
+        square = WilliamsSquare(n)
+        shown = [(i, conditions[(k + i) % c]) for i in square[k % len(square)]]
+    else:
+        shown = [(k % n, conditions[(k // n) % c])]
     blocks = []
-    for i in row:
+    for i, condition in shown:
         task = tasks[i]
-        condition = conditions[(k + i) % len(conditions)]
         blocks.append(
             Block(
                 task=task,

@@ -64,18 +64,27 @@ def NeededPerCondition(power: float = POWER) -> int:
     return max(r.per_condition for r in PowerTable(power))
 
 
-def DesignText(*, tasks, conditions, power: float = POWER) -> str:
+def DesignText(
+    *, tasks, conditions, every_task: bool = False, power: float = POWER
+) -> str:
     """What ``study make`` prints: the design and the sample it needs."""
     rows = PowerTable(power)
     need = max(r.per_condition for r in rows)
     per_cell = math.ceil(need / len(tasks))
+    n = len(tasks) * len(conditions)
+    task_design = (
+        "every task for each participant (within-subjects), in orders of a "
+        "Williams square, conditions alternating over ids and tasks"
+        if every_task
+        else "one task per participant (between-subjects, as the paper); "
+        f"ids 0 to {n - 1} fill every task x condition cell once, and so "
+        "on for each next run of ids"
+    )
     lines = [
         f"Design: {len(conditions)} motion conditions "
         f"({', '.join(conditions)}) between-subjects for the goal and cause "
         "questions, within-subjects for the perception questions; "
-        f"{len(tasks)} task(s) ({', '.join(tasks)}); conditions alternate "
-        "over consecutive participant ids, task orders follow a Williams "
-        "square.",
+        f"{len(tasks)} task(s) ({', '.join(tasks)}): {task_design}.",
         f"Participants needed for {power:.0%} power (alpha = {ALPHA}, "
         "two-sided) at the paper's effect sizes (d from its F(1, 119)):",
     ]
@@ -84,9 +93,14 @@ def DesignText(*, tasks, conditions, power: float = POWER) -> str:
             f"  {r.measure:<13} F = {r.f:6.2f}  d = {r.d:.2f}  "
             f"{r.per_condition} per condition"
         )
+    participants = (
+        math.ceil(need * len(conditions) / len(tasks))
+        if every_task
+        else per_cell * len(tasks) * len(conditions)
+    )
     lines.append(
-        f"  => {need} per condition, {per_cell} per cell (task x condition) "
-        f"when each participant sees one task; {need * len(conditions)} "
-        "blocks in all (the paper had 60 per condition, 12 per cell)."
+        f"  => {need} blocks per condition, {per_cell} per cell (task x "
+        f"condition): {participants} participants "
+        "(the paper: 60 per condition, 12 per cell, 120 participants)."
     )
     return "\n".join(lines)

@@ -47,6 +47,7 @@ def MakeStudyMaterials(
     size: tuple[int, int] = (1280, 720),
     post_url: str | None = None,
     aids: bool = False,
+    every_task: bool = False,
     progress=lambda message: None,
 ) -> Path:
     """Simulates every task × condition, renders ``out/videos/TASK_COND.mp4``
@@ -94,4 +95,5 @@ def MakeStudyMaterials(
         out_dir=out,
         post_url=post_url,
         aids=aids,
+        every_task=every_task,
     )

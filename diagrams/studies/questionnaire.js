@@ -73,11 +73,16 @@ function assign(pid) {
   if (!PID_PATTERN.test(pid)) throw new Error("bad participant id " + pid);
   const k = pidNumber(pid);
   const tasks = CONFIG.tasks, conditions = CONFIG.conditions;
-  const square = williamsSquare(tasks.length);
-  const row = square[k % square.length];
-  const blocks = row.map((i) => {
+  const n = tasks.length, c = conditions.length;
+  let shown;
+  if (CONFIG.every_task) {
+    const square = williamsSquare(n);
+    shown = square[k % square.length].map((i) => [i, conditions[(k + i) % c]]);
+  } else {
+    shown = [[k % n, conditions[Math.floor(k / n) % c]]];
+  }
+  const blocks = shown.map(([i, condition]) => {
     const task = tasks[i];
-    const condition = conditions[(k + i) % conditions.length];
     const q = CONFIG.questions[task];
     return {
       task: task,
@@ -86,7 +91,7 @@ function assign(pid) {
       cause_order: shuffle(
         q.causes.length, fnv1a(pid + "|" + task + "|cause")),
       rated_conditions: [condition].concat(
-        conditions.filter((c) => c !== condition)),
+        conditions.filter((x) => x !== condition)),
     };
   });
   return { pid: pid, blocks: blocks };
@@ -637,7 +642,7 @@ function intro() {
     }
     start(input.value, params);
   });
-  const tasks = CONFIG.tasks.length;
+  const tasks = CONFIG.every_task ? CONFIG.tasks.length : 1;
   const videos = tasks * CONFIG.conditions.length;
   showScreen(el("section", { class: "intro" }, [
     el("h2", { text: CONFIG.title }),

@@ -8,11 +8,12 @@ are referenced by relative paths, so the folder is copied as a whole.
 The page reads the participant id from ``?pid=…`` or Prolific's
 ``?PROLIFIC_PID=…`` (or asks for it); Prolific's ``PROLIFIC_PID``,
 ``STUDY_ID`` and ``SESSION_ID`` are recorded as ``meta`` rows. The id
-decides the task order, the condition of each task and the order of the
-statements (``assignment.py``, mirrored in ``questionnaire.js``). Per task,
-as in the paper's Sec. 7, three screens follow one another with no way
-back: the goal block (open-ended, a 5-point rating of each goal statement,
-a ranking) about one video, then the cause block about the same video,
+decides the task (or, with ``every_task``, the order of all tasks), the
+condition of each task and the order of the statements (``assignment.py``,
+mirrored in ``questionnaire.js``). Per task, as in the paper's Sec. 7,
+three screens follow one another with no way back: the goal block
+(open-ended, a 5-point rating of each goal statement, a ranking) about one
+video, then the cause block about the same video,
 then the perception block rating each robot (the condition seen and the
 others, each with its video). A screen's questions are disabled until its
 video has played to its end; a ranking is accepted only once an entry was
@@ -112,6 +113,9 @@ class Study:
     post_url: str | None
     csv_columns: list[str]
     assignment_rule: str
+    # Whether each participant sees every task (True) or one (False: the
+    # paper's design, task between-subjects); see assignment.py.
+    every_task: bool = False
     # Whether the videos carry the aids (x_f/x_d markers, phase captions):
     # False for the paper's stimuli, True for a pilot (``--aids``).
     aids: bool = False
@@ -138,6 +142,7 @@ def MakeStudy(
     post_url: str | None = None,
     title: str = "How do you read this robot?",
     aids: bool = False,
+    every_task: bool = False,
 ) -> Study:
     """The study's manifest; ``videos`` maps (task, condition) to a path
     relative to the page."""
@@ -179,6 +184,7 @@ def MakeStudy(
         csv_columns=list(CSV_COLUMNS),
         assignment_rule=assignment.__doc__.strip(),
         aids=bool(aids),
+        every_task=bool(every_task),
     )
     return dc.replace(study, study_id=StudyId(study))
 
@@ -193,6 +199,7 @@ def StudyId(study: Study) -> str:
         questions=study.questions,
         videos=study.videos,
         attention_checks=study.attention_checks,
+        every_task=study.every_task,
         version=study.version,
     )
     text = json.dumps(asked, sort_keys=True, ensure_ascii=True)
@@ -207,6 +214,7 @@ def StudyAssignment(study: Study, pid: str) -> assignment.Assignment:
         conditions=study.conditions,
         num_goals={t: len(q["goals"]) for t, q in study.questions.items()},
         num_causes={t: len(q["causes"]) for t, q in study.questions.items()},
+        every_task=study.every_task,
     )
 
 
@@ -251,6 +259,7 @@ def WriteStudy(
     post_url: str | None = None,
     title: str = "How do you read this robot?",
     aids: bool = False,
+    every_task: bool = False,
 ) -> Path:
     """Writes ``out_dir/index.html`` and ``out_dir/study.json``
     atomically; returns the page's path. See the module doc."""
@@ -261,6 +270,7 @@ def WriteStudy(
         post_url=post_url,
         title=title,
         aids=aids,
+        every_task=every_task,
     )
     out_dir = Path(out_dir)
     WriteAtomically(
