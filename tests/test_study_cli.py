@@ -2,6 +2,7 @@
 smoke size: the stimuli are the runs they show."""
 
 import json
+import signal
 import subprocess
 import sys
 
@@ -37,8 +38,10 @@ def test_study_make_writes_a_video_and_a_log_per_condition(tmp_path):
         "4",
     )
     assert result.returncode == 0, result.stderr
+    assert "Participants needed for 80% power" in result.stdout
     study = json.loads((out / "study.json").read_text())
     assert study["conditions"] == ["expressive", "repeated-failure"]
+    assert study["aids"] is False
     html = (out / "index.html").read_text()
     for condition in ("expressive", "repeated-failure"):
         assert f"videos/push_{condition}.mp4" in html
@@ -69,3 +72,49 @@ def test_unknown_condition_and_bad_size_are_usage_errors(tmp_path):
     result = _Run("video", "lift", "--size", "big", "--out", "x.mp4")
     assert result.returncode == 2 and "WIDTHxHEIGHT" in result.stderr
     assert "Traceback" not in result.stderr
+
+
+def test_study_serve_listens_on_loopback_and_stops_on_sigint(tmp_path):
+    from incapability.diagrams.studies.questionnaire import WriteStudy
+
+    videos = {
+        ("lift", c): f"videos/lift_{c}.mp4"
+        for c in ("expressive", "repeated-failure")
+    }
+    WriteStudy(
+        tasks=["lift"],
+        conditions=["expressive", "repeated-failure"],
+        videos=videos,
+        out_dir=tmp_path,
+    )
+    bad = _Run("study", "serve", str(tmp_path), "--completion-url", "x")
+    assert bad.returncode == 2 and "http(s) URL" in bad.stderr
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "incapability.diagrams.cli",
+            "study",
+            "serve",
+            str(tmp_path),
+            "--port",
+            "0",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        line = proc.stdout.readline()
+        assert line.startswith("serving http://127.0.0.1:"), line
+        port = int(line.split(":")[2].split("/")[0])
+        import urllib.request
+
+        with urllib.request.urlopen(f"http://127.0.0.1:{port}/") as r:
+            page = r.read().decode()
+        assert '"post_url": "submit"' in page
+    finally:
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=30)
+    assert proc.returncode == 130, err
+    assert "Traceback" not in err
