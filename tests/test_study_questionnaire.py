@@ -207,6 +207,9 @@ def test_every_question_answerable_with_the_keyboard_alone(browser, page_path):
         pytest.fail("Tab never reached the end of the questionnaire")
     # Two rankings per task, each moved once (more if Tab revisits none).
     assert moved >= 2 * len(TASKS)
+    # The end page says what to do with the answers (no server here).
+    end = page.locator("#end-instructions").text_content()
+    assert "download your answers" in end and "send the file" in end
     for _ in range(10):
         if page.evaluate("() => document.activeElement.id") == "download":
             break
