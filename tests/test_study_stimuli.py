@@ -39,10 +39,12 @@ def _Frames(path):
 
 
 def CaptionPixels(frame) -> int:
-    """Pixels of the caption box colour in the top-left corner, where the
-    captions are drawn."""
-    h, w = frame.shape[:2]
-    corner = frame[: h // 4, : w // 2].astype(int)
+    """Pixels of the caption box colour in the box's top-left corner
+    (``video.Annotate`` draws it from (pad, pad), pad = max(3, h // 90),
+    text from (2 pad, 2 pad)): the corner of the picture, where the scene
+    shows background."""
+    pad = max(3, frame.shape[0] // 90)
+    corner = frame[pad + 1 : 2 * pad + 2, pad + 1 : 4 * pad + 2].astype(int)
     near = np.abs(corner - np.asarray(CAPTION_RGB)).max(axis=-1)
     return int((near < CAPTION_TOLERANCE).sum())
 
