@@ -214,7 +214,8 @@ def MakeServer(folder, options: ServeOptions | None = None):
             self.send_header("Content-Type", kind)
             self.send_header("Content-Length", str(len(data)))
             self.end_headers()
-            self.wfile.write(data)
+            if self.command != "HEAD":
+                self.wfile.write(data)
 
         do_HEAD = do_GET  # noqa: N815
 
