@@ -181,6 +181,20 @@ class Sequencing:
             min_duration=self.options.min_duration,
         )
 
+    def PathLasting(self, knots, duration: float, t0: float):
+        """The path through ``knots`` stretched to last ``duration`` (or as
+        long as the velocity limits need, if that is longer)."""
+        path = TimeScaledPath(
+            knots,
+            self._limits,
+            1.0,
+            t0=0.0,
+            min_duration=self.options.min_duration,
+        )
+        path.ScaleTime(max(duration, path.end_time()) / path.end_time())
+        path.shiftRight(t0)
+        return path
+
     def Closed(self, knots) -> np.ndarray:
         """Plan knots with the gripper commanded closed (the planner keeps
         the fingers where they were measured)."""
@@ -226,16 +240,26 @@ def _StartMotion(s: SequencerState, kind: str, k: int, t: float, seq):
     """attempt_k or rewind_k from wherever the command is (ξ_0, or the
     previous ξ_0 when a re-plan moved it by the tracking error). The
     expressive attempt plays ξ_0 → ξ_T fast and rewinds it moderately; the
-    baseline rewinds along the approach and returns to ξ_0."""
+    baseline rewinds along the approach and returns to ξ_0 with the same
+    timing as the attempt (paper Sec. 7: "the timing and number of
+    iterations are the same as for our approach"): its rewind lasts as
+    long as the attempt's moderate rewind, its return as long as the fast
+    attempt (never faster than the velocity limits allow)."""
     attempt = kind == "attempt"
-    if s.baseline:
-        knots = BaselineRewindKnots(seq.nominal, s.knots[0])
-        knots = knots[::-1] if attempt else knots
-    else:
-        knots = s.knots if attempt else s.knots[::-1]
-    knots = np.vstack([Commanded(s, t)[None, :], knots])
     speed = seq.options.attempt_speed if attempt else seq.options.rewind_speed
     s.repetition = k
+    if s.baseline:
+        knots = BaselineRewindKnots(seq.nominal, s.knots[0])
+        knots = np.vstack(
+            [Commanded(s, t)[None, :], knots[::-1] if attempt else knots]
+        )
+        if len(s.knots) > 1:
+            same = seq.Path(s.knots, speed, 0.0).end_time()
+            _Enter(s, f"{kind}_{k}", seq.PathLasting(knots, same, t), t)
+            return
+    else:
+        knots = s.knots if attempt else s.knots[::-1]
+        knots = np.vstack([Commanded(s, t)[None, :], knots])
     _Enter(s, f"{kind}_{k}", seq.Path(knots, speed, t), t)
 
 

@@ -328,8 +328,9 @@ def test_the_baseline_returns_to_xi_0_after_each_rewind():
     assert (after.phase, after.repetition) == ("attempt_2", 2)
     # Along the approach, back to ξ_0 with the gripper closed.
     end = after.trajectory.end_time()
+    # (atol: the retimed cubic's ends are exact up to rounding.)
     np.testing.assert_allclose(
-        mut.Commanded(after, end), seq.nominal.Closed(KNOTS[0])
+        mut.Commanded(after, end), seq.nominal.Closed(KNOTS[0]), atol=1e-12
     )
     np.testing.assert_allclose(
         after.trajectory.value(after.trajectory.get_segment_times()[2]).ravel(),
@@ -424,3 +425,44 @@ def test_the_shortest_motion_takes_0_2_s():
     q = seq.nominal.Closed(seq.nominal.q_f)
     path = seq.Path([q, q + [1e-3, 0, 0, 0]], "fast", 3.0)
     assert (path.start_time(), path.end_time()) == (3.0, pytest.approx(3.2))
+
+
+def test_the_baseline_has_the_attempts_timing():
+    """Sec. 7: the repeated failure's rewind lasts as long as the
+    attempt's (moderate) rewind and its return as long as the (fast)
+    attempt, when the velocity limits allow."""
+    seq = _Sequencing(baseline="repeated-failure")
+    fields = dict(plan=_Plan(), knots=KNOTS, baseline=True)
+    expressive = _Sequencing()
+    s = _State(seq, "attempt_1", 8.0, repetition=1, **fields)
+    rewind = mut.NextSequencerState(s, _Inputs(8.0, stuck=True), seq)
+    assert rewind.phase == "rewind_2"
+    want = expressive.Path(KNOTS[::-1], "moderate", 0.0).end_time()
+    got = rewind.trajectory.end_time() - rewind.trajectory.start_time()
+    assert got == pytest.approx(want, rel=1e-6)
+    s = _State(seq, "rewind_2", 8.0, repetition=2, **fields)
+    back = mut.NextSequencerState(s, _Inputs(8.0, stuck=True), seq)
+    assert back.phase == "attempt_2"
+    want = expressive.Path(KNOTS, "fast", 0.0).end_time()
+    got = back.trajectory.end_time() - back.trajectory.start_time()
+    assert got == pytest.approx(want, rel=1e-6)
+    # Never faster than the limits: a tiny attempt does not rush the
+    # baseline's longer motion.
+    tiny = KNOTS[:1] + np.array([[0, 0, 0, 0], [0, 1e-4, 0, 0]])
+    s = _State(
+        seq,
+        "rewind_2",
+        8.0,
+        repetition=2,
+        plan=_Plan(),
+        knots=tiny,
+        baseline=True,
+    )
+    back = mut.NextSequencerState(s, _Inputs(8.0, stuck=True), seq)
+    limits = np.asarray(seq._limits)
+    rate = back.trajectory.derivative(1)
+    times = np.linspace(
+        back.trajectory.start_time(), back.trajectory.end_time(), 200
+    )
+    peak = max(np.max(np.abs(rate.value(x).ravel()) / limits) for x in times)
+    assert peak <= 1.0 + 1e-6
