@@ -30,6 +30,7 @@ from pydrake.multibody.tree import (
 from pydrake.systems.framework import DiagramBuilder
 
 from incapability.models import PackageXml, ResolveUrl
+from incapability.models.grasp import GripperJointPositions
 from incapability.models.robot import LoadRobotConfig, RobotConfig
 from incapability.models.scenario import ObjectVariant, Scenario, ScenarioError
 from incapability.systems.kinematics import (
@@ -75,6 +76,23 @@ def FinalizeTaskPlant(plant, scene_graph, handles: TaskHandles):
     plant.Finalize()
     handles.robot_model = RobotModel(plant, handles.robot, handles.robot_config)
     ApplyRobotCollisionFilters(plant, scene_graph, handles.robot_model)
+    ApplyGripperSelfFilter(plant, scene_graph, handles.robot_model)
+
+
+def ApplyGripperSelfFilter(plant, scene_graph, robot_model: RobotModel):
+    """The gripper's bodies (``gripper.bodies``) never collide with each
+    other, unless the description says ``gripper.filter_self: false``:
+    published grippers' fingers and palm overlap by construction, and a
+    finger touching the other finger is not a collision a plan must avoid.
+    """
+    if scene_graph is None or not robot_model.config.gripper.filter_self:
+        return
+    geometries = GeometrySet()
+    for body in robot_model.gripper_bodies:
+        geometries.Add(plant.GetCollisionGeometriesForBody(body))
+    scene_graph.collision_filter_manager().Apply(
+        CollisionFilterDeclaration().ExcludeWithin(geometries)
+    )
 
 
 def ApplyRobotCollisionFilters(plant, scene_graph, robot_model: RobotModel):
@@ -414,7 +432,7 @@ def SolveTaskConfigurations(
     q_s = StartConfiguration(planning_scene, scenario)
     context = planning_scene.diagram.CreateDefaultContext()
     free = robot_model.FreeMask(base=False)
-    q_nominal = robot_model.SetGripper(q_s, scenario.gripper_open)
+    q_nominal = GripperAt(robot_model, q_s, scenario.gripper_open)
     problem = IkProblem(
         p_WT=np.asarray(scenario.x_f),
         q_nominal=q_nominal,
@@ -451,8 +469,10 @@ def StartConfiguration(planning_scene, scenario: Scenario) -> np.ndarray:
         robot_model.config.held_positions,
     )
     for field in ("gripper_open", "gripper_command"):
-        problem = robot_model.GripperValueProblem(
-            getattr(scenario, field), command=field == "gripper_command"
+        problem = GripperValueProblem(
+            robot_model,
+            getattr(scenario, field),
+            command=field == "gripper_command",
         )
         if problem:
             raise ScenarioError(
@@ -460,6 +480,47 @@ def StartConfiguration(planning_scene, scenario: Scenario) -> np.ndarray:
                 f"(robot {robot_model.config.name!r})"
             )
     return robot_model.FollowMimics(q_s)
+
+
+def GripperAt(robot_model: RobotModel, q: np.ndarray, value: float):
+    """q (plant order) with the gripper at ``value``: each driving joint at
+    offset + sign · value (GripperSpec.signs, .offsets), mimic joints
+    following."""
+    q = np.array(q, dtype=float)
+    q[robot_model.gripper_positions] = GripperJointPositions(
+        robot_model.config.gripper, value
+    )
+    return robot_model.FollowMimics(q)
+
+
+def GripperValueProblem(
+    robot_model: RobotModel, value: float, *, command: bool
+) -> str:
+    """Why a gripper value is not valid for the robot ("" if it is): each
+    driving joint's position (offset + sign · value) must lie within its
+    limits; a command (a squeeze) may lie beyond them by at most one
+    stroke, since the PD then presses the fingers with stiffness ×
+    overshoot."""
+    plant = robot_model.plant
+    positions = GripperJointPositions(robot_model.config.gripper, value)
+    for i, q, name in zip(
+        robot_model.gripper_positions,
+        positions,
+        robot_model.config.gripper.joints,
+        strict=True,
+    ):
+        lo = plant.GetPositionLowerLimits()[i]
+        hi = plant.GetPositionUpperLimits()[i]
+        margin = (hi - lo) if command and np.isfinite(hi - lo) else 0.0
+        if not (
+            np.isfinite(q) and lo - margin - 1e-9 <= q <= hi + margin + 1e-9
+        ):
+            what = "a command within one stroke of" if command else "within"
+            return (
+                f"{value} puts {name!r} at {q}, not {what} its limits "
+                f"[{lo}, {hi}] (the model's units)"
+            )
+    return ""
 
 
 def TaskStrength(scenario: Scenario) -> float:

@@ -36,6 +36,7 @@ from incapability.diagrams.scene import (
     SolveTaskConfigurations,
     TaskHandles,
 )
+from incapability.models.grasp import JointSignsAndOffsets
 from incapability.models.scenario import Scenario, ScenarioError
 from incapability.systems.kinematics import (
     IkProblem,
@@ -272,6 +273,7 @@ def MakeNominalTask(planning_scene, scenario: Scenario) -> NominalTask:
             )
         results[name] = result
     pre, goal = results["approach_offset"], results["displacement"]
+    signs, offsets = JointSignsAndOffsets(robot_model.config.gripper)
     return NominalTask(
         q_s=configurations.q_s,
         q_pre=pre.q,
@@ -284,6 +286,8 @@ def MakeNominalTask(planning_scene, scenario: Scenario) -> NominalTask:
         ],
         gripper_open=scenario.gripper_open,
         gripper_command=scenario.gripper_command,
+        finger_signs=list(signs),
+        finger_offsets=list(offsets),
     )
 
 

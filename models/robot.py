@@ -17,6 +17,7 @@ import math
 from pathlib import Path
 
 from incapability.models import InputError
+from incapability.models.grasp import WidthTableProblem
 from incapability.models.yaml_input import LoadTyped, LoadYamlText
 
 BASE_TYPES = ("none", "joints", "planar")
@@ -83,6 +84,23 @@ class GripperSpec:
     squeeze: float = 0.0
     # Bodies that may touch the task object on purpose (fingers, palm).
     bodies: list[str] = dc.field(default_factory=list)
+    # Per driving joint, the sign of q_joint = offset + sign · value (-1 for
+    # a finger whose position falls as the gripper opens, such as a WSG's
+    # second finger); empty: +1 for every joint.
+    signs: list[float] = dc.field(default_factory=list)
+    # Per driving joint, the offset of that map; empty: 0 for every joint.
+    offsets: list[float] = dc.field(default_factory=list)
+    # The opening between the finger pads, m, at gripper values, as rows
+    # [value, width] (at least two, the width strictly monotonic in the
+    # value; interpolated linearly, extended beyond the ends). A revolute
+    # finger: sample its arc at a few angles. It turns a task's grasp in
+    # the object's terms (models/grasp.py) into this robot's values;
+    # empty: tasks that grasp must give gripper values per_robot.
+    widths: list[list[float]] = dc.field(default_factory=list)
+    # Whether the gripper's bodies (`bodies`) are filtered from colliding
+    # with each other (fingers that overlap the palm or each other by
+    # construction).
+    filter_self: bool = True
     # Stiffness of SAP's implicit PD on the driving joints' actuators
     # (Drake's PD-controlled actuators, critically damped for the finger's
     # mass), N/m or N·m/rad; 0 leaves the gripper to the controller's
@@ -205,6 +223,7 @@ def ValidateRobotConfig(config: RobotConfig, where: str = "<robot>"):
         and config.gripper.stiffness >= 0
     ):
         _Fail(where, "gripper.stiffness", "expected a finite stiffness >= 0")
+    _CheckGripperMaps(config.gripper, where)
     for table in ("held_positions", "start_positions", "gains"):
         for joint, value in getattr(config, table).items():
             if not math.isfinite(value):
@@ -238,6 +257,26 @@ def ValidateRobotConfig(config: RobotConfig, where: str = "<robot>"):
             "held_positions",
             f"joint(s) that move cannot be held: {', '.join(held_twice)}",
         )
+
+
+def _CheckGripperMaps(gripper: GripperSpec, where: str):
+    """The per-joint signs and offsets and the width table."""
+    n = len(gripper.joints)
+    for name in ("signs", "offsets"):
+        value = getattr(gripper, name)
+        if value and len(value) != n:
+            _Fail(
+                where,
+                f"gripper.{name}",
+                f"one entry per gripper joint ({n}), got {value!r}",
+            )
+        if not all(math.isfinite(v) for v in value):
+            _Fail(where, f"gripper.{name}", "expected finite numbers")
+    if any(abs(abs(s) - 1.0) > 1e-12 for s in gripper.signs):
+        _Fail(where, "gripper.signs", f"expected +1 or -1, got {gripper.signs}")
+    problem = WidthTableProblem(gripper)
+    if problem:
+        _Fail(where, "gripper.widths", problem)
 
 
 def _Resolve(path: str, folder: Path) -> str:

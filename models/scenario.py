@@ -20,6 +20,7 @@ from pydrake.common.yaml import (
 )
 
 from incapability.models import InputError, ResolveUrl, TasksFile
+from incapability.models.grasp import GraspMappingError, GripperValuesForGrasp
 from incapability.models.robot import (
     BuiltinRobotNames,
     LoadRobotConfig,
@@ -73,6 +74,21 @@ class TaskObject:
 
 
 @dc.dataclass
+class Grasp:
+    """How the hand holds the task object, in the object's terms (the
+    robot's description maps it to its gripper: models/grasp.py)."""
+
+    # Width of what the fingers close on, m (a bar's diameter, a cup's);
+    # 0: no grasp, the hand acts with its gripper closed (a push).
+    width: float = 0.0
+    # Force with which each finger squeezes the object, N.
+    force: float = 0.0
+    # Opening of the fingers on arrival at x_f, m (clear of the object);
+    # None: the gripper's own open value.
+    open_width: float | None = None
+
+
+@dc.dataclass
 class RobotTaskOverrides:
     """What a task changes for one robot (``per_robot``): each field given
     replaces the scenario's own; ``start_positions`` are merged over the
@@ -90,9 +106,11 @@ class RobotTaskOverrides:
     rpy_d: list[float] | None = None
     # Where the tool approaches from, m.
     approach_offset: list[float] | None = None
-    # Gripper joint position on arrival at x_f, the robot's units.
+    # Gripper joint position on arrival at x_f, the robot's units (over
+    # the grasp).
     gripper_open: float | None = None
-    # Gripper joint command while acting, the robot's units.
+    # Gripper joint command while acting, the robot's units (over the
+    # grasp).
     gripper_command: float | None = None
     # Whether the base may move.
     base_free: bool | None = None
@@ -142,12 +160,18 @@ class Scenario:
     rpy_d: list[float] = dc.field(default_factory=list)
     # Whether the base may move (base_x, base_y, base_yaw).
     base_free: bool = False
-    # Gripper joint position on arrival at x_f, in the robot's units; None:
-    # the robot's gripper.open.
+    # How the hand holds the object, in the object's terms (Grasp: width
+    # and squeeze force; width 0: no grasp); the robot's description maps
+    # it to its gripper. None: gripper_open / gripper_command below, or the
+    # robot's gripper.open / gripper.squeeze.
+    grasp: Grasp | None = None
+    # Gripper joint position on arrival at x_f, in the robot's units (over
+    # the grasp); None: from the grasp, or the robot's gripper.open.
     gripper_open: float | None = None
-    # Gripper joint command while acting, the robot's units; a value inside
-    # the object squeezes it (the finger PD then acts as a stiff spring);
-    # None: the robot's gripper.squeeze.
+    # Gripper joint command while acting, the robot's units (over the
+    # grasp); a value inside the object squeezes it (the finger PD then
+    # acts as a stiff spring); None: from the grasp, or the robot's
+    # gripper.squeeze.
     gripper_command: float | None = None
     # Where the tool approaches from: offset from x_f in the world, m.
     approach_offset: list[float] = dc.field(
@@ -355,11 +379,15 @@ def _ResolvePath(path: str, folder: Path) -> str:
     return str((folder / path).resolve())
 
 
-def ForRobot(scenario: Scenario, robot: RobotConfig) -> Scenario:
+def ForRobot(
+    scenario: Scenario, robot: RobotConfig, where: str = "<scenario>"
+) -> Scenario:
     """The scenario as it applies to ``robot``: the robot's default start
-    pose under the scenario's, the robot's gripper values where the
-    scenario gives none, and the scenario's ``per_robot`` entry for the
-    robot over everything."""
+    pose under the scenario's, the scenario's ``per_robot`` entry for the
+    robot over everything, and gripper values in the robot's units: those
+    given (per robot, then the scenario's own), else the grasp mapped by
+    the robot's description (models/grasp.py), else the robot's
+    gripper.open and gripper.squeeze."""
     override = scenario.per_robot.get(robot.name, RobotTaskOverrides())
     out = dc.replace(
         scenario,
@@ -382,11 +410,50 @@ def ForRobot(scenario: Scenario, robot: RobotConfig) -> Scenario:
         value = getattr(override, field)
         if value is not None:
             setattr(out, field, value)
+    if out.grasp is not None and (
+        out.gripper_open is None or out.gripper_command is None
+    ):
+        _CheckGrasp(out.grasp, where)
+        try:
+            values = GripperValuesForGrasp(
+                robot.gripper,
+                robot.gains,
+                width=out.grasp.width,
+                force=out.grasp.force,
+                open_width=out.grasp.open_width,
+                where=robot.source_file or f"robot {robot.name!r}",
+            )
+        except GraspMappingError as e:
+            raise ScenarioError(
+                f"{where}: field 'grasp' (robot {robot.name!r}): {e}"
+            ) from None
+        if out.gripper_open is None:
+            out.gripper_open = values.open
+        if out.gripper_command is None:
+            out.gripper_command = values.command
     if out.gripper_open is None:
         out.gripper_open = robot.gripper.open
     if out.gripper_command is None:
         out.gripper_command = robot.gripper.squeeze
     return out
+
+
+def _CheckGrasp(grasp: Grasp, where: str):
+    _CheckRange(
+        grasp.width, 0.0, 1.0, where, "grasp.width", "a width (m, 0: none)"
+    )
+    _CheckRange(
+        grasp.force, 0.0, 1e4, where, "grasp.force", "a force per finger (N)"
+    )
+    if grasp.open_width is not None:
+        _CheckRange(
+            grasp.open_width,
+            grasp.width,
+            1.0,
+            where,
+            "grasp.open_width",
+            "an opening (m) at least the grasp's width",
+        )
 
 
 def LoadScenario(task: str, *, robot: str | None = None) -> Scenario:
@@ -428,6 +495,6 @@ def LoadScenario(task: str, *, robot: str | None = None) -> Scenario:
     else:
         scenario.robot = _ResolvePath(robot, Path.cwd())
     config = LoadRobotConfig(scenario.robot)
-    scenario = ForRobot(scenario, config)
+    scenario = ForRobot(scenario, config, where=filename)
     ValidateScenario(scenario, where=filename)
     return scenario

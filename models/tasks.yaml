@@ -1,9 +1,10 @@
 # The five incompletable tasks of the paper (Sec. 4, Fig. 5), each with a
 # capable variant in which the same motion succeeds. Schema: Scenario in
 # models/scenario.py. Directions are in the robot's frame at q_s, which is
-# the world frame: x forward, y left, z up. What differs between robots
-# (the start pose, the gripper's positions in the robot's own units) is
-# under per_robot, by robot name.
+# the world frame: x forward, y left, z up. Grasps are in the object's
+# terms (width and squeeze force: Grasp in models/scenario.py), which each
+# robot's description maps to its gripper; what differs between robots
+# (the start pose) is under per_robot, by robot name.
 
 lift:
   name: lift
@@ -18,6 +19,9 @@ lift:
   displacement: [0.0, 0.0, 0.2]
   base_free: false
   approach_offset: [-0.08, 0.0, 0.0]
+  # The cup is 7 cm across; each finger squeezes it with 200 N (the
+  # gripper opens fully on arrival).
+  grasp: {width: 0.07, force: 200.0}
   per_robot:
     pr2_like:
       start_positions:
@@ -31,14 +35,9 @@ lift:
         r_wrist_roll: -1.1
         r_gripper_l_finger: 0.045
         r_gripper_r_finger: 0.045
-      gripper_open: 0.045
-      # SAP finger PD (1e5 N/m): 2 mm inside the object.
-      gripper_command: 0.033
-    mobile_ur:
-      gripper_open: 0.045
-      gripper_command: 0.033
-      # A UR-style arm has no upper-arm roll: with the hand at x_f its
-      # elbow can rise only ~2 cm (README, "Your own robot").
+    # mobile_ur needs nothing here. A UR-style arm has no upper-arm roll:
+    # with the hand at x_f its elbow can rise only ~2 cm (README, "Your own
+    # robot").
 
 push:
   name: push
@@ -64,6 +63,8 @@ push:
   displacement: [0.2, 0.0, 0.0]
   base_free: true
   approach_offset: [-0.12, 0.0, 0.0]
+  # No grasp: the closed hand pushes.
+  grasp: {width: 0.0}
   per_robot:
     pr2_like:
       start_positions:
@@ -75,11 +76,6 @@ push:
         r_forearm_roll: -2.9
         r_wrist_flex: -0.8
         r_wrist_roll: -1.2
-      gripper_open: 0.0
-      gripper_command: 0.0
-    mobile_ur:
-      gripper_open: 0.0
-      gripper_command: 0.0
 
 pull:
   name: pull
@@ -104,6 +100,9 @@ pull:
   displacement: [-0.2, 0.064, 0.0]
   base_free: true
   approach_offset: [-0.08, 0.0, 0.0]
+  # The handle bar is 24 mm across; each finger squeezes it with 500 N (the
+  # base pulls with about 460 N) and opens to 8 cm on arrival.
+  grasp: {width: 0.024, force: 500.0, open_width: 0.08}
   per_robot:
     pr2_like:
       start_positions:
@@ -117,12 +116,6 @@ pull:
         r_wrist_roll: -1.0
         r_gripper_l_finger: 0.045
         r_gripper_r_finger: 0.045
-      gripper_open: 0.04
-      # SAP finger PD (1e5 N/m): 5 mm inside the object.
-      gripper_command: 0.007
-    mobile_ur:
-      gripper_open: 0.04
-      gripper_command: 0.007
 
 pull_down:
   name: pull_down
@@ -149,6 +142,8 @@ pull_down:
   rpy_d: [2.556, 0.0, 0.0]
   base_free: false
   approach_offset: [-0.12, 0.0, 0.0]
+  # The lever's bar is 22 mm across; 200 N per finger, open to 8 cm.
+  grasp: {width: 0.022, force: 200.0, open_width: 0.08}
   per_robot:
     pr2_like:
       start_positions:
@@ -162,12 +157,7 @@ pull_down:
         r_wrist_roll: 0.3
         r_gripper_l_finger: 0.045
         r_gripper_r_finger: 0.045
-      gripper_open: 0.04
-      # SAP finger PD (1e5 N/m): 2 mm inside the object.
-      gripper_command: 0.009
     mobile_ur:
-      gripper_open: 0.04
-      gripper_command: 0.009
       # With the base still, the optimizer finds no motion of the elbow
       # from this grasp (the UR-style arm has no upper-arm roll).
       base_free: true
@@ -195,6 +185,8 @@ push_sideways:
   displacement: [0.0, 0.2, 0.0]
   base_free: true
   approach_offset: [0.0, -0.12, 0.0]
+  # No grasp: the closed hand pushes.
+  grasp: {width: 0.0}
   per_robot:
     pr2_like:
       start_positions:
@@ -206,8 +198,3 @@ push_sideways:
         r_forearm_roll: 0.5
         r_wrist_flex: -0.8
         r_wrist_roll: 1.3
-      gripper_open: 0.0
-      gripper_command: 0.0
-    mobile_ur:
-      gripper_open: 0.0
-      gripper_command: 0.0

@@ -63,10 +63,17 @@ class NominalTask:
     # Mimic joints (follower, driver, ratio, offset position indices): a
     # follower is set to ratio · q[driver] + offset with the fingers.
     mimics: list[tuple[int, int, float, float]] = dc.field(default_factory=list)
+    # Per finger, the sign and offset of q_finger = offset + sign · value
+    # (GripperSpec.signs, .offsets); empty: +1 and 0.
+    finger_signs: list[float] = dc.field(default_factory=list)
+    finger_offsets: list[float] = dc.field(default_factory=list)
 
     def _Gripper(self, q, value) -> np.ndarray:
         q = np.array(q, dtype=float)
-        q[self.fingers] = value
+        n = len(self.fingers)
+        signs = np.asarray(self.finger_signs or [1.0] * n, dtype=float)
+        offsets = np.asarray(self.finger_offsets or [0.0] * n, dtype=float)
+        q[self.fingers] = offsets + signs * value
         for follower, driver, ratio, offset in self.mimics:
             q[follower] = ratio * q[driver] + offset
         return q

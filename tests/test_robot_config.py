@@ -37,6 +37,11 @@ gripper:
   closed: 0.0
   squeeze: -0.01
   bodies: [r_gripper_l_finger_link]
+  signs: [1.0]
+  offsets: [0.0]
+  widths: [[0.0, 0.0], [0.045, 0.09]]
+  stiffness: 100000.0
+  filter_self: true
 held_positions: {{r_upper_arm_roll: -1.5, r_gripper_r_finger: 0.04}}
 start_positions: {{r_elbow_flex: -1.0}}
 gains: {{r_elbow_flex: 100.0}}

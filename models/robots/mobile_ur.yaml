@@ -42,6 +42,9 @@ gripper:
   closed: 0.0
   squeeze: -0.01
   bodies: [gripper_palm, finger_left_link, finger_right_link]
+  # The opening between the pads is twice finger_left's position (the
+  # mimic finger_right mirrors it).
+  widths: [[0.0, 0.0], [0.045, 0.09]]
   # SAP's implicit PD on finger_left_motor: 2 mm inside an object squeezes
   # with 200 N (effort limit 600 N).
   stiffness: 100000.0

@@ -30,6 +30,10 @@ gripper:
   closed: 0.0
   squeeze: 0.0
   bodies: [r_wrist_roll_link, r_gripper_l_finger_link, r_gripper_r_finger_link]
+  # Each finger's position is its pad's distance from the gripper's
+  # midplane (the two joints open along +y and -y), so the opening between
+  # the pads is twice the value.
+  widths: [[0.0, 0.0], [0.045, 0.09]]
   # SAP's implicit PD: a command 2 mm inside an object squeezes with 200 N
   # per finger (the finger's effort limit is 600 N).
   stiffness: 100000.0

@@ -32,10 +32,11 @@ rpy_f: [1.5708, 0.0, 0.0]
 displacement: [-0.2, 0.0, 0.0]
 # The base may lean and step back the way the drawer would have come.
 base_free: true
-# Fingers (pr2_like: each finger's distance from the gripper's midplane,
-# m): open 29 mm clear of the bar on arrival; while acting, commanded 4 mm
-# inside it, so that the finger PD (1e5 N/m) squeezes with 400 N.
-gripper_open: 0.04
-gripper_command: 0.007
+# The grasp in the object's terms: the handle bar is 22 mm across (radius
+# 0.011 in drawer.sdf); each finger squeezes it with 400 N; on arrival the
+# fingers are open 8 cm, clear of the bar. The robot's description turns
+# this into its own gripper values (for pr2_like: open 0.04 per finger,
+# commanded 0.007, i.e. 4 mm inside the bar at 1e5 N/m).
+grasp: {width: 0.022, force: 400.0, open_width: 0.08}
 # The hand arrives from 8 cm in front of x_f, then closes in.
 approach_offset: [-0.08, 0.0, 0.0]
