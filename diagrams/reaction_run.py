@@ -70,6 +70,9 @@ class ReactionRun:
     # Whether the reaction (or the task) was done when the run ended; False:
     # it reached options.max_duration first and was cut short.
     finished: bool = True
+    # What the scene was given so that the grasp holds, one sentence each
+    # (diagrams/scene.py, GiveGraspContactProperties).
+    scene_changes: list[str] = dc.field(default_factory=list)
 
     def reacting(self) -> np.ndarray:
         """Mask of the samples during attempt and rewind phases."""
@@ -230,6 +233,7 @@ def MakeReactionRun(
     lock = diagram.lock()
     n_q = plant.num_positions(handles.robot)
     return ReactionRun(
+        scene_changes=list(diagram.task_plant.contact_notes),
         task=scenario.name,
         variant="capable" if diagram.capable else "incapable",
         baseline=diagram.options.sequencer.baseline,

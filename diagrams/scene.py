@@ -8,17 +8,29 @@ positions only.
 """
 
 import dataclasses as dc
+import logging
 from xml.etree import ElementTree
 
 import numpy as np
 from pydrake.geometry import (
+    AddRigidHydroelasticProperties,
+    Box,
+    Capsule,
     CollisionFilterDeclaration,
+    Cylinder,
     GeometrySet,
+    ProximityProperties,
+    RoleAssign,
     SceneGraph,
+    Sphere,
 )
 from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.multibody.parsing import Parser
-from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, MultibodyPlant
+from pydrake.multibody.plant import (
+    AddMultibodyPlantSceneGraph,
+    CoulombFriction,
+    MultibodyPlant,
+)
 from pydrake.multibody.tree import (
     ModelInstanceIndex,
     PrismaticJoint,
@@ -43,6 +55,8 @@ from incapability.systems.lock import LockParameters, LockParametersFor
 from incapability.systems.robot_model import AddRobot, RobotModel
 
 OBJECT_JOINT_NAME = "task_object_joint"
+
+log = logging.getLogger(__name__)
 
 
 @dc.dataclass
@@ -521,6 +535,99 @@ def GripperValueProblem(
                 f"[{lo}, {hi}] (the model's units)"
             )
     return ""
+
+
+# Task-object geometry closer than this to x_f is what the fingers close
+# on (they reach about 2 cm beyond the tool frame), m.
+GRASP_REACH = 0.01
+# The mesh resolution of the built-in handles' rigid hydroelastic bars, m.
+GRASP_RESOLUTION_HINT = 0.02
+
+
+def GraspedGeometries(plant, scene_graph, handles, p_WG) -> list:
+    """The task object's collision geometries within GRASP_REACH of the
+    grasp point p_WG (world frame) with the object as the scene draws it:
+    a signed-distance query of SceneGraph on the finalized plant's default
+    context (any shape)."""
+    plant_context = plant.CreateDefaultContext()
+    sg_context = scene_graph.CreateDefaultContext()
+    scene_graph.get_source_pose_port(plant.get_source_id()).FixValue(
+        sg_context, plant.get_geometry_pose_output_port().Eval(plant_context)
+    )
+    query = scene_graph.get_query_output_port().Eval(sg_context)
+    body = plant.GetBodyByName(handles.object_body_name, handles.scene)
+    mine = set(plant.GetCollisionGeometriesForBody(body))
+    return [
+        d.id_G
+        for d in query.ComputeSignedDistanceToPoint(
+            np.asarray(p_WG, dtype=float), GRASP_REACH
+        )
+        if d.id_G in mine and d.distance <= GRASP_REACH
+    ]
+
+
+def GiveGraspContactProperties(
+    plant, scene_graph, handles, scenario: Scenario
+) -> list[str]:
+    """Gives the geometry the gripper closes on what a contact grasp needs,
+    and returns one sentence per change (also logged as a warning).
+
+    The robot's finger pads are compliant hydroelastic; against geometry
+    without hydroelastic properties they fall back to point contact, which
+    on a bar touches each pad at one point and lets the bar roll and slide
+    out (a user's drawer drifted 47.6 mm, 3.9 mm with the property). So the
+    task object's geometry within GRASP_REACH of x_f gets
+    ``rigid_hydroelastic`` (resolution hint GRASP_RESOLUTION_HINT, or the
+    shape's size if smaller) when it has no hydroelastic properties, and
+    a friction coefficient of 1 when it has none. Only when the hand
+    closes on the object (gripper_command differs from gripper_open).
+    Call on the finalized plant, before the diagram is built.
+    """
+    if scenario.gripper_command == scenario.gripper_open:
+        return []
+    inspector = scene_graph.model_inspector()
+    source = plant.get_source_id()
+    notes = []
+    for g in GraspedGeometries(plant, scene_graph, handles, scenario.x_f):
+        old = inspector.GetProximityProperties(g)
+        if old is not None and old.HasProperty(
+            "hydroelastic", "compliance_type"
+        ):
+            continue
+        props = ProximityProperties(old) if old is not None else None
+        props = props or ProximityProperties()
+        added = ["rigid_hydroelastic"]
+        hint = min(GRASP_RESOLUTION_HINT, _ShapeSize(inspector.GetShape(g)))
+        AddRigidHydroelasticProperties(resolution_hint=hint, properties=props)
+        if not props.HasProperty("material", "coulomb_friction"):
+            props.AddProperty(
+                "material", "coulomb_friction", CoulombFriction(1.0, 1.0)
+            )
+            added.append("friction 1.0")
+        scene_graph.AssignRole(source, g, props, RoleAssign.kReplace)
+        note = (
+            f"scenario {scenario.name!r}: the gripper closes on "
+            f"{inspector.GetName(g)!r} of {handles.object_body_name!r}, "
+            "which has no hydroelastic properties (point contact lets a "
+            f"grasp slide); gave it {', '.join(added)} (mesh resolution "
+            f"{hint:g} m). Add <drake:rigid_hydroelastic/> to its "
+            "<collision> in the scene to say so yourself."
+        )
+        log.warning(note)
+        notes.append(note)
+    return notes
+
+
+def _ShapeSize(shape) -> float:
+    """A small dimension of a shape (the resolution a rigid mesh of it
+    needs), m; the built-in hint for shapes without one."""
+    if isinstance(shape, (Cylinder, Capsule)):
+        return 2.0 * shape.radius()
+    if isinstance(shape, Sphere):
+        return 2.0 * shape.radius()
+    if isinstance(shape, Box):
+        return float(min(shape.size()))
+    return GRASP_RESOLUTION_HINT
 
 
 def TaskStrength(scenario: Scenario) -> float:

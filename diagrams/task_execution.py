@@ -32,6 +32,7 @@ from incapability.diagrams.controller import (
 from incapability.diagrams.scene import (
     AddRobotAndScene,
     FinalizeTaskPlant,
+    GiveGraspContactProperties,
     MakePlanningScene,
     SolveTaskConfigurations,
     TaskHandles,
@@ -108,6 +109,9 @@ class TaskPlant:
     handles: TaskHandles
     # The latch of a jointed task object (systems/lock.py), or None.
     lock: Lock | None
+    # What the scene was given so that the grasp holds (one sentence each;
+    # see GiveGraspContactProperties).
+    contact_notes: list[str] = dc.field(default_factory=list)
 
 
 def DefaultPlantConfig() -> MultibodyPlantConfig:
@@ -155,6 +159,7 @@ def AddTaskPlant(
     )
     _SetGripperPdGains(plant, handles)
     FinalizeTaskPlant(plant, scene_graph, handles)
+    notes = GiveGraspContactProperties(plant, scene_graph, handles, scenario)
     lock = None
     if handles.lock is not None:
         lock = builder.AddNamedSystem(
@@ -173,7 +178,7 @@ def AddTaskPlant(
             lock.get_actuation_output_port(),
             plant.get_actuation_input_port(handles.scene),
         )
-    return TaskPlant(plant, scene_graph, handles, lock)
+    return TaskPlant(plant, scene_graph, handles, lock, contact_notes=notes)
 
 
 def _SetGripperPdGains(plant, handles: TaskHandles):

@@ -78,6 +78,7 @@ def ReactionRunToJson(run: ReactionRun) -> dict:
         "final_ee_error": run.final_ee_error(),
         "sim_time": run.sim_time,
         "wall_time_s": run.wall_time,
+        "scene_changes": list(run.scene_changes),
     }
 
 
