@@ -73,6 +73,9 @@ class ReactionRun:
     # What the scene was given so that the grasp holds, one sentence each
     # (diagrams/scene.py, GiveGraspContactProperties).
     scene_changes: list[str] = dc.field(default_factory=list)
+    # Why the detector fired: each signal against its threshold (empty if
+    # it did not; systems/stuck_detection.py, ExplainDetection).
+    detection_reason: str = ""
 
     def reacting(self) -> np.ndarray:
         """Mask of the samples during attempt and rewind phases."""
@@ -252,6 +255,7 @@ def MakeReactionRun(
         phases=phases,
         plans=plans,
         detection_time=_OrNone(memory.detection_time),
+        detection_reason=memory.reason,
         release_time=_OrNone(memory.release_time),
         x_f=None if memory.x_f is None else np.asarray(memory.x_f),
         x_f_scenario=np.asarray(scenario.x_f, dtype=float),

@@ -11,12 +11,21 @@ beyond the failure point x_f) when, for at least ``dwell_time``, all hold
 3. the object does not move: its speed < ``max_object_speed`` and it has
    moved less than ``max_object_motion`` since the conditions began,
 4. the end-effector is farther than ``goal_tolerance`` from x_d (a robot
-   that is there has done the task, even if it still pushes).
+   that is there has done the task, even if it still pushes),
+5. the robot is still trying: its commanded end-effector advanced toward
+   x_d by at least ``min_command_advance`` during the dwell, or, when the
+   command is at rest (the task motion has ended), the conditions hold for
+   ``rest_dwell_time`` and the lead has not shrunk by more than
+   ``max_lead_drop`` in that time. A hand that closes on a command that has
+   stopped is the end of a motion, with the object coming to rest with the
+   hand (a damped object creeps below ``max_object_speed`` while the lead
+   decays), not an object that holds the hand back.
 
 Once stuck, the flag latches; it is *released* (the object gave way) when
 the object has moved more than ``release_distance`` toward x_d (along d)
 from where it was at the detection; a knock sideways is not giving way.
-x_f is the actual end-effector position at the detection.
+x_f is the actual end-effector position at the detection, and
+``DetectorMemory.reason`` says which signals crossed which thresholds.
 """
 
 import dataclasses as dc
@@ -43,6 +52,15 @@ class DetectorConfig:
     goal_tolerance: float = 0.03
     # Object motion toward x_d since the detection that releases the flag, m.
     release_distance: float = 0.008
+    # Smallest advance of the commanded end-effector toward x_d during the
+    # dwell for the robot to count as still moving toward the goal, m.
+    min_command_advance: float = 0.002
+    # With the command at rest (it advanced less than that), how long the
+    # conditions must hold, s ...
+    rest_dwell_time: float = 0.5
+    # ... and by how much the lead may shrink in that time, m (the hand
+    # catching up with its command means the object still yields).
+    max_lead_drop: float = 0.001
     # Update period of the detector, s.
     period: float = 0.005
     # Time constant of the first-order low-pass filter on the measured
@@ -94,6 +112,12 @@ class DetectorMemory:
     since: float = math.nan
     # The object point when the conditions began.
     p_WO_since: np.ndarray | None = None
+    # The lead, and the commanded end-effector's position along x_d − x_f,
+    # when the conditions began.
+    lead_since: float = math.nan
+    command_since: float = math.nan
+    # Why the (last) detection fired: each signal against its threshold.
+    reason: str = ""
     stuck: bool = False
     # x_f, the object point and the time at the (last) detection.
     x_f: np.ndarray | None = None
@@ -196,12 +220,55 @@ def UpdateDetector(
     if not conditions:
         m.since, m.p_WO_since = math.nan, None
         return m
+    command = float(obs.p_WE_cmd @ obs.direction)
     if m.p_WO_since is None:
         m.since, m.p_WO_since = obs.time, np.array(obs.p_WO, dtype=float)
+        m.lead_since, m.command_since = m.lead, command
         m.object_motion = 0.0
-    if obs.time - m.since >= config.dwell_time - 1e-9:
+    elapsed = obs.time - m.since
+    advance = command - m.command_since
+    lead_drop = m.lead_since - m.lead
+    if advance >= config.min_command_advance:
+        trying = elapsed >= config.dwell_time - 1e-9
+        why = (
+            f"the command advanced {1000 * advance:.1f} mm toward x_d "
+            f"(>= {1000 * config.min_command_advance:g})"
+        )
+    else:
+        trying = (
+            elapsed >= config.rest_dwell_time - 1e-9
+            and lead_drop <= config.max_lead_drop
+        )
+        why = (
+            f"the command at rest and the lead shrinking by only "
+            f"{1000 * lead_drop:.1f} mm (<= "
+            f"{1000 * config.max_lead_drop:g})"
+        )
+    if trying:
         m.stuck = True
         m.x_f = np.array(obs.p_WE, dtype=float)
         m.p_WO_detected = np.array(obs.p_WO, dtype=float)
         m.detection_time = obs.time
+        m.reason = ExplainDetection(m, obs, config, elapsed, why)
     return m
+
+
+def ExplainDetection(
+    m: DetectorMemory,
+    obs: DetectorObservation,
+    config: DetectorConfig,
+    elapsed: float,
+    why: str,
+) -> str:
+    """One sentence: each signal of the rule against its threshold."""
+    to_goal = float(np.linalg.norm(obs.p_WE - obs.x_d))
+    return (
+        f"stuck at t = {obs.time:.3f} s: for {elapsed:.3f} s, contact "
+        f"{m.contact_force:.1f} N (> {config.min_contact_force:g}), lead "
+        f"{1000 * m.lead:.1f} mm (> {1000 * config.min_lead:g}), object "
+        f"speed {1000 * m.object_speed:.1f} mm/s (< "
+        f"{1000 * config.max_object_speed:g}), object moved "
+        f"{1000 * m.object_motion:.1f} mm (< "
+        f"{1000 * config.max_object_motion:g}), hand {1000 * to_goal:.0f} "
+        f"mm from x_d (> {1000 * config.goal_tolerance:g}); {why}"
+    )

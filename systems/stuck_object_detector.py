@@ -1,5 +1,7 @@
 """StuckObjectDetector: notices that the task object will not move."""
 
+import logging
+
 import numpy as np
 from pydrake.common.containers import namedview
 from pydrake.common.value import Value
@@ -14,6 +16,8 @@ from incapability.systems.stuck_detection import (
     SensorNoise,
     UpdateDetector,
 )
+
+log = logging.getLogger(__name__)
 
 # Order of the ``diagnostics`` output.
 DIAGNOSTICS = ("contact_force", "lead", "object_speed", "object_motion")
@@ -210,9 +214,10 @@ class StuckObjectDetector(LeafSystem):
         memory = self.memory(context)
         index = int(round(context.get_time() / self._config.period))
         obs = AddNoise(self.Observe(context), self._noise, index)
-        state.get_mutable_abstract_state(self._memory_index).set_value(
-            UpdateDetector(memory, obs, self._config)
-        )
+        updated = UpdateDetector(memory, obs, self._config)
+        if updated.stuck and not memory.stuck:
+            log.info(updated.reason)
+        state.get_mutable_abstract_state(self._memory_index).set_value(updated)
 
     def _CalcStuck(self, context, output: BasicVector):
         output.SetAtIndex(0, float(self.memory(context).stuck))

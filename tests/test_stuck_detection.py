@@ -12,13 +12,28 @@ UP = np.array([0.0, 0.0, 1.0])
 X_D = np.array([0.6, 0.0, 1.0])
 
 
-def _Obs(t, *, force=20.0, lead=0.03, p_WO=(0.6, 0, 0.8), speed=0.0, p_WE=None):
+# The commanded end-effector of a task motion in progress, m/s.
+ADVANCING = 0.05
+
+
+def _Obs(
+    t,
+    *,
+    force=20.0,
+    lead=0.03,
+    p_WO=(0.6, 0, 0.8),
+    speed=0.0,
+    p_WE=None,
+    command_speed=0.0,
+):
+    """The hand held at p_WE; its command ``lead`` ahead toward x_d, and
+    moving on at ``command_speed`` (0: the command at rest)."""
     p_WE = np.array([0.6, 0.0, 0.8]) if p_WE is None else np.asarray(p_WE)
     return mut.DetectorObservation(
         time=t,
         contact_force=force,
         p_WE=p_WE,
-        p_WE_cmd=p_WE + lead * UP,
+        p_WE_cmd=p_WE + (lead + command_speed * t) * UP,
         direction=UP,
         x_d=X_D,
         p_WO=np.asarray(p_WO, dtype=float),
@@ -39,11 +54,17 @@ def _Times(duration, period=CONFIG.period):
     return np.arange(0.0, duration + 1e-9, period)
 
 
+def _Stuck(duration=0.3):
+    """The memory of a hand blocked while its command moves on."""
+    return _Run([_Obs(t, command_speed=ADVANCING) for t in _Times(duration)])
+
+
 def test_stuck_after_the_dwell_time():
-    history = _Run([_Obs(t) for t in _Times(0.2)])
+    history = _Run([_Obs(t, command_speed=ADVANCING) for t in _Times(0.2)])
     stuck = [m.stuck for m in history]
     first = stuck.index(True)
-    # Conditions hold from t = 0; the flag rises once they held 0.1 s.
+    # Conditions hold from t = 0, the command advancing: the flag rises once
+    # they held 0.1 s.
     assert abs(_Times(0.2)[first] - CONFIG.dwell_time) < 1e-9
     assert all(stuck[first:])
     m = history[-1]
@@ -89,7 +110,7 @@ def test_near_the_goal_is_not_stuck():
 
 
 def test_release_when_the_object_gives_way():
-    stuck = _Run([_Obs(t) for t in _Times(0.3)])[-1]
+    stuck = _Stuck()[-1]
     assert stuck.stuck
     moving = [
         _Obs(0.3 + t, p_WO=(0.6, 0, 0.8 + 0.1 * t), speed=0.1)
@@ -105,7 +126,7 @@ def test_release_when_the_object_gives_way():
 
 
 def test_a_knock_sideways_is_not_giving_way():
-    stuck = _Run([_Obs(t) for t in _Times(0.3)])[-1]
+    stuck = _Stuck()[-1]
     knocked = [
         _Obs(0.3 + t, p_WO=(0.6 + 0.1 * t, 0, 0.8), speed=0.1)
         for t in _Times(0.5)
@@ -122,7 +143,12 @@ def test_sensor_noise_does_not_change_the_decision():
         if not stuck_object:
             p_WO[2] += 0.05 * t
         return dc.replace(
-            _Obs(t, p_WO=p_WO, speed=abs(rng.normal(0, 0.002))),
+            _Obs(
+                t,
+                p_WO=p_WO,
+                speed=abs(rng.normal(0, 0.002)),
+                command_speed=ADVANCING,
+            ),
             contact_force=20.0 + rng.normal(0, 2.0),
             p_WE=np.array([0.6, 0, 0.8]) + rng.normal(0, 0.001, 3),
         )
@@ -210,7 +236,9 @@ def test_a_fresh_memory_reports_nothing():
 
 def test_a_configured_dwell_time_is_honoured():
     config = mut.DetectorConfig(dwell_time=0.3)
-    history = _Run([_Obs(t) for t in _Times(0.5)], config=config)
+    history = _Run(
+        [_Obs(t, command_speed=ADVANCING) for t in _Times(0.5)], config=config
+    )
     first = [m.stuck for m in history].index(True)
     assert _Times(0.5)[first] == pytest.approx(0.3)
 
@@ -236,7 +264,12 @@ def test_giving_way_must_exceed_the_release_distance():
         CONFIG, filter_time_constant=0.0, release_distance=2.0**-7
     )
     stuck = _Run(
-        [_Obs(t, p_WO=(0.6, 0, 0.75)) for t in _Times(0.2)], None, config
+        [
+            _Obs(t, p_WO=(0.6, 0, 0.75), command_speed=ADVANCING)
+            for t in _Times(0.2)
+        ],
+        None,
+        config,
     )[-1]
     assert stuck.stuck
 
@@ -299,7 +332,8 @@ def _ExactObs(t, *, lead=2.0**-6, speed=0.0, dz_object=0.0, to_goal=0.25):
     ],
 )
 def test_each_condition_is_strict_at_its_threshold(condition, at_threshold):
-    times = _Times(0.3)
+    # The command at rest: the rest dwell applies.
+    times = _Times(0.6)
     assert _Run([_ExactObs(t) for t in times], config=_EXACT)[-1].stuck
     at = [_ExactObs(t, **at_threshold) for t in times]
     assert not any(m.stuck for m in _Run(at, config=_EXACT)), condition
@@ -307,16 +341,61 @@ def test_each_condition_is_strict_at_its_threshold(condition, at_threshold):
 
 def test_moving_by_the_motion_threshold_restarts_the_dwell():
     # The object jumps by exactly max_object_motion after t = 0, then stays:
-    # "moved less than" fails at t = h, the dwell restarts at 2 h.
+    # "moved less than" fails at t = h, the dwell restarts at 2 h (the
+    # command at rest: the rest dwell).
     h = _EXACT.period
-    obs = [_ExactObs(t, dz_object=2.0**-9) for t in _Times(0.3)]
+    obs = [_ExactObs(t, dz_object=2.0**-9) for t in _Times(0.8)]
     m = _Run(obs, config=_EXACT)[-1]
-    assert m.detection_time == pytest.approx(2 * h + _EXACT.dwell_time)
+    assert m.detection_time == pytest.approx(2 * h + _EXACT.rest_dwell_time)
 
 
 def test_a_light_touch_is_contact():
     # 1 N is the default threshold: a 1.5 N touch counts, a 0.5 N graze not.
-    assert _Run([_Obs(t, force=1.5) for t in _Times(0.3)])[-1].stuck
+    assert _Run([_Obs(t, force=1.5) for t in _Times(0.6)])[-1].stuck
     assert not any(
         m.stuck for m in _Run([_Obs(t, force=0.5) for t in _Times(1)])
     )
+
+
+def test_a_command_at_rest_needs_the_rest_dwell():
+    """The same blocked hand, its command no longer moving: detected once
+    the conditions held rest_dwell_time, not dwell_time."""
+    history = _Run([_Obs(t) for t in _Times(1.0)])
+    first = [m.stuck for m in history].index(True)
+    assert _Times(1.0)[first] == pytest.approx(CONFIG.rest_dwell_time)
+    assert "command at rest" in history[-1].reason
+
+
+def test_a_hand_closing_on_a_stopped_command_is_not_stuck():
+    """The end of a capable motion: the command has stopped 3 cm ahead and
+    the hand creeps after it with the damped object at 4 mm/s (below the
+    speed threshold, 2 mm per 0.5 s: below the motion threshold too); the
+    lead shrinks, so the object comes to rest with the hand."""
+    obs = [
+        _Obs(
+            t,
+            lead=0.03 - 0.004 * t,
+            p_WE=(0.6, 0, 0.8 + 0.004 * t),
+            p_WO=(0.6, 0, 0.8 + 0.004 * t),
+            speed=0.004,
+        )
+        for t in _Times(2.0)
+    ]
+    assert not any(m.stuck for m in _Run(obs))
+    # Held back instead (the lead stays): stuck.
+    held = [_Obs(t, lead=0.03, speed=0.004) for t in _Times(2.0)]
+    assert _Run(held)[-1].stuck
+
+
+def test_a_detection_names_each_signal_and_threshold():
+    m = _Stuck()[-1]
+    assert m.reason.startswith(f"stuck at t = {m.detection_time:.3f} s")
+    for part in (
+        "contact 20.0 N (> 1)",
+        "(> 10)",  # lead, mm
+        "object speed 0.0 mm/s (< 10)",
+        "(< 3)",  # motion, mm
+        "mm from x_d (> 30)",
+        "the command advanced",
+    ):
+        assert part in m.reason, part

@@ -85,11 +85,12 @@ def test_pushing_a_locked_shelf_is_stuck(setup):
     assert contacts.num_point_pair_contacts() > 0
     # The command is 3 cm further along x_d − x_f than the hand: the base
     # (base_x is position 0) moved ahead.
+    # The command is fixed (at rest), so the rest dwell applies.
     commanded = np.r_[nominal.q_f + np.r_[0.03, np.zeros(12)], np.zeros(13)]
-    context = _Simulate(dut, contacts, x, commanded, 0.3)
+    context = _Simulate(dut, contacts, x, commanded, 0.8)
     assert dut.GetOutputPort("stuck").Eval(context)[0] == 1
     t = dut.GetOutputPort("detection_time").Eval(context)[0]
-    assert t == pytest.approx(dut.config().dwell_time, abs=1e-9)
+    assert t == pytest.approx(dut.config().rest_dwell_time, abs=1e-9)
     x_f = dut.GetOutputPort("x_f").Eval(context)
     assert np.linalg.norm(x_f - scenario.x_f) < 0.005
     force, lead, speed, motion = dut.GetOutputPort("diagnostics").Eval(context)

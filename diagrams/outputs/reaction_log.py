@@ -47,6 +47,7 @@ def ReactionRunToJson(run: ReactionRun) -> dict:
             "stuck": [bool(v) for v in run.stuck],
         },
         "detection_time": _OrNone(run.detection_time),
+        "detection_reason": run.detection_reason,
         "release_time": _OrNone(run.release_time),
         "x_f": None if run.x_f is None else _List(run.x_f),
         "x_f_scenario": _List(run.x_f_scenario),
