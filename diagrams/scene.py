@@ -394,6 +394,17 @@ def ExcludeGripperObjectCollisions(plant, scene_graph, handles):
     )
 
 
+class UnreachableTarget(ScenarioError):
+    """A task's target is out of the robot's reach: the scenario ``field``
+    (x_f, approach_offset, displacement) and the tool position ``p_WT``
+    (world frame) that IK could not reach, for a view to mark it."""
+
+    def __init__(self, message: str, *, field: str, p_WT):
+        super().__init__(message)
+        self.field = field
+        self.p_WT = np.asarray(p_WT, dtype=float)
+
+
 @dc.dataclass
 class PlanningScene:
     """A continuous plant with the task object welded, for IK and planning."""
@@ -460,10 +471,12 @@ def SolveTaskConfigurations(
         why = WhyUnreachable(
             planning_scene, context, problem, num_seeds=num_seeds
         )
-        raise ScenarioError(
+        raise UnreachableTarget(
             f"scenario {scenario.name!r}: field 'x_f': the tool frame cannot "
             f"reach {list(scenario.x_f)} in orientation rpy_f "
-            f"{list(scenario.rpy_f)}: {why}"
+            f"{list(scenario.rpy_f)}: {why}",
+            field="x_f",
+            p_WT=scenario.x_f,
         )
     return TaskConfigurations(
         q_s=q_s, q_f=robot_model.Unwrap(result.q, q_nominal)

@@ -36,6 +36,7 @@ from incapability.diagrams.scene import (
     MakePlanningScene,
     SolveTaskConfigurations,
     TaskHandles,
+    UnreachableTarget,
 )
 from incapability.models.grasp import JointSignsAndOffsets
 from incapability.models.scenario import Scenario, ScenarioError
@@ -271,10 +272,12 @@ def MakeNominalTask(planning_scene, scenario: Scenario) -> NominalTask:
                 if name != "displacement"
                 else ("x_d = x_f + displacement")
             )
-            raise ScenarioError(
+            raise UnreachableTarget(
                 f"scenario {scenario.name!r}: field {name!r}: the tool "
                 f"cannot reach {target} "
-                f"{[round(float(v), 4) for v in problem.p_WT]}: {why}"
+                f"{[round(float(v), 4) for v in problem.p_WT]}: {why}",
+                field=name,
+                p_WT=problem.p_WT,
             )
         results[name] = result
     pre, goal = results["approach_offset"], results["displacement"]
