@@ -18,12 +18,20 @@ def Run(args) -> int:
     from incapability.diagrams.outputs.io import WriteAtomically
     from incapability.diagrams.outputs.overlay import InjectOverlay
     from incapability.diagrams.outputs.recording import MakeMeshcat
-    from incapability.diagrams.outputs.show import RecordTaskPoses
+    from incapability.diagrams.outputs.show import (
+        RecordTaskPosesOrUnreachable,
+    )
     from incapability.models.scenario import LoadScenario
 
     scenario = LoadScenario(args.task, robot=args.robot)
     meshcat = MakeMeshcat()
-    overlay = RecordTaskPoses(scenario, meshcat, view=args.camera)
+    overlay, unreachable = RecordTaskPosesOrUnreachable(
+        scenario, meshcat, view=args.camera
+    )
     html = InjectOverlay(meshcat.StaticHtml(), overlay)
     print(f"wrote {WriteAtomically(args.html, html)}")
+    if unreachable is not None:
+        # The scene is written, with the target marked; the error still
+        # names the field (exit 2).
+        raise unreachable
     return 0

@@ -8,8 +8,11 @@ from pydrake.geometry import (
     Meshcat,
     MeshcatVisualizer,
     MeshcatVisualizerParams,
+    Rgba,
     Role,
+    Sphere,
 )
+from pydrake.math import RigidTransform
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.visualization import AddFrameTriadIllustration
@@ -21,6 +24,8 @@ from incapability.diagrams.scene import (
     AddRobotAndScene,
     FinalizeTaskPlant,
     MakePlanningScene,
+    StartConfiguration,
+    UnreachableTarget,
 )
 from incapability.diagrams.task_execution import MakeNominalTask
 from incapability.models.scenario import Scenario
@@ -56,6 +61,64 @@ def RecordTaskPoses(
     # The whole nominal task (x_f, the approach pose, x_d), as `simulate`
     # needs it: show refuses what simulate would.
     configurations = MakeNominalTask(MakePlanningScene(scenario), scenario)
+    return _Record(
+        scenario, meshcat, configurations.q_s, configurations.q_f, view=view
+    )
+
+
+def RecordTaskPosesOrUnreachable(
+    scenario: Scenario, meshcat: Meshcat, *, view: CameraView | None = None
+) -> tuple[Overlay, UnreachableTarget | None]:
+    """RecordTaskPoses; when a target is out of reach, the scene with the
+    robot held at q_s and the failing target marked (a red sphere, named
+    with its field) instead, and the error beside the overlay, so that a
+    user sees the scene when IK fails."""
+    try:
+        return RecordTaskPoses(scenario, meshcat, view=view), None
+    except UnreachableTarget as e:
+        unreachable = e
+    planning_scene = MakePlanningScene(scenario)
+    q_s = StartConfiguration(planning_scene, scenario)
+    _Record(scenario, meshcat, q_s, q_s, view=view, target=unreachable.p_WT)
+    meshcat.SetObject(
+        "/aids/unreachable", Sphere(0.025), Rgba(0.9, 0.1, 0.1, 0.8)
+    )
+    meshcat.SetTransform("/aids/unreachable", RigidTransform(unreachable.p_WT))
+    return UnreachableOverlay(scenario, unreachable), unreachable
+
+
+def UnreachableOverlay(scenario: Scenario, e: UnreachableTarget) -> Overlay:
+    """The failing target named where it is, x_f and x_d, and the error."""
+    tracks = [
+        Track(
+            label=f"cannot reach: {e.field}",
+            anchor=(e.p_WT + [0.0, 0.0, 0.05]).tolist(),
+        ),
+        *(
+            Track(
+                label=name,
+                anchor=(np.asarray(p) + [0.0, 0.0, 0.05]).tolist(),
+                small=True,
+            )
+            for name, p in (("x_f", scenario.x_f), ("x_d", scenario.x_d))
+        ),
+        Track(captions=[Caption(0.0, sum(_TIMES) + 1.0, "q_s")]),
+    ]
+    return Overlay(
+        title=f"{scenario.name}: the robot cannot reach {e.field}",
+        subtitle=str(e),
+        tracks=tracks,
+        legend=[
+            ((0.9, 0.1, 0.1), f"unreachable {e.field}"),
+            (COLOURS["x_f"][:3], "x_f"),
+            (COLOURS["x_d"][:3], "x_d"),
+        ],
+    )
+
+
+def _Record(scenario, meshcat, q_s, q_f, *, view, target=None) -> Overlay:
+    """Records the robot from q_s to q_f and back (see RecordTaskPoses);
+    ``target``, when given, is framed by the camera too."""
     builder = DiagramBuilder()
     plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step=0.0)
     handles = AddRobotAndScene(plant, scenario)
@@ -78,7 +141,6 @@ def RecordTaskPoses(
     diagram = builder.Build()
     context = diagram.CreateDefaultContext()
     plant_context = plant.GetMyMutableContextFromRoot(context)
-    q_s, q_f = configurations.q_s, configurations.q_f
 
     def Points(q) -> dict:
         plant.SetPositions(plant_context, handles.robot, q)
@@ -89,12 +151,13 @@ def RecordTaskPoses(
 
     points = {"q_s": Points(q_s), "q_f": Points(q_f)}
     DrawGoal(meshcat, "/aids/goal", scenario.x_f, scenario.x_d)
-    eye, target = FramedCameraPose(
-        scenario,
-        view,
-        points=np.vstack([list(p.values()) for p in points.values()]),
+    framed = [list(p.values()) for p in points.values()]
+    if target is not None:
+        framed.append([target])
+    eye, look_at = FramedCameraPose(
+        scenario, view, points=np.vstack([np.vstack(f) for f in framed])
     )
-    meshcat.SetCameraPose(eye, target)
+    meshcat.SetCameraPose(eye, look_at)
     duration = sum(_TIMES)
     visualizer.StartRecording(set_transforms_while_recording=False)
     for t in np.arange(0.0, duration + 0.5 / _FPS, 1.0 / _FPS):
