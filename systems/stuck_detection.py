@@ -16,10 +16,13 @@ beyond the failure point x_f) when, for at least ``dwell_time``, all hold
    x_d by at least ``min_command_advance`` during the dwell, or, when the
    command is at rest (the task motion has ended), the conditions hold for
    ``rest_dwell_time`` and the lead has not shrunk by more than
-   ``max_lead_drop`` in that time. A hand that closes on a command that has
-   stopped is the end of a motion, with the object coming to rest with the
-   hand (a damped object creeps below ``max_object_speed`` while the lead
-   decays), not an object that holds the hand back.
+   ``max_lead_drop`` in that time, and the gripper pushes the object toward
+   x_d with at least ``min_push_force``. A hand that closes on a command
+   that has stopped is the end of a motion, with the object coming to rest
+   with the hand (a damped object creeps below ``max_object_speed`` while
+   the lead decays), and a hand that lags its command without pushing the
+   object is a capable motion that ended short: neither is an object that
+   holds the hand back.
 
 Once stuck, the flag latches; it is *released* (the object gave way) when
 the object has moved more than ``release_distance`` toward x_d (along d)
@@ -59,8 +62,12 @@ class DetectorConfig:
     # conditions must hold, s ...
     rest_dwell_time: float = 0.5
     # ... and by how much the lead may shrink in that time, m (the hand
-    # catching up with its command means the object still yields).
+    # catching up with its command means the object still yields) ...
     max_lead_drop: float = 0.001
+    # ... and the smallest force with which the gripper pushes the object
+    # toward x_d, N (an object at rest with the hand that nothing holds
+    # back is not pushed: a capable motion that ended short of x_d).
+    min_push_force: float = 5.0
     # Update period of the detector, s.
     period: float = 0.005
     # Time constant of the first-order low-pass filter on the measured
@@ -102,6 +109,9 @@ class DetectorObservation:
     p_WO: np.ndarray
     object_speed: float
     v_WO: np.ndarray = dc.field(default_factory=lambda: np.zeros(3))
+    # The gripper's net contact force on the object along x_d − x_f, N
+    # (NaN: not measured).
+    push_force: float = math.nan
 
 
 @dc.dataclass
@@ -235,14 +245,17 @@ def UpdateDetector(
             f"(>= {1000 * config.min_command_advance:g})"
         )
     else:
+        pushed = not obs.push_force < config.min_push_force  # NaN: pushed
         trying = (
             elapsed >= config.rest_dwell_time - 1e-9
             and lead_drop <= config.max_lead_drop
+            and pushed
         )
         why = (
-            f"the command at rest and the lead shrinking by only "
+            f"the command at rest, the lead shrinking by only "
             f"{1000 * lead_drop:.1f} mm (<= "
-            f"{1000 * config.max_lead_drop:g})"
+            f"{1000 * config.max_lead_drop:g}) and the object pushed toward "
+            f"x_d with {obs.push_force:.1f} N (>= {config.min_push_force:g})"
         )
     if trying:
         m.stuck = True

@@ -163,23 +163,33 @@ class StuckObjectDetector(LeafSystem):
         return context.get_abstract_state(self._memory_index).get_value()
 
     def _ContactForce(self, contact_results: ContactResults) -> float:
-        total = 0.0
+        return self._ContactForces(contact_results)[0]
+
+    def _ContactForces(self, contact_results: ContactResults):
+        """(total magnitude of the gripper–object contact forces, N; the
+        gripper's net force on the object, world frame, N)."""
+        total, f_W = 0.0, np.zeros(3)
         obj = self._object.index()
         for i in range(contact_results.num_point_pair_contacts()):
             info = contact_results.point_pair_contact_info(i)
             pair = {info.bodyA_index(), info.bodyB_index()}
             if obj in pair and pair & self._gripper:
-                total += np.linalg.norm(info.contact_force())
+                # contact_force() is the force on body B.
+                f = np.asarray(info.contact_force())
+                total += np.linalg.norm(f)
+                f_W += f if info.bodyB_index() == obj else -f
         for i in range(contact_results.num_hydroelastic_contacts()):
             info = contact_results.hydroelastic_contact_info(i)
             surface = info.contact_surface()
-            pair = {
-                self._geometry_body.get(surface.id_M()),
-                self._geometry_body.get(surface.id_N()),
-            }
+            body_M = self._geometry_body.get(surface.id_M())
+            body_N = self._geometry_body.get(surface.id_N())
+            pair = {body_M, body_N}
             if obj in pair and pair & self._gripper:
-                total += np.linalg.norm(info.F_Ac_W().translational())
-        return float(total)
+                # F_Ac_W acts on the body of geometry M.
+                f = np.asarray(info.F_Ac_W().translational())
+                total += np.linalg.norm(f)
+                f_W += f if body_M == obj else -f
+        return float(total), f_W
 
     def Observe(self, context) -> DetectorObservation:
         """What the detector sees in ``context`` (inputs must be connected)."""
@@ -196,11 +206,13 @@ class StuckObjectDetector(LeafSystem):
         q_cmd = self._commanded_state_port.Eval(context)[:n_q]
         plant.SetPositions(ctx, self._robot, q_cmd)
         p_WE_cmd = self._tool.CalcPoseInWorld(ctx).translation()
+        contact_force, f_W = self._ContactForces(
+            self._contact_results_port.Eval(context)
+        )
         return DetectorObservation(
             time=context.get_time(),
-            contact_force=self._ContactForce(
-                self._contact_results_port.Eval(context)
-            ),
+            contact_force=contact_force,
+            push_force=float(f_W @ self._direction),
             p_WE=p_WE,
             p_WE_cmd=p_WE_cmd,
             direction=self._direction,

@@ -399,3 +399,13 @@ def test_a_detection_names_each_signal_and_threshold():
         "the command advanced",
     ):
         assert part in m.reason, part
+
+
+@pytest.mark.parametrize("push_force, stuck", [(0.5, False), (20.0, True)])
+def test_a_hand_that_lags_without_pushing_is_not_held_back(push_force, stuck):
+    """The command at rest 3 cm ahead and the lead not shrinking, the
+    object still: only a gripper that pushes it toward x_d (at least
+    min_push_force) is held back by it; one that does not has ended its
+    motion short of the goal."""
+    obs = [dc.replace(_Obs(t), push_force=push_force) for t in _Times(1.0)]
+    assert _Run(obs)[-1].stuck == stuck
