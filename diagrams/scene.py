@@ -224,13 +224,19 @@ def _AddScene(plant, scenario: Scenario, variant: ObjectVariant | None):
     not a change of the context)."""
     path = ResolveUrl(scenario.scene)
     where = f"scenario {scenario.name!r}: field 'scene'"
+    mass = None if variant is None else variant.mass
+    offset = list(scenario.scene_offset)
     try:
-        if variant is None or variant.mass is None:
+        if mass is None and not any(offset):
             (scene,) = MakeParser(plant).AddModels(path)
         else:
-            text = SceneWithMass(
-                path, scenario.task_object.body, variant.mass, where
+            text = (
+                SceneWithMass(path, scenario.task_object.body, mass, where)
+                if mass is not None
+                else _ReadText(path, where)
             )
+            if any(offset):
+                text = SceneMoved(text, offset, where)
             (scene,) = MakeParser(plant).AddModelsFromString(text, "sdf")
     except (RuntimeError, ValueError) as e:
         raise ScenarioError(
@@ -238,6 +244,44 @@ def _AddScene(plant, scenario: Scenario, variant: ObjectVariant | None):
             f"model: {str(e).splitlines()[0] if str(e) else type(e).__name__}"
         ) from None
     return scene
+
+
+def _ReadText(path: str, where: str) -> str:
+    try:
+        return open(path, encoding="utf-8").read()
+    except OSError as e:
+        raise ScenarioError(f"{where}: {path}: {e}") from None
+
+
+def SceneMoved(text: str, offset, where: str) -> str:
+    """The scene's SDFormat text with its model moved by ``offset`` (m,
+    world frame): the model's own <pose> translated, so that its links,
+    welds to the world and frames all move with it (``scene_offset``:
+    where the scene stands relative to the robot)."""
+    ElementTree.register_namespace("drake", "http://drake.mit.edu")
+    try:
+        root = ElementTree.fromstring(text)
+    except ElementTree.ParseError as e:
+        raise ScenarioError(f"{where}: {e}") from None
+    model = root.find("model")
+    if model is None:
+        raise ScenarioError(f"{where}: no top-level <model> to move")
+    pose = model.find("pose")
+    if pose is None:
+        pose = ElementTree.Element("pose")
+        pose.text = "0 0 0 0 0 0"
+        model.insert(0, pose)
+    values = (pose.text or "").split()
+    if pose.attrib.get("relative_to") or len(values) != 6:
+        raise ScenarioError(
+            f"{where}: the model's <pose> must be six numbers in the world "
+            "to move it by scene_offset"
+        )
+    values = [float(v) for v in values]
+    for i in range(3):
+        values[i] += float(offset[i])
+    pose.text = " ".join(repr(v) for v in values)
+    return ElementTree.tostring(root, encoding="unicode")
 
 
 def SceneWithMass(path: str, body: str, mass: float, where: str) -> str:

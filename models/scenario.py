@@ -114,6 +114,9 @@ class RobotTaskOverrides:
     gripper_command: float | None = None
     # Whether the base may move.
     base_free: bool | None = None
+    # Where the scene stands relative to this robot (see
+    # Scenario.scene_offset), m.
+    scene_offset: list[float] | None = None
 
 
 @dc.dataclass
@@ -176,6 +179,13 @@ class Scenario:
     # Where the tool approaches from: offset from x_f in the world, m.
     approach_offset: list[float] = dc.field(
         default_factory=lambda: [-0.12, 0.0, 0.0]
+    )
+    # Where the scene stands relative to the robot: the scene and x_f (so
+    # x_d and the approach) are moved by this translation of the world, m,
+    # for an arm of another reach (per robot under per_robot, or
+    # --scene-offset). Applied once, by ForRobot: x_f is then in the world.
+    scene_offset: list[float] = dc.field(
+        default_factory=lambda: [0.0, 0.0, 0.0]
     )
 
     @property
@@ -380,14 +390,19 @@ def _ResolvePath(path: str, folder: Path) -> str:
 
 
 def ForRobot(
-    scenario: Scenario, robot: RobotConfig, where: str = "<scenario>"
+    scenario: Scenario,
+    robot: RobotConfig,
+    where: str = "<scenario>",
+    *,
+    scene_offset: list[float] | None = None,
 ) -> Scenario:
     """The scenario as it applies to ``robot``: the robot's default start
     pose under the scenario's, the scenario's ``per_robot`` entry for the
     robot over everything, and gripper values in the robot's units: those
     given (per robot, then the scenario's own), else the grasp mapped by
     the robot's description (models/grasp.py), else the robot's
-    gripper.open and gripper.squeeze."""
+    gripper.open and gripper.squeeze. The scene offset (``scene_offset``
+    when given, else per robot, else the scenario's) moves x_f."""
     override = scenario.per_robot.get(robot.name, RobotTaskOverrides())
     out = dc.replace(
         scenario,
@@ -406,10 +421,15 @@ def ForRobot(
         "gripper_open",
         "gripper_command",
         "base_free",
+        "scene_offset",
     ):
         value = getattr(override, field)
         if value is not None:
             setattr(out, field, value)
+    if scene_offset is not None:
+        out.scene_offset = list(scene_offset)
+    _CheckVector(out.scene_offset, 3, where, "scene_offset")
+    out.x_f = [float(v) for v in np.add(out.x_f, out.scene_offset)]
     if out.grasp is not None and (
         out.gripper_open is None or out.gripper_command is None
     ):
@@ -456,10 +476,16 @@ def _CheckGrasp(grasp: Grasp, where: str):
         )
 
 
-def LoadScenario(task: str, *, robot: str | None = None) -> Scenario:
+def LoadScenario(
+    task: str,
+    *,
+    robot: str | None = None,
+    scene_offset: list[float] | None = None,
+) -> Scenario:
     """Loads a built-in task by name, or a scenario YAML file by path, for
     the scenario's robot or ``robot`` (a built-in name or a robot YAML
-    path) when given.
+    path) when given; ``scene_offset`` (m) places the scene relative to the
+    robot over the scenario's own (Scenario.scene_offset).
 
     A YAML file holds either one scenario at top level or several under
     names; in the latter case use ``path.yaml:name``. Relative paths in the
@@ -495,6 +521,8 @@ def LoadScenario(task: str, *, robot: str | None = None) -> Scenario:
     else:
         scenario.robot = _ResolvePath(robot, Path.cwd())
     config = LoadRobotConfig(scenario.robot)
-    scenario = ForRobot(scenario, config, where=filename)
+    scenario = ForRobot(
+        scenario, config, where=filename, scene_offset=scene_offset
+    )
     ValidateScenario(scenario, where=filename)
     return scenario

@@ -211,3 +211,46 @@ def test_signs_and_offsets_are_checked_per_joint(tmp_path):
     path.write_text(text.replace("../pr2_like.sdf", spec.model))
     with pytest.raises(RobotConfigError, match="'gripper.signs'"):
         LoadRobotConfig(str(path))
+
+
+def test_a_scene_offset_moves_the_scene_and_the_task_with_it():
+    """Placed 5 cm further and 3 cm lower, the pull task's door and x_f,
+    x_d move by the same; the robot's q_f still reaches x_f."""
+    from incapability.diagrams.scene import SolveTaskConfigurations
+
+    offset = [0.05, 0.0, -0.03]
+    base = LoadScenario("pull")
+    moved = LoadScenario("pull", scene_offset=offset)
+    np.testing.assert_allclose(np.subtract(moved.x_f, base.x_f), offset)
+    np.testing.assert_allclose(np.subtract(moved.x_d, base.x_d), offset)
+    scenes = [MakePlanningScene(s) for s in (base, moved)]
+    doors = [
+        s.plant.GetBodyByName("door")
+        .EvalPoseInWorld(s.plant.CreateDefaultContext())
+        .translation()
+        for s in scenes
+    ]
+    np.testing.assert_allclose(doors[1] - doors[0], offset, atol=1e-12)
+    q_f = SolveTaskConfigurations(scenes[1], moved).q_f
+    context = scenes[1].plant.CreateDefaultContext()
+    scenes[1].plant.SetPositions(context, q_f)
+    p_WT = scenes[1].robot.ee_frame.CalcPoseInWorld(context).translation()
+    np.testing.assert_allclose(p_WT, moved.x_f, atol=1e-3)
+
+
+def test_a_scene_offset_per_robot():
+    from incapability.models.scenario import RobotTaskOverrides
+
+    robot = LoadRobotConfig("mobile_ur")
+    base = LoadScenario("lift", robot="mobile_ur")
+    raw = dc.replace(
+        base,
+        x_f=[0.65, -0.2, 0.76],
+        per_robot={"mobile_ur": RobotTaskOverrides(scene_offset=[-0.1, 0, 0])},
+    )
+    placed = ForRobot(raw, robot)
+    assert placed.scene_offset == [-0.1, 0, 0]
+    np.testing.assert_allclose(placed.x_f, [0.55, -0.2, 0.76])
+    # Another robot's entry does not move it.
+    other = ForRobot(raw, LoadRobotConfig("pr2_like"))
+    np.testing.assert_allclose(other.x_f, [0.65, -0.2, 0.76])

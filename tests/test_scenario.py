@@ -23,6 +23,8 @@ per_robot:
     approach_offset: [-0.1, 0.0, 0.05]
     gripper_open: 0.04
     gripper_command: 0.005
+    base_free: true
+    scene_offset: [0.0, 0.0, 0.0]
 scene: package://incapability/scenes/push.sdf
 task_object:
   body: shelf
@@ -38,9 +40,11 @@ x_f: [0.7, -0.2, 0.9]
 rpy_f: [0.1, 0.2, 0.3]
 displacement: [-0.3, 0.0, 0.0]
 base_free: true
+grasp: {width: 0.02, force: 100.0, open_width: 0.06}
 gripper_open: 0.03
 gripper_command: 0.01
 approach_offset: [-0.1, 0.0, 0.05]
+scene_offset: [0.0, 0.0, 0.0]
 """
 
 
@@ -88,6 +92,11 @@ def test_per_robot_overrides_apply_to_their_robot_only():
     other.gripper_open = other.gripper_command = None
     applied = mut.ForRobot(other, robot)
     assert applied.start_positions["torso_lift"] == 0.2
+    # From the grasp: open 6 cm, 2 cm at 100 N per finger (1e5 N/m).
+    assert applied.gripper_open == pytest.approx(0.03)
+    assert applied.gripper_command == pytest.approx(0.01 - 0.001)
+    other.grasp = None
+    applied = mut.ForRobot(other, robot)
     assert applied.gripper_open == robot.gripper.open
     assert applied.gripper_command == robot.gripper.squeeze
 
