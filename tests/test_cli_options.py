@@ -33,6 +33,9 @@ NUMERIC = [
             "--orientation-tolerance",
         )
     ),
+    (["plan", "lift"], "--scene-offset"),
+    (["show", "lift", "--html", "x"], "--scene-offset"),
+    (["simulate", "lift"], "--scene-offset"),
     (["simulate", "lift"], "--repetitions"),
     (["simulate", "lift"], "--give-way"),
     (["simulate", "lift"], "--port"),

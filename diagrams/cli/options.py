@@ -169,6 +169,19 @@ def AddRobotOption(p, *, default=None):
     )
 
 
+def AddSceneOffsetOption(p):
+    p.add_argument(
+        "--scene-offset",
+        type=Bounded(float, -10.0, 10.0),
+        nargs=3,
+        default=None,
+        metavar=("X", "Y", "Z"),
+        help="place the task's scene (and x_f, x_d) this far from where the "
+        "scenario puts it, m, world frame (over the scenario's "
+        "scene_offset): for an arm of another reach",
+    )
+
+
 def AddCameraOption(p):
     from incapability.diagrams.outputs.camera import VIEWS, ParseCameraView
 

@@ -5,6 +5,7 @@ from incapability.diagrams.cli.options import (
     TASK_HELP,
     AddPlanOptions,
     AddRobotOption,
+    AddSceneOffsetOption,
     AttemptOptionsFrom,
 )
 
@@ -14,6 +15,7 @@ def Add(parser):
     parser.add_argument("--json", help="write the plan as JSON to this file")
     AddPlanOptions(parser)
     AddRobotOption(parser)
+    AddSceneOffsetOption(parser)
 
 
 def CandidateSummary(result, options) -> str:
@@ -35,7 +37,9 @@ def Run(args) -> int:
     from incapability.models.scenario import LoadScenario
     from incapability.systems.attempt_optimization import PlanAttempt
 
-    scenario = LoadScenario(args.task, robot=args.robot)
+    scenario = LoadScenario(
+        args.task, robot=args.robot, scene_offset=args.scene_offset
+    )
     options = AttemptOptionsFrom(args)
     problem = MakeAttemptProblem(scenario)
     result = PlanAttempt(problem, options)

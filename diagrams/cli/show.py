@@ -4,6 +4,7 @@ from incapability.diagrams.cli.options import (
     TASK_HELP,
     AddCameraOption,
     AddRobotOption,
+    AddSceneOffsetOption,
 )
 
 
@@ -12,6 +13,7 @@ def Add(parser):
     parser.add_argument("--html", required=True, help="output HTML file")
     AddCameraOption(parser)
     AddRobotOption(parser)
+    AddSceneOffsetOption(parser)
 
 
 def Run(args) -> int:
@@ -23,7 +25,9 @@ def Run(args) -> int:
     )
     from incapability.models.scenario import LoadScenario
 
-    scenario = LoadScenario(args.task, robot=args.robot)
+    scenario = LoadScenario(
+        args.task, robot=args.robot, scene_offset=args.scene_offset
+    )
     meshcat = MakeMeshcat()
     overlay, unreachable = RecordTaskPosesOrUnreachable(
         scenario, meshcat, view=args.camera

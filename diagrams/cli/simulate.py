@@ -8,6 +8,7 @@ from incapability.diagrams.cli.options import (
     AddCameraOption,
     AddRobotOption,
     AddRunOptions,
+    AddSceneOffsetOption,
     Bounded,
     RunOptionsFrom,
 )
@@ -63,6 +64,7 @@ def Add(parser):
         "…); the flags above override it",
     )
     AddRobotOption(parser)
+    AddSceneOffsetOption(parser)
 
 
 def Run(args) -> int:
@@ -76,7 +78,9 @@ def Run(args) -> int:
 
     if args.compare_baseline and not (args.record or args.meshcat):
         raise ScenarioError("--compare-baseline needs --record or --meshcat")
-    scenario = LoadScenario(args.task, robot=args.robot)
+    scenario = LoadScenario(
+        args.task, robot=args.robot, scene_offset=args.scene_offset
+    )
     defaults = (
         LoadReactionOptions(args.options) if args.options else ReactionOptions()
     )
