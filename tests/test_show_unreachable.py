@@ -21,12 +21,14 @@ grasp: {width: 0.07, force: 200.0}
 """
 
 
-def _Reds(image, uv, radius=25):
+def _Yellows(image, uv, radius=40):
+    """The unreachable marker's yellow near (u, v) (x_f's own marker is
+    red)."""
     r, g, b = np.moveaxis(image, -1, 0)
     h, w = image.shape[:2]
     v, u = np.mgrid[:h, :w]
     near = (u - uv[0]) ** 2 + (v - uv[1]) ** 2 < radius**2
-    return ((r - g > 0.3) & (r - b > 0.3) & near).sum()
+    return ((r > 0.5) & (g > 0.4) & (r - b > 0.3) & (g - b > 0.25) & near).sum()
 
 
 def test_show_draws_the_scene_and_marks_an_unreachable_x_f(tmp_path, capsys):
@@ -44,4 +46,4 @@ def test_show_draws_the_scene_and_marks_an_unreachable_x_f(tmp_path, capsys):
         uv = page.Project([1.65, -0.20, 0.76])
     assert "cannot reach: x_f" in text
     assert 0 < uv[0] < 1024 and 0 < uv[1] < 768
-    assert _Reds(image, uv) > 100
+    assert _Yellows(image, uv) > 100

@@ -32,6 +32,8 @@ from incapability.models.scenario import Scenario
 
 # Seconds the recording holds q_s, moves to q_f, holds q_f and moves back.
 _TIMES = (1.0, 1.5, 2.5, 1.5)
+# The marker of a target the robot cannot reach (RGB).
+UNREACHABLE_COLOUR = (1.0, 0.85, 0.0)
 # Frames per second of the recording.
 _FPS = 20.0
 
@@ -70,9 +72,9 @@ def RecordTaskPosesOrUnreachable(
     scenario: Scenario, meshcat: Meshcat, *, view: CameraView | None = None
 ) -> tuple[Overlay, UnreachableTarget | None]:
     """RecordTaskPoses; when a target is out of reach, the scene with the
-    robot held at q_s and the failing target marked (a red sphere, named
-    with its field) instead, and the error beside the overlay, so that a
-    user sees the scene when IK fails."""
+    robot held at q_s and the failing target marked (a translucent yellow
+    sphere around it, named with its field) instead, and the error beside
+    the overlay, so that a user sees the scene when IK fails."""
     try:
         return RecordTaskPoses(scenario, meshcat, view=view), None
     except UnreachableTarget as e:
@@ -81,7 +83,7 @@ def RecordTaskPosesOrUnreachable(
     q_s = StartConfiguration(planning_scene, scenario)
     _Record(scenario, meshcat, q_s, q_s, view=view, target=unreachable.p_WT)
     meshcat.SetObject(
-        "/aids/unreachable", Sphere(0.025), Rgba(0.9, 0.1, 0.1, 0.8)
+        "/aids/unreachable", Sphere(0.05), Rgba(*UNREACHABLE_COLOUR, 0.6)
     )
     meshcat.SetTransform("/aids/unreachable", RigidTransform(unreachable.p_WT))
     return UnreachableOverlay(scenario, unreachable), unreachable
@@ -109,7 +111,7 @@ def UnreachableOverlay(scenario: Scenario, e: UnreachableTarget) -> Overlay:
         subtitle=str(e),
         tracks=tracks,
         legend=[
-            ((0.9, 0.1, 0.1), f"unreachable {e.field}"),
+            (UNREACHABLE_COLOUR, f"unreachable {e.field}"),
             (COLOURS["x_f"][:3], "x_f"),
             (COLOURS["x_d"][:3], "x_d"),
         ],
