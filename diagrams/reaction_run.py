@@ -82,6 +82,12 @@ class ReactionRun:
     # Whether the reaction (or the task) was done when the run ended; False:
     # it reached options.max_duration first and was cut short.
     finished: bool = True
+    # What the scene was given so that the grasp holds, one sentence each
+    # (diagrams/scene.py, GiveGraspContactProperties).
+    scene_changes: list[str] = dc.field(default_factory=list)
+    # Why the detector fired: each signal against its threshold (empty if
+    # it did not; systems/stuck_detection.py, ExplainDetection).
+    detection_reason: str = ""
 
     def reacting(self) -> np.ndarray:
         """Mask of the samples during attempt and rewind phases."""
@@ -260,6 +266,7 @@ def MakeReactionRun(
     lock = diagram.lock()
     n_q = plant.num_positions(handles.robot)
     return ReactionRun(
+        scene_changes=list(diagram.task_plant.contact_notes),
         task=scenario.name,
         variant="capable" if diagram.capable else "incapable",
         baseline=diagram.options.sequencer.baseline,
@@ -278,6 +285,7 @@ def MakeReactionRun(
         phases=phases,
         plans=plans,
         detection_time=_OrNone(memory.detection_time),
+        detection_reason=memory.reason,
         release_time=_OrNone(memory.release_time),
         x_f=None if memory.x_f is None else np.asarray(memory.x_f),
         x_f_scenario=np.asarray(scenario.x_f, dtype=float),

@@ -8,17 +8,29 @@ positions only.
 """
 
 import dataclasses as dc
+import logging
 from xml.etree import ElementTree
 
 import numpy as np
 from pydrake.geometry import (
+    AddRigidHydroelasticProperties,
+    Box,
+    Capsule,
     CollisionFilterDeclaration,
+    Cylinder,
     GeometrySet,
+    ProximityProperties,
+    RoleAssign,
     SceneGraph,
+    Sphere,
 )
 from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.multibody.parsing import Parser
-from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, MultibodyPlant
+from pydrake.multibody.plant import (
+    AddMultibodyPlantSceneGraph,
+    CoulombFriction,
+    MultibodyPlant,
+)
 from pydrake.multibody.tree import (
     ModelInstanceIndex,
     PrismaticJoint,
@@ -30,6 +42,7 @@ from pydrake.multibody.tree import (
 from pydrake.systems.framework import DiagramBuilder
 
 from incapability.models import PackageXml, ResolveUrl
+from incapability.models.grasp import GripperJointPositions
 from incapability.models.robot import LoadRobotConfig, RobotConfig
 from incapability.models.scenario import ObjectVariant, Scenario, ScenarioError
 from incapability.systems.kinematics import (
@@ -50,6 +63,8 @@ OBJECT_JOINT_NAME = "task_object_joint"
 # collision": bodies modelled touching (a foot on the floor) may overlap by
 # rounding.
 START_POSE_TOLERANCE = 1e-4
+
+log = logging.getLogger(__name__)
 
 
 @dc.dataclass
@@ -83,6 +98,23 @@ def FinalizeTaskPlant(plant, scene_graph, handles: TaskHandles):
     plant.Finalize()
     handles.robot_model = RobotModel(plant, handles.robot, handles.robot_config)
     ApplyRobotCollisionFilters(plant, scene_graph, handles.robot_model)
+    ApplyGripperSelfFilter(plant, scene_graph, handles.robot_model)
+
+
+def ApplyGripperSelfFilter(plant, scene_graph, robot_model: RobotModel):
+    """The gripper's bodies (``gripper.bodies``) never collide with each
+    other, unless the description says ``gripper.filter_self: false``:
+    published grippers' fingers and palm overlap by construction, and a
+    finger touching the other finger is not a collision a plan must avoid.
+    """
+    if scene_graph is None or not robot_model.config.gripper.filter_self:
+        return
+    geometries = GeometrySet()
+    for body in robot_model.gripper_bodies:
+        geometries.Add(plant.GetCollisionGeometriesForBody(body))
+    scene_graph.collision_filter_manager().Apply(
+        CollisionFilterDeclaration().ExcludeWithin(geometries)
+    )
 
 
 def ApplyRobotCollisionFilters(plant, scene_graph, robot_model: RobotModel):
@@ -200,13 +232,19 @@ def _AddScene(plant, scenario: Scenario, variant: ObjectVariant | None):
     not a change of the context)."""
     path = ResolveUrl(scenario.scene)
     where = f"scenario {scenario.name!r}: field 'scene'"
+    mass = None if variant is None else variant.mass
+    offset = list(scenario.scene_offset)
     try:
-        if variant is None or variant.mass is None:
+        if mass is None and not any(offset):
             (scene,) = MakeParser(plant).AddModels(path)
         else:
-            text = SceneWithMass(
-                path, scenario.task_object.body, variant.mass, where
+            text = (
+                SceneWithMass(path, scenario.task_object.body, mass, where)
+                if mass is not None
+                else _ReadText(path, where)
             )
+            if any(offset):
+                text = SceneMoved(text, offset, where)
             (scene,) = MakeParser(plant).AddModelsFromString(text, "sdf")
     except (RuntimeError, ValueError) as e:
         raise ScenarioError(
@@ -214,6 +252,44 @@ def _AddScene(plant, scenario: Scenario, variant: ObjectVariant | None):
             f"model: {str(e).splitlines()[0] if str(e) else type(e).__name__}"
         ) from None
     return scene
+
+
+def _ReadText(path: str, where: str) -> str:
+    try:
+        return open(path, encoding="utf-8").read()
+    except OSError as e:
+        raise ScenarioError(f"{where}: {path}: {e}") from None
+
+
+def SceneMoved(text: str, offset, where: str) -> str:
+    """The scene's SDFormat text with its model moved by ``offset`` (m,
+    world frame): the model's own <pose> translated, so that its links,
+    welds to the world and frames all move with it (``scene_offset``:
+    where the scene stands relative to the robot)."""
+    ElementTree.register_namespace("drake", "http://drake.mit.edu")
+    try:
+        root = ElementTree.fromstring(text)
+    except ElementTree.ParseError as e:
+        raise ScenarioError(f"{where}: {e}") from None
+    model = root.find("model")
+    if model is None:
+        raise ScenarioError(f"{where}: no top-level <model> to move")
+    pose = model.find("pose")
+    if pose is None:
+        pose = ElementTree.Element("pose")
+        pose.text = "0 0 0 0 0 0"
+        model.insert(0, pose)
+    values = (pose.text or "").split()
+    if pose.attrib.get("relative_to") or len(values) != 6:
+        raise ScenarioError(
+            f"{where}: the model's <pose> must be six numbers in the world "
+            "to move it by scene_offset"
+        )
+    values = [float(v) for v in values]
+    for i in range(3):
+        values[i] += float(offset[i])
+    pose.text = " ".join(repr(v) for v in values)
+    return ElementTree.tostring(root, encoding="unicode")
 
 
 def SceneWithMass(path: str, body: str, mass: float, where: str) -> str:
@@ -370,6 +446,17 @@ def ExcludeGripperObjectCollisions(plant, scene_graph, handles):
     )
 
 
+class UnreachableTarget(ScenarioError):
+    """A task's target is out of the robot's reach: the scenario ``field``
+    (x_f, approach_offset, displacement) and the tool position ``p_WT``
+    (world frame) that IK could not reach, for a view to mark it."""
+
+    def __init__(self, message: str, *, field: str, p_WT):
+        super().__init__(message)
+        self.field = field
+        self.p_WT = np.asarray(p_WT, dtype=float)
+
+
 @dc.dataclass
 class PlanningScene:
     """A continuous plant with the task object welded, for IK and planning."""
@@ -423,7 +510,7 @@ def SolveTaskConfigurations(
     q_s = StartConfiguration(planning_scene, scenario)
     context = planning_scene.diagram.CreateDefaultContext()
     free = robot_model.FreeMask(base=False)
-    q_nominal = robot_model.SetGripper(q_s, scenario.gripper_open)
+    q_nominal = GripperAt(robot_model, q_s, scenario.gripper_open)
     problem = IkProblem(
         p_WT=np.asarray(scenario.x_f),
         q_nominal=q_nominal,
@@ -437,10 +524,12 @@ def SolveTaskConfigurations(
         why = WhyUnreachable(
             planning_scene, context, problem, num_seeds=num_seeds
         )
-        raise ScenarioError(
+        raise UnreachableTarget(
             f"scenario {scenario.name!r}: field 'x_f': the tool frame cannot "
             f"reach {list(scenario.x_f)} in orientation rpy_f "
-            f"{list(scenario.rpy_f)}: {why}"
+            f"{list(scenario.rpy_f)}: {why}",
+            field="x_f",
+            p_WT=scenario.x_f,
         )
     return TaskConfigurations(
         q_s=q_s, q_f=robot_model.Unwrap(result.q, q_nominal)
@@ -460,8 +549,10 @@ def StartConfiguration(planning_scene, scenario: Scenario) -> np.ndarray:
         robot_model.config.held_positions,
     )
     for field in ("gripper_open", "gripper_command"):
-        problem = robot_model.GripperValueProblem(
-            getattr(scenario, field), command=field == "gripper_command"
+        problem = GripperValueProblem(
+            robot_model,
+            getattr(scenario, field),
+            command=field == "gripper_command",
         )
         if problem:
             raise ScenarioError(
@@ -509,6 +600,140 @@ def CheckStartPose(planning_scene, scenario: Scenario, q_s: np.ndarray):
             "pairs that overlap by construction (collision_filter_groups "
             "in the robot's description)"
         )
+
+
+def GripperAt(robot_model: RobotModel, q: np.ndarray, value: float):
+    """q (plant order) with the gripper at ``value``: each driving joint at
+    offset + sign · value (GripperSpec.signs, .offsets), mimic joints
+    following."""
+    q = np.array(q, dtype=float)
+    q[robot_model.gripper_positions] = GripperJointPositions(
+        robot_model.config.gripper, value
+    )
+    return robot_model.FollowMimics(q)
+
+
+def GripperValueProblem(
+    robot_model: RobotModel, value: float, *, command: bool
+) -> str:
+    """Why a gripper value is not valid for the robot ("" if it is): each
+    driving joint's position (offset + sign · value) must lie within its
+    limits; a command (a squeeze) may lie beyond them by at most one
+    stroke, since the PD then presses the fingers with stiffness ×
+    overshoot."""
+    plant = robot_model.plant
+    positions = GripperJointPositions(robot_model.config.gripper, value)
+    for i, q, name in zip(
+        robot_model.gripper_positions,
+        positions,
+        robot_model.config.gripper.joints,
+        strict=True,
+    ):
+        lo = plant.GetPositionLowerLimits()[i]
+        hi = plant.GetPositionUpperLimits()[i]
+        margin = (hi - lo) if command and np.isfinite(hi - lo) else 0.0
+        if not (
+            np.isfinite(q) and lo - margin - 1e-9 <= q <= hi + margin + 1e-9
+        ):
+            what = "a command within one stroke of" if command else "within"
+            return (
+                f"{value} puts {name!r} at {q}, not {what} its limits "
+                f"[{lo}, {hi}] (the model's units)"
+            )
+    return ""
+
+
+# Task-object geometry closer than this to x_f is what the fingers close
+# on (they reach about 2 cm beyond the tool frame), m.
+GRASP_REACH = 0.01
+# The mesh resolution of the built-in handles' rigid hydroelastic bars, m.
+GRASP_RESOLUTION_HINT = 0.02
+
+
+def GraspedGeometries(plant, scene_graph, handles, p_WG) -> list:
+    """The task object's collision geometries within GRASP_REACH of the
+    grasp point p_WG (world frame) with the object as the scene draws it:
+    a signed-distance query of SceneGraph on the finalized plant's default
+    context (any shape)."""
+    plant_context = plant.CreateDefaultContext()
+    sg_context = scene_graph.CreateDefaultContext()
+    scene_graph.get_source_pose_port(plant.get_source_id()).FixValue(
+        sg_context, plant.get_geometry_pose_output_port().Eval(plant_context)
+    )
+    query = scene_graph.get_query_output_port().Eval(sg_context)
+    body = plant.GetBodyByName(handles.object_body_name, handles.scene)
+    mine = set(plant.GetCollisionGeometriesForBody(body))
+    return [
+        d.id_G
+        for d in query.ComputeSignedDistanceToPoint(
+            np.asarray(p_WG, dtype=float), GRASP_REACH
+        )
+        if d.id_G in mine and d.distance <= GRASP_REACH
+    ]
+
+
+def GiveGraspContactProperties(
+    plant, scene_graph, handles, scenario: Scenario
+) -> list[str]:
+    """Gives the geometry the gripper closes on what a contact grasp needs,
+    and returns one sentence per change (also logged as a warning).
+
+    The robot's finger pads are compliant hydroelastic; against geometry
+    without hydroelastic properties they fall back to point contact, which
+    on a bar touches each pad at one point and lets the bar roll and slide
+    out (a user's drawer drifted 47.6 mm, 3.9 mm with the property). So the
+    task object's geometry within GRASP_REACH of x_f gets
+    ``rigid_hydroelastic`` (resolution hint GRASP_RESOLUTION_HINT, or the
+    shape's size if smaller) when it has no hydroelastic properties, and
+    a friction coefficient of 1 when it has none. Only when the hand
+    closes on the object (gripper_command differs from gripper_open).
+    Call on the finalized plant, before the diagram is built.
+    """
+    if scenario.gripper_command == scenario.gripper_open:
+        return []
+    inspector = scene_graph.model_inspector()
+    source = plant.get_source_id()
+    notes = []
+    for g in GraspedGeometries(plant, scene_graph, handles, scenario.x_f):
+        old = inspector.GetProximityProperties(g)
+        if old is not None and old.HasProperty(
+            "hydroelastic", "compliance_type"
+        ):
+            continue
+        props = ProximityProperties(old) if old is not None else None
+        props = props or ProximityProperties()
+        added = ["rigid_hydroelastic"]
+        hint = min(GRASP_RESOLUTION_HINT, _ShapeSize(inspector.GetShape(g)))
+        AddRigidHydroelasticProperties(resolution_hint=hint, properties=props)
+        if not props.HasProperty("material", "coulomb_friction"):
+            props.AddProperty(
+                "material", "coulomb_friction", CoulombFriction(1.0, 1.0)
+            )
+            added.append("friction 1.0")
+        scene_graph.AssignRole(source, g, props, RoleAssign.kReplace)
+        note = (
+            f"scenario {scenario.name!r}: the gripper closes on "
+            f"{inspector.GetName(g)!r} of {handles.object_body_name!r}, "
+            "which has no hydroelastic properties (point contact lets a "
+            f"grasp slide); gave it {', '.join(added)} (mesh resolution "
+            f"{hint:g} m). Add <drake:rigid_hydroelastic/> to its "
+            "<collision> in the scene to say so yourself."
+        )
+        log.warning(note)
+        notes.append(note)
+    return notes
+
+
+def _ShapeSize(shape) -> float:
+    """A small dimension of a shape (the resolution a rigid mesh of it
+    needs), m; the built-in hint for shapes without one."""
+    if isinstance(shape, (Cylinder, Capsule)):
+        return 2.0 * shape.radius()
+    if isinstance(shape, Sphere):
+        return 2.0 * shape.radius()
+    if isinstance(shape, Box):
+        return float(min(shape.size()))
+    return GRASP_RESOLUTION_HINT
 
 
 def TaskStrength(scenario: Scenario) -> float:

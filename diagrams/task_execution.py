@@ -33,10 +33,13 @@ from incapability.diagrams.controller import (
 from incapability.diagrams.scene import (
     AddRobotAndScene,
     FinalizeTaskPlant,
+    GiveGraspContactProperties,
     MakePlanningScene,
     SolveTaskConfigurations,
     TaskHandles,
+    UnreachableTarget,
 )
+from incapability.models.grasp import JointSignsAndOffsets
 from incapability.models.scenario import Scenario, ScenarioError
 from incapability.systems.kinematics import (
     IkProblem,
@@ -116,6 +119,9 @@ class TaskPlant:
     handles: TaskHandles
     # The latch of a jointed task object (systems/lock.py), or None.
     lock: Lock | None
+    # What the scene was given so that the grasp holds (one sentence each;
+    # see GiveGraspContactProperties).
+    contact_notes: list[str] = dc.field(default_factory=list)
 
 
 def DefaultPlantConfig() -> MultibodyPlantConfig:
@@ -163,6 +169,7 @@ def AddTaskPlant(
     )
     _SetGripperPdGains(plant, handles)
     FinalizeTaskPlant(plant, scene_graph, handles)
+    notes = GiveGraspContactProperties(plant, scene_graph, handles, scenario)
     lock = None
     if handles.lock is not None:
         lock = builder.AddNamedSystem(
@@ -181,7 +188,7 @@ def AddTaskPlant(
             lock.get_actuation_output_port(),
             plant.get_actuation_input_port(handles.scene),
         )
-    return TaskPlant(plant, scene_graph, handles, lock)
+    return TaskPlant(plant, scene_graph, handles, lock, contact_notes=notes)
 
 
 def _SetGripperPdGains(plant, handles: TaskHandles):
@@ -274,13 +281,16 @@ def MakeNominalTask(planning_scene, scenario: Scenario) -> NominalTask:
                 if name != "displacement"
                 else ("x_d = x_f + displacement")
             )
-            raise ScenarioError(
+            raise UnreachableTarget(
                 f"scenario {scenario.name!r}: field {name!r}: the tool "
                 f"cannot reach {target} "
-                f"{[round(float(v), 4) for v in problem.p_WT]}: {why}"
+                f"{[round(float(v), 4) for v in problem.p_WT]}: {why}",
+                field=name,
+                p_WT=problem.p_WT,
             )
         results[name] = result
     pre, goal = results["approach_offset"], results["displacement"]
+    signs, offsets = JointSignsAndOffsets(robot_model.config.gripper)
     return NominalTask(
         q_s=configurations.q_s,
         q_pre=pre.q,
@@ -293,6 +303,8 @@ def MakeNominalTask(planning_scene, scenario: Scenario) -> NominalTask:
         ],
         gripper_open=scenario.gripper_open,
         gripper_command=scenario.gripper_command,
+        finger_signs=list(signs),
+        finger_offsets=list(offsets),
     )
 
 
