@@ -42,7 +42,6 @@ from pydrake.multibody.tree import (
 from pydrake.systems.framework import DiagramBuilder
 
 from incapability.models import PackageXml, ResolveUrl
-from incapability.models.grasp import GripperJointPositions
 from incapability.models.robot import LoadRobotConfig, RobotConfig
 from incapability.models.scenario import ObjectVariant, Scenario, ScenarioError
 from incapability.systems.kinematics import (
@@ -510,7 +509,7 @@ def SolveTaskConfigurations(
     q_s = StartConfiguration(planning_scene, scenario)
     context = planning_scene.diagram.CreateDefaultContext()
     free = robot_model.FreeMask(base=False)
-    q_nominal = GripperAt(robot_model, q_s, scenario.gripper_open)
+    q_nominal = robot_model.SetGripper(q_s, scenario.gripper_open)
     problem = IkProblem(
         p_WT=np.asarray(scenario.x_f),
         q_nominal=q_nominal,
@@ -549,10 +548,8 @@ def StartConfiguration(planning_scene, scenario: Scenario) -> np.ndarray:
         robot_model.config.held_positions,
     )
     for field in ("gripper_open", "gripper_command"):
-        problem = GripperValueProblem(
-            robot_model,
-            getattr(scenario, field),
-            command=field == "gripper_command",
+        problem = robot_model.GripperValueProblem(
+            getattr(scenario, field), command=field == "gripper_command"
         )
         if problem:
             raise ScenarioError(
@@ -600,47 +597,6 @@ def CheckStartPose(planning_scene, scenario: Scenario, q_s: np.ndarray):
             "pairs that overlap by construction (collision_filter_groups "
             "in the robot's description)"
         )
-
-
-def GripperAt(robot_model: RobotModel, q: np.ndarray, value: float):
-    """q (plant order) with the gripper at ``value``: each driving joint at
-    offset + sign · value (GripperSpec.signs, .offsets), mimic joints
-    following."""
-    q = np.array(q, dtype=float)
-    q[robot_model.gripper_positions] = GripperJointPositions(
-        robot_model.config.gripper, value
-    )
-    return robot_model.FollowMimics(q)
-
-
-def GripperValueProblem(
-    robot_model: RobotModel, value: float, *, command: bool
-) -> str:
-    """Why a gripper value is not valid for the robot ("" if it is): each
-    driving joint's position (offset + sign · value) must lie within its
-    limits; a command (a squeeze) may lie beyond them by at most one
-    stroke, since the PD then presses the fingers with stiffness ×
-    overshoot."""
-    plant = robot_model.plant
-    positions = GripperJointPositions(robot_model.config.gripper, value)
-    for i, q, name in zip(
-        robot_model.gripper_positions,
-        positions,
-        robot_model.config.gripper.joints,
-        strict=True,
-    ):
-        lo = plant.GetPositionLowerLimits()[i]
-        hi = plant.GetPositionUpperLimits()[i]
-        margin = (hi - lo) if command and np.isfinite(hi - lo) else 0.0
-        if not (
-            np.isfinite(q) and lo - margin - 1e-9 <= q <= hi + margin + 1e-9
-        ):
-            what = "a command within one stroke of" if command else "within"
-            return (
-                f"{value} puts {name!r} at {q}, not {what} its limits "
-                f"[{lo}, {hi}] (the model's units)"
-            )
-    return ""
 
 
 # Task-object geometry closer than this to x_f is what the fingers close

@@ -25,6 +25,7 @@ from pydrake.multibody.tree import (
 )
 
 from incapability.models import PackageXml
+from incapability.models.grasp import GripperJointPositions
 from incapability.models.robot import FrameSpec, RobotConfig, RobotConfigError
 
 log = logging.getLogger(__name__)
@@ -366,23 +367,24 @@ class RobotModel:
                     self.continuous[j.position_start()] = True
 
     def GripperValueProblem(self, value: float, *, command: bool) -> str:
-        """Why ``value`` is not a valid gripper position ("" if it is). A
-        position must lie within the driving joints' limits; a command (a
-        squeeze) may lie beyond them by at most one stroke, since the PD
-        then presses the fingers with stiffness × overshoot."""
-        for i in self.gripper_positions:
+        """Why ``value`` is not a valid gripper value ("" if it is): each
+        driving joint's position (offset + sign · value, GripperSpec.signs
+        and .offsets) must lie within its limits; a command (a squeeze) may
+        lie beyond them by at most one stroke, since the PD then presses
+        the fingers with stiffness × overshoot."""
+        if not np.isfinite(value):
+            return f"{value} is not a finite gripper value"
+        positions = GripperJointPositions(self.config.gripper, value)
+        for i, q in zip(self.gripper_positions, positions, strict=True):
             lo = self.plant.GetPositionLowerLimits()[i]
             hi = self.plant.GetPositionUpperLimits()[i]
             margin = (hi - lo) if command and np.isfinite(hi - lo) else 0.0
-            if not (
-                np.isfinite(value)
-                and lo - margin - 1e-9 <= value <= hi + margin + 1e-9
-            ):
+            if not lo - margin - 1e-9 <= q <= hi + margin + 1e-9:
                 name = self.plant.get_joint(self._joint_of_position[i]).name()
                 what = "a command within one stroke of" if command else "within"
                 return (
-                    f"{value} is not {what} the limits [{lo}, {hi}] of "
-                    f"{name!r} (the model's units)"
+                    f"{value} puts {name!r} at {q}, not {what} its limits "
+                    f"[{lo}, {hi}] (the model's units)"
                 )
         return ""
 
@@ -533,10 +535,13 @@ class RobotModel:
         return free
 
     def SetGripper(self, q: np.ndarray, value: float) -> np.ndarray:
-        """q (plant order) with the driving gripper joints at ``value`` and
-        their mimic joints following."""
+        """q (plant order) with the gripper at ``value``: each driving joint
+        at offset + sign · value (GripperSpec.signs, .offsets), mimic joints
+        following."""
         q = np.array(q, dtype=float)
-        q[self.gripper_positions] = value
+        q[self.gripper_positions] = GripperJointPositions(
+            self.config.gripper, value
+        )
         return self.FollowMimics(q)
 
     def FollowMimics(self, q: np.ndarray) -> np.ndarray:

@@ -9,8 +9,6 @@ from pydrake.common.yaml import yaml_load_file
 
 import incapability.models.grasp as mut
 from incapability.diagrams.scene import (
-    GripperAt,
-    GripperValueProblem,
     MakePlanningScene,
 )
 from incapability.diagrams.task_execution import MakeNominalTask
@@ -188,13 +186,13 @@ def test_fingers_with_opposite_signs_get_their_own_positions():
     robot_model.config.gripper.signs = [1.0, -1.0]
     robot_model.config.gripper.offsets = [0.0, 0.045]
     np.testing.assert_allclose(
-        GripperAt(robot_model, q, 0.01)[fingers], [0.01, 0.035]
+        robot_model.SetGripper(q, 0.01)[fingers], [0.01, 0.035]
     )
-    assert GripperValueProblem(robot_model, 0.01, command=False) == ""
-    problem = GripperValueProblem(robot_model, 0.044, command=False)
+    assert robot_model.GripperValueProblem(0.01, command=False) == ""
+    problem = robot_model.GripperValueProblem(0.044, command=False)
     assert problem == ""
     robot_model.config.gripper.offsets = [0.0, 0.0]
-    problem = GripperValueProblem(robot_model, 0.01, command=False)
+    problem = robot_model.GripperValueProblem(0.01, command=False)
     assert "'r_gripper_r_finger'" in problem and "-0.01" in problem
 
 
