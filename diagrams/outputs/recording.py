@@ -1,27 +1,39 @@
-"""Meshcat views of a reaction that explain themselves: live and recorded.
+"""Meshcat recordings of finished runs that explain themselves.
 
-A recording is Drake's own ``Meshcat.StaticHtml()`` with an overlay
-(``overlay.InjectOverlay``): one self-contained HTML file that opens
-offline, autoplays and loops. Visual aids, each switchable:
+``RecordReaction(scenario, runs, meshcat)`` replays one or two finished
+runs (``ReactionRun``, from ``reaction_run.RunReaction``; this module
+simulates nothing) into a Meshcat recording. The recording is Drake's own
+``Meshcat.StaticHtml()`` with an overlay (``overlay.InjectOverlay``): one
+self-contained HTML file that opens offline, autoplays and loops.
 
-- ``goal``: a marker at x_f (red), one at x_d (green) and the arrow
-  x_f → x_d (what the robot wanted to do), drawn over the scene;
+One clock: every animated element (the robots and objects, the ghost,
+the arrows, the captions, the tint) is keyed on one ``timeline.Timeline``
+and every clip has its length, so autoplay, looping and seeking agree.
+The Timeline plays the try and getting stuck in slow motion (long enough
+to read, and the page says "slow motion" while it does), and holds the
+last frame before the recording loops. Side by side, both runs are on the
+one Timeline, the shorter holding its last frame.
+
+Visual aids, each switchable (words and colours from ``vocabulary``):
+
+- ``goal``: a marker at x_f (yellow), one at x_d (white), each ringed
+  dark, and the arrow x_f → x_d (what the robot wanted to do), drawn over
+  the scene;
 - ``body_arrows``: during the attempts, arrows from where the base,
   shoulder and elbow are at ξ_0 along their motion to ξ_T (paper Fig. 5),
   as long as the motion (at least 8 cm), drawn over the scene;
-- ``ghost``: during the reaction, a translucent cyan robot at ξ_0, seen
-  wherever the robot departs from it;
+- ``ghost``: during the attempts and rewinds, a translucent cyan robot at
+  ξ_0, seen wherever the robot departs from it;
 - ``camera``: a view per task framed on x_f, x_d, the robot and its
   moving body points (``camera.FramedCameraPose``);
 - ``captions``: a title line (the task, what the robot tries and why it
-  fails), a legend, and the phase being played ("attempt 2 of 3"), in
-  time with the animation; the task object is translucent during the
-  reaction so that what it hides (x_d in ``push``) is seen.
+  fails), a legend (one entry per marker and arrow colour), and the phase
+  being played ("attempt 2 of 3"); the task object is translucent during
+  the reaction so that what it hides (x_d in ``push``) is seen.
 
-``RecordReaction`` can put the repeated-failure baseline of the same task
-beside the attempt, as the paper's participants compared them: the two
-robots side by side across the view (the same size), each labelled, both
-starting at time 0 (the same timing).
+With two runs (the expressive attempt and the repeated-failure baseline,
+as the paper's participants compared them), the view is split in two
+panes, each seeing its robot with the same camera, each labelled.
 """
 
 import contextlib
@@ -42,14 +54,13 @@ from pydrake.geometry import (
     Sphere,
 )
 from pydrake.math import RigidTransform, RotationMatrix
-from pydrake.multibody.plant import MultibodyPlant
+from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, MultibodyPlant
 from pydrake.systems.framework import DiagramBuilder
 
 from incapability.diagrams.outputs.camera import (
     CameraView,
     FramedCameraPose,
     RightOf,
-    RobotPoints,
     ViewDirection,
 )
 from incapability.diagrams.outputs.overlay import (
@@ -58,11 +69,21 @@ from incapability.diagrams.outputs.overlay import (
     NodeStyle,
     Overlay,
     Track,
+    View,
 )
 from incapability.diagrams.outputs.plots import BodyPaths
 from incapability.diagrams.outputs.reaction_log import ReactionRunToJson
-from incapability.diagrams.reaction import ReactionOptions
-from incapability.diagrams.reaction_run import RunReaction
+from incapability.diagrams.outputs.timeline import MakeTimeline, Timeline
+from incapability.diagrams.outputs.vocabulary import (
+    COLOURS,
+    LABELS,
+    Legend,
+    PhaseCaptions,
+    Subtitle,
+    Title,
+)
+from incapability.diagrams.reaction_run import ReactionRun
+from incapability.diagrams.scene import AddRobotAndScene, FinalizeTaskPlant
 from incapability.models import InputError
 from incapability.models.robot import LoadRobotConfig
 from incapability.models.scenario import Scenario
@@ -70,20 +91,10 @@ from incapability.systems.robot_model import AddRobot
 
 # Frames per second of recordings.
 RECORDING_FPS = 32.0
-# How far apart the attempt and the baseline stand, across the view, m.
+# How far apart the attempt and the baseline stand, across the view, m
+# (each pane hides the other robot; apart, they do not overlap in a viewer
+# without the overlay).
 BASELINE_SPACING = 2.4
-# The labels of the two robots of a side-by-side recording.
-LABELS = {"attempt": "expressive attempt", "baseline": "repeated failure"}
-# RGBA of the aids; the pixel tests look for these colours.
-COLOURS = {
-    "x_f": (0.9, 0.1, 0.1, 1.0),
-    "x_d": (0.1, 0.8, 0.15, 1.0),
-    "goal_arrow": (0.1, 0.8, 0.15, 0.9),
-    "base": (0.55, 0.25, 0.9, 0.95),
-    "shoulder": (1.0, 0.5, 0.0, 0.95),
-    "elbow": (0.95, 0.2, 0.65, 0.95),
-    "ghost": (0.0, 0.85, 0.9, 0.5),
-}
 # Opacity of the task object during the reaction.
 OBJECT_OPACITY = 0.3
 # How far the ghost is pushed back in depth (polygon offset): it shows only
@@ -91,6 +102,11 @@ OBJECT_OPACITY = 0.3
 GHOST_DEPTH_OFFSET = 4.0
 # Shortest body-point arrow, m.
 MIN_ARROW = 0.08
+# Radius of the markers at x_f and x_d, and of their dark ring, m.
+MARKER_RADIUS = 0.026
+RING_RADIUS = 0.034
+# Width / height of one pane of a side-by-side view at 1024 × 768.
+PANE_ASPECT = 512.0 / 768.0
 
 
 def _Rgba(name) -> Rgba:
@@ -181,17 +197,36 @@ def DrawArrow(meshcat, path, p_start, p_end, rgba, *, radius=0.012):
 
 
 def DrawGoal(meshcat, path, x_f, x_d):
-    """Markers at x_f (red) and x_d (green) and a thin arrow x_f → x_d."""
+    """Markers at x_f (yellow) and x_d (white), each in a dark ring, and a
+    thin arrow x_f → x_d. The ring is a larger dark sphere drawn before
+    the marker (see ``GoalStyles``), so from any view the marker is a disc
+    with a dark rim on whatever it sits on."""
     for name, p in (("x_f", x_f), ("x_d", x_d)):
-        meshcat.SetObject(f"{path}/{name}", Sphere(0.03), _Rgba(name))
-        meshcat.SetTransform(f"{path}/{name}", RigidTransform(np.asarray(p)))
+        X = RigidTransform(np.asarray(p, dtype=float))
+        meshcat.SetObject(f"{path}/{name}", Sphere(MARKER_RADIUS), _Rgba(name))
+        meshcat.SetTransform(f"{path}/{name}", X)
+        meshcat.SetObject(
+            f"{path}/{name}_ring", Sphere(RING_RADIUS), _Rgba("ring")
+        )
+        meshcat.SetTransform(f"{path}/{name}_ring", X)
     DrawArrow(
         meshcat, f"{path}/arrow", x_f, x_d, _Rgba("goal_arrow"), radius=0.007
     )
 
 
+def GoalStyles(path: str) -> list[NodeStyle]:
+    """The markers' rings at ``path`` drawn on top before the markers
+    (after a style that draws everything under ``path`` on top)."""
+    return [
+        NodeStyle(path=path, name=f"{name}_ring", on_top=True, render_order=999)
+        for name in ("x_f", "x_d")
+    ]
+
+
 class _Ghost:
-    """A robot-only scene published once, at ξ_0, under its own prefix."""
+    """A robot-only scene at ξ_0 under its own prefix, keyed at the start
+    and the end of the recording (so that its clip has the timeline's
+    length)."""
 
     def __init__(self, meshcat, prefix: str, robot_config):
         builder = DiagramBuilder()
@@ -212,22 +247,81 @@ class _Ghost:
         )
         self.diagram = builder.Build()
 
-    def Publish(self, q):
+    def Publish(self, q, times):
         context = self.diagram.CreateDefaultContext()
         self.plant.SetPositions(
             self.plant.GetMyMutableContextFromRoot(context), q
         )
-        self.visualizer.ForcedPublish(
-            self.visualizer.GetMyContextFromRoot(context)
+        for t in times:
+            context.SetTime(t)
+            self.visualizer.ForcedPublish(
+                self.visualizer.GetMyContextFromRoot(context)
+            )
+
+
+class _Replay:
+    """The robot and the task scene of a run, published under ``prefix``
+    at given playback times (the run's recorded states, not a new
+    simulation)."""
+
+    def __init__(self, meshcat, scenario: Scenario, prefix: str):
+        builder = DiagramBuilder()
+        plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
+        handles = AddRobotAndScene(plant, scenario)
+        FinalizeTaskPlant(plant, scene_graph, handles)
+        self.visualizer = MeshcatVisualizer.AddToBuilder(
+            builder,
+            scene_graph,
+            meshcat,
+            MeshcatVisualizerParams(role=Role.kIllustration, prefix=prefix),
         )
+        self.plant = plant
+        self.diagram = builder.Build()
+        # Where each free body's quaternion starts in q.
+        self.quaternions = [
+            plant.get_body(i).floating_positions_start()
+            for i in plant.GetFloatingBaseBodies()
+        ]
+
+    def Publish(self, run: ReactionRun, run_times, play_times):
+        """Keys the scene at ``play_times`` to the run's state at
+        ``run_times`` (positions interpolated between samples, clamped to
+        the run: a run that has ended holds its last frame)."""
+        nq = self.plant.num_positions()
+        if run.plant_states.shape[1] < nq:
+            raise InputError(
+                f"run of {run.task!r}: {run.plant_states.shape[1]} state "
+                f"values per sample; its scene has {nq} positions"
+            )
+        q = run.plant_states[:, :nq]
+        t = np.asarray(run.times, dtype=float)
+        qs = np.column_stack(
+            [np.interp(run_times, t, q[:, j]) for j in range(nq)]
+        )
+        for start in self.quaternions:
+            block = qs[:, start : start + 4]
+            block /= np.linalg.norm(block, axis=1, keepdims=True)
+        context = self.diagram.CreateDefaultContext()
+        plant_context = self.plant.GetMyMutableContextFromRoot(context)
+        for q_k, tau in zip(qs, play_times, strict=True):
+            context.SetTime(float(tau))
+            self.plant.SetPositions(plant_context, q_k)
+            self.visualizer.ForcedPublish(
+                self.visualizer.GetMyContextFromRoot(context)
+            )
 
 
 def _Windows(log, kinds) -> list[tuple[float, float]]:
-    return [
-        (p["start"], p["end"])
-        for p in log["phases"]
-        if p["name"].startswith(kinds)
-    ]
+    """(start, end) of the phases of ``kinds``, adjacent ones merged."""
+    windows = []
+    for p in log["phases"]:
+        if not p["name"].startswith(kinds):
+            continue
+        if windows and abs(windows[-1][1] - p["start"]) < 1e-9:
+            windows[-1] = (windows[-1][0], p["end"])
+        else:
+            windows.append((p["start"], p["end"]))
+    return windows
 
 
 def ReactionWindow(log) -> tuple[float, float] | None:
@@ -239,12 +333,21 @@ def ReactionWindow(log) -> tuple[float, float] | None:
 
 
 def _Visible(meshcat, path, windows, end):
-    """Keyframes that show ``path`` only inside the time windows."""
+    """Keyframes that show ``path`` only inside the time windows, with a
+    key at ``end`` (the recording's length: one clock)."""
     meshcat.SetProperty(path, "visible", False, 0.0)
     for start, stop in windows:
         meshcat.SetProperty(path, "visible", True, start)
         if stop < end:
             meshcat.SetProperty(path, "visible", False, stop)
+    inside = any(start <= end < stop for start, stop in windows)
+    meshcat.SetProperty(path, "visible", inside, end)
+
+
+def _PlayWindows(timeline: Timeline, windows) -> list[tuple[float, float]]:
+    return [
+        (float(timeline.Play(s)), float(timeline.Play(e))) for s, e in windows
+    ]
 
 
 def AttemptBodyPoints(log) -> dict | None:
@@ -260,13 +363,16 @@ def AttemptBodyPoints(log) -> dict | None:
     }
 
 
-def DrawAttemptAids(meshcat, log: dict, aids: VisualAids, *, prefix, offset):
+def DrawAttemptAids(
+    meshcat, log: dict, aids: "VisualAids", *, prefix, offset, timeline
+):
     """Arrows of the body points' motion during the attempts and a ghost at
-    ξ_0 during the reaction, from a reaction log (needs recording on)."""
+    ξ_0 during the attempts and rewinds, from a reaction log, keyed on
+    ``timeline`` (needs recording on)."""
     reaction = ReactionWindow(log)
     if reaction is None or not log["plans"]:
         return
-    end = log["phases"][-1]["end"]
+    end = timeline.duration
     if aids.ghost:
         ghost = _Ghost(meshcat, f"{prefix}_ghost", _LogRobot(log))
         plans = [p for p in log["plans"] if p["success"]]
@@ -275,11 +381,13 @@ def DrawAttemptAids(meshcat, log: dict, aids: VisualAids, *, prefix, offset):
             if plans
             else _Nearest(log, reaction[0])
         )
-        ghost.Publish(xi_0)
+        ghost.Publish(xi_0, [0.0, end])
         path = f"/drake/{prefix}_ghost"
         meshcat.SetTransform(path, RigidTransform(np.asarray(offset, float)))
-        meshcat.SetProperty(path, "color", list(COLOURS["ghost"]))
-        _Visible(meshcat, path, [reaction], end)
+        # Shown while the robot leaves ξ_0; at rest there it would only
+        # z-fight with the robot.
+        windows = _Windows(log, ("attempt", "rewind"))
+        _Visible(meshcat, path, _PlayWindows(timeline, windows), end)
     points = AttemptBodyPoints(log) if aids.body_arrows else None
     if points:
         root = f"/aids/{prefix}/body_arrows"
@@ -295,7 +403,8 @@ def DrawAttemptAids(meshcat, log: dict, aids: VisualAids, *, prefix, offset):
                 p0 + v * max(1.0, MIN_ARROW / n),
                 _Rgba(b if b in COLOURS else "elbow"),
             )
-        _Visible(meshcat, root, _Windows(log, "attempt"), end)
+        windows = _Windows(log, "attempt")
+        _Visible(meshcat, root, _PlayWindows(timeline, windows), end)
 
 
 def _LogRobot(log):
@@ -309,48 +418,21 @@ def _Nearest(log, t):
     return np.asarray(log["positions"])[int(np.argmin(np.abs(times - t)))]
 
 
-def PhaseText(name: str, scenario: Scenario, *, repetitions, baseline) -> str:
-    """What a phase shows, in words (the caption of a recording)."""
-    kind, _, k = name.partition("_")
-    body = scenario.task_object.body
-    if kind == "approach":
-        return f"reaching for the {body}"
-    if kind == "task":
-        return f"trying to {scenario.attempt}"
-    if kind == "plan":
-        return f"stuck: {scenario.reason}"
-    if kind == "attempt":
-        verb = "tries again" if baseline else "attempt"
-        return f"{verb} {k} of {repetitions}"
-    if kind == "rewind":
-        verb = "backs off" if baseline else "rewind"
-        return f"{verb} {k} of {repetitions}"
-    if kind == "resumed":
-        return f"the {body} gave way: finishing the task"
-    return name.replace("_", " ")
-
-
-def PhaseCaptions(log: dict, scenario: Scenario) -> list[Caption]:
-    """One caption per phase of a run; the last hold of a reaction says
-    why the robot stopped, that of a run without one that it is done."""
-    phases = log["phases"]
-    repetitions = sum(p["name"].startswith("attempt") for p in phases)
-    reacted = ReactionWindow(log) is not None
-    captions = []
-    for p in phases:
-        if p["name"] == "hold":
-            text = f"gives up: {scenario.reason}" if reacted else "task done"
-        else:
-            text = PhaseText(
-                p["name"],
-                scenario,
-                repetitions=repetitions,
-                baseline=bool(log.get("baseline")),
-            )
-        captions.append(Caption(p["start"], p["end"], text))
-    # The last caption stays up until the recording loops.
+def TrackCaptions(
+    log: dict, scenario: Scenario, timeline: Timeline
+) -> list[Caption]:
+    """The run's phase captions in playback time; the last stays up until
+    the recording loops (through the held end)."""
+    captions = [
+        Caption(
+            float(timeline.Play(c.start)), float(timeline.Play(c.end)), c.text
+        )
+        for c in PhaseCaptions(
+            log["phases"], scenario, baseline=bool(log.get("baseline"))
+        )
+    ]
     if captions:
-        captions[-1].end += 1.0
+        captions[-1].end = timeline.duration + 1.0
     return captions
 
 
@@ -359,42 +441,42 @@ def RecordingOverlay(
     logs: list[dict],
     prefixes: list[str],
     offsets: list[np.ndarray],
-    aids: VisualAids,
+    aids: "VisualAids",
+    timeline: Timeline,
     *,
     capable: bool = False,
 ) -> Overlay:
-    """The title, legend, captions and scene styles of a recording."""
-    subtitle = (
-        "The capable variant: the same motion succeeds."
-        if capable
-        else f"It cannot: {scenario.reason}."
-    )
-    legend = []
-    if aids.goal:
-        legend += [
-            (COLOURS["x_f"][:3], "x_f: where it got stuck"),
-            (COLOURS["x_d"][:3], "x_d: where it was going"),
-        ]
-    if aids.ghost:
-        legend.append((COLOURS["ghost"][:3], "ghost: where attempts start"))
-    if aids.body_arrows:
-        legend.append(
-            (COLOURS["elbow"][:3], "arrows: base, shoulder, elbow motion")
-        )
+    """The title, legend, captions, panes and scene styles of a
+    recording."""
     side_by_side = len(logs) > 1
-    tracks, styles = [], [NodeStyle(path="/aids", on_top=True)]
+    styles = [NodeStyle(path="/aids", on_top=True)]
+    if aids.goal:
+        for prefix in prefixes:
+            styles += GoalStyles(f"/aids/{prefix}/goal")
+    tracks, views = [], []
     for log, prefix, offset in zip(logs, prefixes, offsets, strict=True):
         tracks.append(
             Track(
                 label=LABELS[prefix] if side_by_side else "",
-                captions=PhaseCaptions(log, scenario),
-                anchor=(
-                    (RobotPoints(offset)[1] + [0.0, 0.0, 0.3]).tolist()
-                    if side_by_side
-                    else None
-                ),
+                captions=TrackCaptions(log, scenario, timeline),
             )
         )
+        if side_by_side:
+            views.append(
+                View(
+                    shift=np.asarray(offset, float).tolist(),
+                    hide=[
+                        path
+                        for other in prefixes
+                        if other != prefix
+                        for path in (
+                            f"/drake/{other}",
+                            f"/drake/{other}_ghost",
+                            f"/aids/{other}",
+                        )
+                    ],
+                )
+            )
         reaction = ReactionWindow(log)
         if reaction is not None and aids.ghost:
             # Meshcat's "color" property set in Python does not survive into
@@ -413,29 +495,43 @@ def RecordingOverlay(
                     path=f"/drake/{prefix}",
                     name=scenario.task_object.body,
                     opacity=OBJECT_OPACITY,
-                    windows=[reaction],
+                    windows=_PlayWindows(timeline, [reaction])[:1],
                 )
             )
-    return Overlay(
-        title=f"{scenario.name}: the robot tries to {scenario.attempt}",
-        subtitle=subtitle,
-        tracks=tracks,
-        legend=legend,
+    # The object stays translucent through the held end.
+    for style in styles:
+        if style.windows:
+            style.windows = [(style.windows[0][0], timeline.duration + 1.0)]
+    overlay = Overlay(
         styles=styles,
+        views=views,
+        slow=timeline.SlowWindows(),
     )
+    if aids.captions:
+        overlay.title = Title(scenario)
+        overlay.subtitle = Subtitle(scenario, capable=capable)
+        overlay.tracks = tracks
+        overlay.legend = Legend(
+            goal=aids.goal, ghost=aids.ghost, body_arrows=aids.body_arrows
+        )
+        overlay.controls = True
+    return overlay
 
 
-class Recording(list):
-    """The run logs of a recording (the attempt's, then the baseline's),
-    with the overlay of its HTML and its camera. A list, so that
-    ``(log,) = RecordReaction(...)`` reads the log."""
+@dc.dataclass
+class Recording:
+    """What ``RecordReaction`` published: the overlay of its HTML, its
+    Timeline and its camera."""
 
-    def __init__(self, logs, overlay: Overlay, eye=None, target=None):
-        super().__init__(logs)
-        # Title, captions and styles added to the static HTML.
-        self.overlay = overlay
-        # The camera (world frame, m); None: Meshcat's default.
-        self.eye, self.target = eye, target
+    # Title, captions, panes and styles added to the static HTML.
+    overlay: Overlay
+    # Run time ↔ playback time, for every run of the recording.
+    timeline: Timeline
+    # The runs' logs (ReactionRunToJson), in the order given.
+    logs: list[dict]
+    # The camera (world frame, m); None: Meshcat's default.
+    eye: np.ndarray | None = None
+    target: np.ndarray | None = None
 
     def Html(self, meshcat: Meshcat) -> str:
         """The self-contained HTML of the recording with its overlay."""
@@ -444,47 +540,46 @@ class Recording(list):
 
 def RecordReaction(
     scenario: Scenario,
+    runs: list[ReactionRun],
     meshcat: Meshcat,
     *,
-    capable: bool = False,
-    options: ReactionOptions | None = None,
     aids: VisualAids | None = None,
-    compare_baseline: bool = False,
-    live: bool = False,
-    should_stop=None,
 ) -> Recording:
-    """Simulates the reaction (and, with ``compare_baseline``, the
-    repeated-failure baseline beside it) into one Meshcat recording, adds
-    the visual aids, and publishes the recording (autoplay, loop). With
-    ``live``, the simulation is paced at real time and shown as it runs.
-    Returns the logs as a ``Recording``: its ``Html(meshcat)`` is the file
-    to write (``meshcat.StaticHtml()`` has no title or captions)."""
-    options = options or ReactionOptions()
+    """Replays finished ``runs`` of ``scenario`` (the expressive run, then
+    optionally the repeated-failure baseline to compare it with) into one
+    Meshcat recording on one Timeline, adds the visual aids, and publishes
+    it (autoplay, loop). Returns the ``Recording``: its ``Html(meshcat)``
+    is the file to write (``meshcat.StaticHtml()`` has no captions)."""
+    runs = list(runs)
+    if not 1 <= len(runs) <= 2:
+        raise ValueError(f"one or two runs to record, got {len(runs)}")
+    if len(runs) == 2 and runs[1].baseline is None:
+        raise ValueError("the second run of a comparison is a baseline")
     aids = aids or VisualAids()
     view = aids.view if aids.camera else CameraView()
-    runs = [("attempt", None, np.zeros(3))]
-    if compare_baseline:
-        # Across the view, so that both robots are at the same depth.
-        right = RightOf(ViewDirection(scenario, view))
-        offset = BASELINE_SPACING * right
-        runs.append(("baseline", "repeated-failure", offset))
+    prefixes = ["attempt", "baseline"][: len(runs)]
+    offsets = [np.zeros(3)]
+    if len(runs) == 2:
+        # Across the view; each pane hides the other robot.
+        offsets.append(
+            BASELINE_SPACING * RightOf(ViewDirection(scenario, view))
+        )
+    logs = [ReactionRunToJson(run) for run in runs]
+    timeline = MakeTimeline(
+        [[(p.name, p.start, p.end) for p in run.phases] for run in runs],
+        fps=RECORDING_FPS,
+    )
+    frames = int(round(timeline.duration * RECORDING_FPS))
+    play_times = np.arange(frames + 1) / RECORDING_FPS
+    run_times = timeline.Run(play_times)
     meshcat.Delete()
     meshcat.StartRecording(
-        RECORDING_FPS, set_visualizations_while_recording=live
+        RECORDING_FPS, set_visualizations_while_recording=False
     )
-    logs = []
-    for prefix, baseline, offset in runs:
-        run = RunReaction(
-            scenario,
-            capable=capable,
-            options=options,
-            baseline=baseline,
-            meshcat=meshcat,
-            visualizer_prefix=prefix,
-            realtime_rate=1.0 if live else 0.0,
-            should_stop=should_stop,
-        )
-        log = ReactionRunToJson(run)
+    for run, log, prefix, offset in zip(
+        runs, logs, prefixes, offsets, strict=True
+    ):
+        _Replay(meshcat, scenario, prefix).Publish(run, run_times, play_times)
         meshcat.SetTransform(f"/drake/{prefix}", RigidTransform(offset))
         # Aids are drawn in the world frame under /aids/prefix, which is
         # offset like the robot.
@@ -493,8 +588,9 @@ def RecordReaction(
             DrawGoal(
                 meshcat, f"/aids/{prefix}/goal", scenario.x_f, scenario.x_d
             )
-        DrawAttemptAids(meshcat, log, aids, prefix=prefix, offset=offset)
-        logs.append(log)
+        DrawAttemptAids(
+            meshcat, log, aids, prefix=prefix, offset=offset, timeline=timeline
+        )
     meshcat.StopRecording()
     animation = meshcat.get_mutable_recording()
     animation.set_autoplay(True)
@@ -502,27 +598,28 @@ def RecordReaction(
     animation.set_repetitions(1_000_000)
     meshcat.PublishRecording()
     recording = Recording(
-        logs,
-        RecordingOverlay(
+        overlay=RecordingOverlay(
             scenario,
             logs,
-            [r[0] for r in runs],
-            [r[2] for r in runs],
+            prefixes,
+            offsets,
             aids,
-            capable=capable,
+            timeline,
+            capable=runs[0].variant == "capable",
         ),
+        timeline=timeline,
+        logs=logs,
     )
-    if not aids.captions:
-        recording.overlay = Overlay(styles=recording.overlay.styles)
     if aids.camera:
-        points = [RobotPoints(offset) for _, _, offset in runs[1:]]
+        # Framed on the first robot (each pane of a comparison sees its
+        # robot as the first pane sees the first).
         body = AttemptBodyPoints(logs[0])
-        if body:
-            points.append(np.vstack(list(body.values())))
-        for _, _, offset in runs[1:]:
-            points.append(np.vstack([scenario.x_f, scenario.x_d]) + offset)
+        points = np.vstack(list(body.values())) if body else ()
         recording.eye, recording.target = FramedCameraPose(
-            scenario, view, points=np.vstack(points) if points else ()
+            scenario,
+            view,
+            points=points,
+            aspect=PANE_ASPECT if len(runs) == 2 else 4.0 / 3.0,
         )
         meshcat.SetCameraPose(recording.eye, recording.target)
     return recording
