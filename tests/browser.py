@@ -125,7 +125,7 @@ class RecordingPage:
 
 
 def Greens(image):
-    """Mask of the x_d marker's green, lit (the x_f → x_d arrow's too)."""
+    """Mask of the x_d marker's lime, lit."""
     r, g, b = np.moveaxis(image, -1, 0)
     return (g - r > 0.15) & (g - b > 0.3) & (g > 0.4)
 
@@ -136,3 +136,133 @@ def XdPixels(image, uv, radius=20):
     v, u = np.mgrid[:h, :w]
     near = (u - uv[0]) ** 2 + (v - uv[1]) ** 2 < radius**2
     return (Greens(image) & near).sum()
+
+
+# Installed in a recording's page: after every frame Meshcat renders (the
+# animator's after_render, called by a single view and by a split one), one
+# sample of what the viewer sees: the animation time of the frame, the
+# overlay's time and captions, whether the ghost and the body arrows are
+# shown, and the ghost's cyan pixels in each half of the canvas (counted on
+# every second pixel of every second row, straight from the drawing buffer).
+_PROBE = """
+(() => {
+  const v = window.viewer, a = v.animator, gl = v.renderer.getContext();
+  const samples = window.incapabilitySamples = [];
+  const after = a.after_render.bind(a);
+  let buffer = null;
+  function Shown(path) {
+    let node = v.scene_tree;
+    for (const part of path) {
+      node = node.children[part];
+      if (!node) return null;
+    }
+    let o = node.object;
+    for (; o; o = o.parent) if (!o.visible) return false;
+    return true;
+  }
+  a.after_render = function () {
+    after();
+    const W = gl.drawingBufferWidth, H = gl.drawingBufferHeight;
+    if (!buffer || buffer.length !== 4 * W * H) {
+      buffer = new Uint8Array(4 * W * H);
+    }
+    gl.readPixels(0, 0, W, H, gl.RGBA, gl.UNSIGNED_BYTE, buffer);
+    const cyan = [0, 0];
+    for (let y = 0; y < H; y += 2) {
+      for (let x = 0; x < W; x += 2) {
+        const i = 4 * (y * W + x);
+        const r = buffer[i], g = buffer[i + 1], b = buffer[i + 2];
+        if (Math.abs(g - b) < 15 && g - r > 38 && g - r < 153 && b - r > 38) {
+          cyan[x < W / 2 ? 0 : 1] += 1;
+        }
+      }
+    }
+    const overlay = document.getElementById("incapability-overlay");
+    samples.push({
+      t: Math.max(...a.actions.map(x => x.time)),
+      overlay_t: overlay && overlay.dataset.time !== undefined ?
+        parseFloat(overlay.dataset.time) : null,
+      captions: Array.from(document.querySelectorAll(
+        "[id^=incapability-caption-]")).map(c => c.textContent),
+      ghost: [Shown(["drake", "attempt_ghost"]),
+              Shown(["drake", "baseline_ghost"])],
+      arrows: [Shown(["aids", "attempt", "body_arrows"]),
+               Shown(["aids", "baseline", "body_arrows"])],
+      cyan: cyan,
+      playing: a.playing,
+    });
+  };
+})();
+"""
+
+
+def WatchAutoplay(html: Path, *, loops: int = 2, size=(1024, 768)) -> dict:
+    """Opens a recording in headless Chromium and lets it autoplay (no
+    seeking, no pausing) for ``loops`` full loops after it is loaded,
+    sampling every rendered frame (see _PROBE). Returns {"duration": the
+    animation's length, "clips": the distinct clip lengths, "samples":
+    [dict]}."""
+    executable = Chromium()
+    pytest.importorskip(
+        "playwright.sync_api",
+        reason="Playwright is needed (pip install playwright)",
+    )
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as playwright:
+        browser = playwright.chromium.launch(
+            executable_path=executable, args=["--no-sandbox"]
+        )
+        try:
+            w, h = size
+            page = browser.new_page(viewport={"width": w, "height": h})
+            page.goto(Path(html).resolve().as_uri())
+            page.wait_for_function(
+                "window.viewer && viewer.animator.actions.length > 0 && "
+                "viewer.animator.playing",
+                timeout=90_000,
+            )
+            page.evaluate(_PROBE)
+            duration = float(page.evaluate("viewer.animator.duration"))
+            clips = page.evaluate(
+                "Array.from(new Set(viewer.animator.actions.map(a => "
+                "a._clip.duration)))"
+            )
+            # Two loops: the time has wrapped `loops` times and passed the
+            # start of the first loop sampled.
+            page.wait_for_function(
+                "(() => { const s = window.incapabilitySamples; let n = 0;"
+                " for (let i = 1; i < s.length; ++i) "
+                "   if (s[i].t < s[i - 1].t) ++n;"
+                f" return n > {loops} || (n === {loops} && s.length && "
+                " s[s.length - 1].t >= s[0].t); })()",
+                timeout=int(1000 * (duration * (loops + 1) + 60)),
+                polling=500,
+            )
+            samples = page.evaluate("window.incapabilitySamples")
+        finally:
+            browser.close()
+    return {"duration": duration, "clips": clips, "samples": samples}
+
+
+def CaptionBoxes(html: Path, *, times, sizes) -> dict:
+    """{(w, h): [[DOM bounding boxes (x, y, w, h) of each caption box]]} of
+    the recording seeked to each of ``times`` at each viewport size."""
+    result = {}
+    with RecordingPage(html, size=sizes[0]) as page:
+        for w, h in sizes:
+            page.page.set_viewport_size({"width": w, "height": h})
+            boxes = []
+            for t in times:
+                page.Seek(t)
+                boxes.append(
+                    page.page.evaluate(
+                        "Array.from(document.querySelectorAll("
+                        "'[id^=incapability-caption-]')).map(c => { "
+                        "const r = c.getBoundingClientRect(); "
+                        "return [r.x, r.y, r.width, r.height, "
+                        "c.textContent]; })"
+                    )
+                )
+            result[w, h] = boxes
+    return result

@@ -2,15 +2,17 @@
 visual aid checked by pixels and DOM in a real headless Chromium."""
 
 import argparse
+import itertools
 import logging
 import re
 
 import numpy as np
 import pytest
-from browser import RecordingPage, XdPixels
+from browser import CaptionBoxes, RecordingPage, WatchAutoplay, XdPixels
 
 import incapability.diagrams.outputs.recording as mut
 from incapability.diagrams import cli
+from incapability.diagrams.outputs import vocabulary
 from incapability.diagrams.outputs.camera import (
     MESHCAT_FOV_Y,
     CameraView,
@@ -26,7 +28,13 @@ from incapability.diagrams.outputs.overlay import (
     Overlay,
     Track,
 )
+from incapability.diagrams.outputs.timeline import (
+    END_HOLD,
+    MIN_READ,
+    MakeTimeline,
+)
 from incapability.diagrams.reaction import ReactionOptions
+from incapability.diagrams.reaction_run import RunReaction
 from incapability.models.scenario import LoadScenario
 from incapability.systems.task_sequencing import SequencerOptions
 
@@ -106,7 +114,12 @@ def test_phase_captions_say_what_is_played():
         ],
         "baseline": None,
     }
-    texts = [c.text for c in mut.PhaseCaptions(log, scenario)]
+    texts = [
+        c.text
+        for c in vocabulary.PhaseCaptions(
+            log["phases"], scenario, baseline=False
+        )
+    ]
     assert texts == [
         "reaching for the shelf",
         "trying to push the shelf 0.2 m forward",
@@ -115,9 +128,85 @@ def test_phase_captions_say_what_is_played():
         "rewind 1 of 1",
         "gives up: the shelf will not move (it is bolted to the floor)",
     ]
-    log["baseline"] = "repeated-failure"
-    texts = [c.text for c in mut.PhaseCaptions(log, scenario)]
+    texts = [
+        c.text
+        for c in vocabulary.PhaseCaptions(
+            log["phases"], scenario, baseline=True
+        )
+    ]
     assert texts[3:5] == ["tries again 1 of 1", "backs off 1 of 1"]
+
+
+def test_legend_has_an_entry_per_marker_and_arrow_colour():
+    entries = vocabulary.Legend()
+    colours = [e.rgb for e in entries]
+    assert len(set(colours)) == len(colours)
+    for b in vocabulary.BODY_POINTS:
+        (entry,) = [e for e in entries if e.rgb == vocabulary.Rgb(b)]
+        assert b in entry.text
+    assert [e.marker for e in entries[:2]] == [True, True]
+    assert vocabulary.Legend(goal=False, ghost=False, body_arrows=False) == []
+
+
+def _Distance(a, b):
+    return float(np.linalg.norm(np.subtract(a, b)))
+
+
+def test_marker_colours_differ_from_frame_axes_and_scene_objects():
+    """x_f and x_d are neither an axis colour nor a colour of the objects
+    they sit on (the scenes' diffuse colours), by at least 0.35 in RGB."""
+    import xml.etree.ElementTree as ET
+    from pathlib import Path
+
+    scenes = Path(mut.__file__).resolve().parents[2] / "models" / "scenes"
+    diffuse = [
+        [float(v) for v in e.text.split()[:3]]
+        for f in scenes.glob("*.sdf")
+        for e in ET.parse(f).iter("diffuse")
+    ]
+    assert len(diffuse) > 10
+    for name in ("x_f", "x_d"):
+        rgb = vocabulary.Rgb(name)
+        for other in [*vocabulary.AXIS_COLOURS, *diffuse]:
+            assert _Distance(rgb, other) > 0.35, (name, other)
+    # The ring is dark: a light marker on a light object still has an edge.
+    assert max(vocabulary.Rgb("ring")) < 0.2
+    assert _Distance(vocabulary.Rgb("x_f"), vocabulary.Rgb("x_d")) > 0.5
+
+
+def test_timeline_stretches_the_try_and_the_stuck_phase_only():
+    phases = [
+        ("approach", 0.0, 3.0),
+        ("task", 3.0, 3.25),
+        ("plan", 3.25, 3.45),
+        ("attempt_1", 3.45, 4.1),
+        ("rewind_1", 4.1, 5.4),
+        ("hold", 5.4, 6.4),
+    ]
+    dut = MakeTimeline([phases], fps=32.0)
+    played = {n: dut.Play(e) - dut.Play(s) for n, s, e in phases}
+    assert played["task"] == pytest.approx(MIN_READ)
+    assert played["plan"] == pytest.approx(MIN_READ)
+    for n in ("approach", "attempt_1", "rewind_1", "hold"):
+        # The attempts keep their speed: Fast then Moderate is the message.
+        assert played[n] == pytest.approx(
+            dict((n, e - s) for n, s, e in phases)[n]
+        )
+    assert dut.Play(0.0) == 0.0
+    # The end is held, and the length is a whole number of frames.
+    assert dut.duration >= dut.Play(6.4) + END_HOLD
+    assert dut.duration * 32 == pytest.approx(round(dut.duration * 32))
+    assert dut.Run(dut.duration) == 6.4
+    for t in (1.0, 3.1, 3.3, 5.0):
+        assert dut.Run(dut.Play(t)) == pytest.approx(t)
+    (a, b, fa), (c, d, fb) = dut.SlowWindows()
+    assert (a, b, c, d) == pytest.approx((3.0, 4.5, 4.5, 6.0))
+    assert fa == pytest.approx(6.0) and fb == pytest.approx(7.5)
+    # Side by side: one timeline; a phase already long enough in one run
+    # is not stretched by the other.
+    other = [(n, s, e + (1.0 if n == "hold" else 0.0)) for n, s, e in phases]
+    both = MakeTimeline([phases, other], fps=32.0)
+    assert both.Run(both.duration) == 7.4
 
 
 def test_meshcat_is_quiet_on_loopback_unless_live(caplog):
@@ -133,23 +222,45 @@ def test_meshcat_is_quiet_on_loopback_unless_live(caplog):
 # --- Recordings in a browser -------------------------------------------
 
 
-def _Options():
-    return ReactionOptions(sequencer=SequencerOptions(repetitions=REPETITIONS))
+def _Options(repetitions=REPETITIONS):
+    return ReactionOptions(sequencer=SequencerOptions(repetitions=repetitions))
 
 
 @pytest.fixture(scope="module", params=["lift", "push"])
 def recording(request, tmp_path_factory):
     task = request.param
+    scenario = LoadScenario(task)
     meshcat = mut.MakeMeshcat()
-    dut = mut.RecordReaction(LoadScenario(task), meshcat, options=_Options())
+    run = RunReaction(scenario, options=_Options())
+    dut = mut.RecordReaction(scenario, [run], meshcat)
     html = tmp_path_factory.mktemp("recording") / f"{task}.html"
     html.write_text(dut.Html(meshcat))
-    return task, html, dut[0]
+    return task, html, dut
 
 
-def _Phase(log, name):
+@pytest.fixture(scope="module")
+def side_by_side(tmp_path_factory):
+    """lift, one repetition, the attempt and the baseline."""
+    scenario = LoadScenario("lift")
+    options = _Options(1)
+    runs = [
+        RunReaction(scenario, options=options),
+        RunReaction(scenario, options=options, baseline="repeated-failure"),
+    ]
+    meshcat = mut.MakeMeshcat()
+    dut = mut.RecordReaction(scenario, runs, meshcat)
+    html = tmp_path_factory.mktemp("recording") / "lift_vs_baseline.html"
+    html.write_text(dut.Html(meshcat))
+    return html, dut
+
+
+def _Phase(recording, name, run=0):
+    """(start, end) of the phase ``name`` in playback time."""
+    log = recording.logs[run]
     (phase,) = [p for p in log["phases"] if p["name"] == name]
-    return phase["start"], phase["end"]
+    return tuple(
+        float(recording.timeline.Play(phase[k])) for k in ("start", "end")
+    )
 
 
 def _Scene(image):
@@ -172,7 +283,8 @@ def BluePixels(image):
 
 
 def test_recording_is_self_contained_and_small(recording):
-    _, html, log = recording
+    _, html, dut = recording
+    log = dut.logs[0]
     text = html.read_text()
     assert not re.search(r"<script[^>]+src=", text)
     size_mb = html.stat().st_size / 1e6
@@ -181,10 +293,10 @@ def test_recording_is_self_contained_and_small(recording):
 
 
 def test_every_aid_is_seen_at_its_time(recording, tmp_path):
-    task, html, log = recording
+    task, html, dut = recording
     scenario = LoadScenario(task)
-    attempt = _Phase(log, "attempt_1")
-    rewind = _Phase(log, "rewind_2")
+    attempt = _Phase(dut, "attempt_1")
+    rewind = _Phase(dut, "rewind_2")
     with RecordingPage(html) as page:
         assert scenario.attempt in page.Text()
         assert scenario.reason in page.Text()
@@ -212,54 +324,197 @@ def test_every_aid_is_seen_at_its_time(recording, tmp_path):
     assert abs(BluePixels(before) - BluePixels(during)) > 200
 
 
-def test_side_by_side_robots_are_labelled_timed_and_reported(tmp_path, capsys):
-    """`incapability simulate lift --record … --compare-baseline`, with one
-    repetition: what it prints and what the recording shows."""
-    html = tmp_path / "lift.html"
-    code = cli.main(
-        [
-            "simulate",
-            "lift",
-            "--record",
-            str(html),
-            "--compare-baseline",
-            "--repetitions",
-            "1",
-        ]
-    )
-    assert code == 0
-    printed = capsys.readouterr().out
-    attempt, baseline = printed.split("beside it, the baseline:")
-    assert "plan 1" in attempt and "drift" in attempt
-    # The baseline's numbers, without a plan it did not play or an
-    # attempt it did not make.
-    assert "repeated-failure baseline" in baseline
-    assert "stuck at t =" in baseline and "object moved" in baseline
-    assert "plan " not in baseline.replace("phases:", "")
-    assert "drift" not in baseline
-    assert "Meshcat listening" not in printed
+def test_side_by_side_panes_see_each_robot_alike_and_large(
+    side_by_side, tmp_path
+):
+    html, dut = side_by_side
+    scenario = LoadScenario("lift")
+    attempt = _Phase(dut, "attempt_1")
     with RecordingPage(html) as page:
         assert "expressive attempt" in page.Text()
         assert "repeated failure" in page.Text()
-        page.Seek(4.3)
+        # Reaching: both runs move alike, so the two panes show the same
+        # picture (the same camera relative to each robot).
+        page.Seek(1.0)
+        image = page.Frame(tmp_path / "side_by_side_reach.png")
+        (u0, v0), (u1, v1) = (page.Project(p) for p in RobotPoints())
+        page.Seek(0.5 * sum(attempt))
         assert page.Caption(0) == "attempt 1 of 1"
-        assert page.Caption(1) == "backs off 1 of 1"
-        image = page.Frame(tmp_path / "side_by_side.png")
-        scenario = LoadScenario("lift")
-        offset = mut.BASELINE_SPACING * RightOf(
-            ViewDirection(scenario, CameraView())
+        t = dut.timeline.Run(0.5 * sum(attempt))
+        (phase,) = [
+            p for p in dut.logs[1]["phases"] if p["start"] <= t < p["end"]
+        ]
+        assert page.Caption(1) == vocabulary.PhaseText(
+            phase["name"], scenario, repetitions=1, baseline=True
         )
-        heights = []
-        for o in (np.zeros(3), offset):
-            (u0, v0), (u1, v1) = (page.Project(p) for p in RobotPoints(o))
-            assert 0 < u0 < 1024 and 0 < u1 < 1024
-            heights.append(abs(v1 - v0))
-    # The same size: the robots' heights in the view agree within 10 %,
-    # and each half of the view shows one robot's blue joints.
-    assert heights[0] == pytest.approx(heights[1], rel=0.1)
-    w = image.shape[1]
-    assert BluePixels(image[:, : w // 2]) > 200
-    assert BluePixels(image[:, w // 2 :]) > 200
+        during = page.Frame(tmp_path / "side_by_side.png")
+    h, w = image.shape[:2]
+    left, right = image[:, : w // 2], image[:, w - w // 2 :]
+    # The scene, not the overlay's text boxes.
+    rows = slice(110, h - 120)
+    assert np.mean(np.abs(left[rows] - right[rows])) < 0.02
+    assert BluePixels(left) > 200 and BluePixels(right) > 200
+    # Large: the robot (floor to head) is more than half the view's height.
+    assert abs(v1 - v0) > 0.5 * h
+    # During the attempt the panes differ: the robots do different things.
+    assert np.mean(
+        np.abs(during[rows, : w // 2] - during[rows, w - w // 2 :])
+    ) > (np.mean(np.abs(left[rows] - right[rows])))
+
+
+def _Boxes_overlap(a, b):
+    return not (
+        a[0] + a[2] <= b[0]
+        or b[0] + b[2] <= a[0]
+        or a[1] + a[3] <= b[1]
+        or b[1] + b[3] <= a[1]
+    )
+
+
+def test_side_by_side_captions_fit_and_do_not_overlap(side_by_side):
+    """The longest captions ("stuck: …", "gives up: …") at 1024×768,
+    1280×720 and 1920×1080: inside the viewport, apart (DOM boxes)."""
+    html, dut = side_by_side
+    times = [0.5 * sum(_Phase(dut, "plan")), dut.timeline.duration - 0.5]
+    sizes = [(1024, 768), (1280, 720), (1920, 1080)]
+    boxes = CaptionBoxes(html, times=times, sizes=sizes)
+    for (w, h), frames in boxes.items():
+        for captions in frames:
+            assert len(captions) == 2
+            texts = [c[4] for c in captions]
+            assert any(t.startswith(("stuck", "gives up")) for t in texts)
+            for x, y, bw, bh, text in captions:
+                assert text and bw > 0 and bh > 0
+                assert 0 <= x and x + bw <= w, (w, h, text)
+                assert 0 <= y and y + bh <= h, (w, h, text)
+            assert not _Boxes_overlap(captions[0], captions[1]), (w, h)
+            # Each caption stays under its own robot's pane.
+            assert captions[0][0] + captions[0][2] <= w / 2 + 1
+            assert captions[1][0] >= w / 2 - 1
+
+
+# --- Autoplay: what a person sees, two full loops, no seeking ----------
+
+# One recording frame, s: a caption or an aid may change up to one frame
+# apart from the phase it belongs to.
+FRAME = 1.0 / mut.RECORDING_FPS
+
+
+def _Inside(windows, t, tolerance=0.0):
+    return any(s - tolerance <= t < e + tolerance for s, e in windows)
+
+
+def _PlayWindows(dut, run, kinds):
+    return [
+        _Phase(dut, p["name"], run)
+        for p in dut.logs[run]["phases"]
+        if p["name"].startswith(kinds)
+    ]
+
+
+def _Expected(dut, run, scenario, t):
+    """The caption of the phase that run ``run`` is in at playback time t
+    (the robot shows run time Timeline.Run(t))."""
+    log = dut.logs[run]
+    r = float(dut.timeline.Run(t))
+    phases = log["phases"]
+    current = phases[-1]
+    for p in phases:
+        if p["start"] <= r < p["end"]:
+            current = p
+            break
+    return vocabulary.PhaseText(
+        current["name"],
+        scenario,
+        repetitions=sum(p["name"].startswith("attempt") for p in phases),
+        baseline=bool(log["baseline"]),
+    )
+
+
+def _CheckAutoplay(dut, watched, scenario, runs):
+    duration = dut.timeline.duration
+    # One clock: every clip that moves has the recording's length.
+    clips = [c for c in watched["clips"] if c > 0]
+    assert clips and max(clips) - min(clips) < 1e-6, clips
+    assert clips[0] == pytest.approx(duration, abs=FRAME)
+    samples = [s for s in watched["samples"] if s["overlay_t"] is not None]
+    assert all(s["playing"] for s in samples)
+    wraps = sum(b["t"] < a["t"] for a, b in itertools.pairwise(samples))
+    assert wraps >= 2
+    gap = max(
+        (b["t"] - a["t"]) % duration for a, b in itertools.pairwise(samples)
+    )
+    for s in samples:
+        t = s["overlay_t"]
+        for run in range(runs):
+            expected = {
+                _Expected(dut, run, scenario, (t + d) % duration)
+                for d in (-FRAME, 0.0, FRAME)
+            }
+            assert s["captions"][run] in expected, (t, s["captions"], run)
+        attempts = _PlayWindows(dut, 0, "attempt")
+        reacting = _PlayWindows(dut, 0, ("attempt", "rewind"))
+        t = s["t"]
+        if not _Inside(attempts, t, FRAME) or _Inside(attempts, t, -FRAME):
+            # Arrows only during the attempts; the ghost during the
+            # attempts and rewinds.
+            assert s["arrows"][0] == _Inside(attempts, t), t
+        if not _Inside(reacting, t, FRAME) or _Inside(reacting, t, -FRAME):
+            assert s["ghost"][0] == _Inside(reacting, t), t
+        if t < _Phase(dut, "approach")[1] - FRAME:
+            assert s["cyan"][0] < 50
+    # The ghost is seen in every attempt: in its later half (the robot has
+    # left ξ_0), in every sample, and each attempt was sampled there.
+    for start, end in _PlayWindows(dut, 0, "attempt"):
+        later = [s for s in samples if 0.5 * (start + end) <= s["t"] < end]
+        assert later, (start, end, gap)
+        assert all(s["cyan"][0] > 300 for s in later), [
+            s["cyan"] for s in later
+        ]
+    # Every caption a viewer must read stays up at least MIN_READ: in the
+    # recording's data, and as watched (less the sampling's resolution).
+    for run in range(runs):
+        for c in dut.overlay.tracks[run].captions:
+            if c.text.startswith(("trying", "stuck", "gives up")):
+                assert c.end - c.start >= MIN_READ - 1e-9, c
+                seen = [s["t"] for s in samples if s["captions"][run] == c.text]
+                assert seen
+                first = [t for t in seen if t < c.start + gap + FRAME]
+                last = [
+                    t for t in seen if t > min(c.end, duration) - gap - FRAME
+                ]
+                assert first and last, c
+                assert max(last) - min(first) >= MIN_READ - 2 * gap - FRAME
+    return len(samples), gap
+
+
+@pytest.mark.slow
+def test_autoplay_two_loops_keeps_every_aid_on_one_clock(recording):
+    task, html, dut = recording
+    if task != "lift":
+        pytest.skip("autoplay is watched on lift only (40 s of browser)")
+    watched = WatchAutoplay(html)
+    n, gap = _CheckAutoplay(dut, watched, LoadScenario(task), runs=1)
+    logging.getLogger(__name__).info("%d samples, largest gap %.3f s", n, gap)
+
+
+@pytest.mark.slow
+def test_autoplay_two_loops_side_by_side_on_one_clock(side_by_side):
+    html, dut = side_by_side
+    watched = WatchAutoplay(html)
+    _CheckAutoplay(dut, watched, LoadScenario("lift"), runs=2)
+    samples = watched["samples"]
+    # The baseline plays no attempt: no arrows and no ghost in its pane.
+    assert all(s["arrows"][1] is None for s in samples)
+    assert all(s["cyan"][1] < 50 for s in samples)
+
+
+def test_page_says_how_to_pause_seek_and_slow_down(recording):
+    _, html, dut = recording
+    text = html.read_text()
+    for word in ("pauses", "seek", "slow down", "timeScale"):
+        assert word in text
+    assert dut.overlay.controls and dut.overlay.slow
 
 
 def _NonLoopbackAddress():

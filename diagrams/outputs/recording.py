@@ -16,7 +16,7 @@ one Timeline, the shorter holding its last frame.
 
 Visual aids, each switchable (words and colours from ``vocabulary``):
 
-- ``goal``: a marker at x_f (yellow), one at x_d (white), each ringed
+- ``goal``: a marker at x_f (yellow), one at x_d (lime), each ringed
   dark, and the arrow x_f → x_d (what the robot wanted to do), drawn over
   the scene;
 - ``body_arrows``: during the attempts, arrows from where the base,
@@ -197,7 +197,7 @@ def DrawArrow(meshcat, path, p_start, p_end, rgba, *, radius=0.012):
 
 
 def DrawGoal(meshcat, path, x_f, x_d):
-    """Markers at x_f (yellow) and x_d (white), each in a dark ring, and a
+    """Markers at x_f (yellow) and x_d (lime), each in a dark ring, and a
     thin arrow x_f → x_d. The ring is a larger dark sphere drawn before
     the marker (see ``GoalStyles``), so from any view the marker is a disc
     with a dark rim on whatever it sits on."""

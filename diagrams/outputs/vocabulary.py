@@ -10,7 +10,7 @@ rewind_k, hold, resumed); the paper's baseline (Sec. 6) rewinds and then
 tries again, so its phases keep those names and its captions say
 "backs off" and "tries again".
 
-Colours: the markers are yellow (x_f, where the hand got stuck) and white
+Colours: the markers are yellow (x_f, where the hand got stuck) and lime
 (x_d, where it was going), each with a dark ring, so that neither is the
 red, green or blue of a frame's axes nor disappears on the white-and-red
 cup or the wooden shelf; the body-point arrows are purple (base), orange
@@ -24,7 +24,7 @@ from incapability.models.scenario import Scenario
 # RGBA in [0, 1] of every aid; the pixel tests look for these colours.
 COLOURS = {
     "x_f": (1.0, 0.82, 0.0, 1.0),
-    "x_d": (0.97, 0.97, 0.97, 1.0),
+    "x_d": (0.55, 1.0, 0.15, 1.0),
     # The dark ring around both markers.
     "ring": (0.08, 0.08, 0.1, 1.0),
     "goal_arrow": (0.15, 0.15, 0.18, 0.9),
