@@ -196,12 +196,26 @@ _PROBE = """
 """
 
 
-def WatchAutoplay(html: Path, *, loops: int = 2, size=(1024, 768)) -> dict:
+def WatchAutoplay(
+    html: Path,
+    *,
+    loops: int = 2,
+    size=(1024, 768),
+    pixel_ratio: float = 0.5,
+    enough=None,
+    max_loops: int = 4,
+) -> dict:
     """Opens a recording in headless Chromium and lets it autoplay (no
-    seeking, no pausing) for ``loops`` full loops after it is loaded,
-    sampling every rendered frame (see _PROBE). Returns {"duration": the
+    seeking, no pausing) for at least ``loops`` full loops after it is
+    loaded, sampling every rendered frame (see _PROBE); while
+    ``enough(samples)`` is False, for more loops, up to ``max_loops`` (a
+    slow software renderer draws a few frames a second). The canvas is
+    drawn at ``pixel_ratio`` device pixels per CSS pixel, which changes
+    how many pixels it has, not what it shows. Returns {"duration": the
     animation's length, "clips": the distinct clip lengths, "samples":
     [dict]}."""
+    import time
+
     executable = Chromium()
     pytest.importorskip(
         "playwright.sync_api",
@@ -209,6 +223,11 @@ def WatchAutoplay(html: Path, *, loops: int = 2, size=(1024, 768)) -> dict:
     )
     from playwright.sync_api import sync_playwright
 
+    wraps_js = (
+        "(() => { const s = window.incapabilitySamples; let n = 0;"
+        " for (let i = 1; i < s.length; ++i) if (s[i].t < s[i - 1].t) ++n;"
+        " return [n, s.length ? s[s.length - 1].t >= s[0].t : false]; })()"
+    )
     with sync_playwright() as playwright:
         browser = playwright.chromium.launch(
             executable_path=executable, args=["--no-sandbox"]
@@ -222,24 +241,28 @@ def WatchAutoplay(html: Path, *, loops: int = 2, size=(1024, 768)) -> dict:
                 "viewer.animator.playing",
                 timeout=90_000,
             )
+            page.evaluate(f"viewer.renderer.setPixelRatio({pixel_ratio})")
             page.evaluate(_PROBE)
             duration = float(page.evaluate("viewer.animator.duration"))
             clips = page.evaluate(
                 "Array.from(new Set(viewer.animator.actions.map(a => "
                 "a._clip.duration)))"
             )
-            # Two loops: the time has wrapped `loops` times and passed the
-            # start of the first loop sampled.
-            page.wait_for_function(
-                "(() => { const s = window.incapabilitySamples; let n = 0;"
-                " for (let i = 1; i < s.length; ++i) "
-                "   if (s[i].t < s[i - 1].t) ++n;"
-                f" return n > {loops} || (n === {loops} && s.length && "
-                " s[s.length - 1].t >= s[0].t); })()",
-                timeout=int(1000 * (duration * (loops + 1) + 60)),
-                polling=500,
-            )
-            samples = page.evaluate("window.incapabilitySamples")
+            deadline = time.monotonic() + duration * (max_loops + 1) + 60
+            done = loops
+            while time.monotonic() < deadline:
+                time.sleep(0.5)
+                wraps, past_start = page.evaluate(wraps_js)
+                if wraps > done or (wraps == done and past_start):
+                    samples = page.evaluate("window.incapabilitySamples")
+                    if enough is None or enough(samples) or done >= max_loops:
+                        break
+                    done += 1
+            else:
+                raise AssertionError(
+                    f"{html}: fewer than {loops} loops of {duration} s "
+                    "played in time"
+                )
         finally:
             browser.close()
     return {"duration": duration, "clips": clips, "samples": samples}

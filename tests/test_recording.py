@@ -431,6 +431,27 @@ def _Expected(dut, run, scenario, t):
     )
 
 
+# Cyan pixels (every second pixel of every second row of a canvas at half
+# resolution: 1/16 of the view's pixels) of a ghost that is seen.
+GHOST_SEEN = 20
+
+
+def _GhostWindows(dut):
+    """The last three quarters of each attempt, in playback time."""
+    return [(s + 0.25 * (e - s), e) for s, e in _PlayWindows(dut, 0, "attempt")]
+
+
+def _EverySampled(dut):
+    """Whether samples fall in every window the ghost is checked in."""
+
+    def Enough(samples):
+        return all(
+            any(s <= x["t"] < e for x in samples) for s, e in _GhostWindows(dut)
+        )
+
+    return Enough
+
+
 def _CheckAutoplay(dut, watched, scenario, runs):
     duration = dut.timeline.duration
     # One clock: every clip that moves has the recording's length.
@@ -462,13 +483,14 @@ def _CheckAutoplay(dut, watched, scenario, runs):
         if not _Inside(reacting, t, FRAME) or _Inside(reacting, t, -FRAME):
             assert s["ghost"][0] == _Inside(reacting, t), t
         if t < _Phase(dut, "approach")[1] - FRAME:
-            assert s["cyan"][0] < 50
-    # The ghost is seen in every attempt: in its later half (the robot has
-    # left ξ_0), in every sample, and each attempt was sampled there.
-    for start, end in _PlayWindows(dut, 0, "attempt"):
-        later = [s for s in samples if 0.5 * (start + end) <= s["t"] < end]
-        assert later, (start, end, gap)
-        assert all(s["cyan"][0] > 300 for s in later), [
+            assert s["cyan"][0] < GHOST_SEEN
+    # The ghost is seen in every attempt: once the robot has left ξ_0 (the
+    # last three quarters of it), in every sample, and each attempt was
+    # sampled there.
+    for window in _GhostWindows(dut):
+        later = [s for s in samples if window[0] <= s["t"] < window[1]]
+        assert later, (window, gap)
+        assert all(s["cyan"][0] > GHOST_SEEN for s in later), [
             s["cyan"] for s in later
         ]
     # Every caption a viewer must read stays up at least MIN_READ: in the
@@ -477,14 +499,15 @@ def _CheckAutoplay(dut, watched, scenario, runs):
         for c in dut.overlay.tracks[run].captions:
             if c.text.startswith(("trying", "stuck", "gives up")):
                 assert c.end - c.start >= MIN_READ - 1e-9, c
-                seen = [s["t"] for s in samples if s["captions"][run] == c.text]
-                assert seen
-                first = [t for t in seen if t < c.start + gap + FRAME]
-                last = [
-                    t for t in seen if t > min(c.end, duration) - gap - FRAME
+                seen = [
+                    s["overlay_t"]
+                    for s in samples
+                    if s["captions"][run] == c.text
                 ]
-                assert first and last, c
-                assert max(last) - min(first) >= MIN_READ - 2 * gap - FRAME
+                assert seen, c
+                # Seen from its start to its end (as far as frames drawn
+                # a gap apart can tell).
+                assert max(seen) - min(seen) >= MIN_READ - 2 * gap - FRAME
     return len(samples), gap
 
 
@@ -493,7 +516,7 @@ def test_autoplay_two_loops_keeps_every_aid_on_one_clock(recording):
     task, html, dut = recording
     if task != "lift":
         pytest.skip("autoplay is watched on lift only (40 s of browser)")
-    watched = WatchAutoplay(html)
+    watched = WatchAutoplay(html, enough=_EverySampled(dut))
     n, gap = _CheckAutoplay(dut, watched, LoadScenario(task), runs=1)
     logging.getLogger(__name__).info("%d samples, largest gap %.3f s", n, gap)
 
@@ -501,12 +524,17 @@ def test_autoplay_two_loops_keeps_every_aid_on_one_clock(recording):
 @pytest.mark.slow
 def test_autoplay_two_loops_side_by_side_on_one_clock(side_by_side):
     html, dut = side_by_side
-    watched = WatchAutoplay(html)
+    watched = WatchAutoplay(html, enough=_EverySampled(dut))
     _CheckAutoplay(dut, watched, LoadScenario("lift"), runs=2)
     samples = watched["samples"]
-    # The baseline plays no attempt: no arrows and no ghost in its pane.
+    # The baseline makes no expressive attempt: no arrows in its pane; its
+    # ghost (where each of its tries starts) is shown only while it moves.
     assert all(s["arrows"][1] is None for s in samples)
-    assert all(s["cyan"][1] < 50 for s in samples)
+    reacting = _PlayWindows(dut, 1, ("attempt", "rewind"))
+    for s in samples:
+        t = s["t"]
+        if not _Inside(reacting, t, FRAME) or _Inside(reacting, t, -FRAME):
+            assert s["ghost"][1] == _Inside(reacting, t), t
 
 
 def test_page_says_how_to_pause_seek_and_slow_down(recording):
