@@ -1,13 +1,15 @@
 """One frame of each README recording, as a PNG, and how long it took.
 
-For each task (default: lift and push), records the reaction as
-``incapability simulate TASK --record OUT/TASK.html`` does, opens the HTML
-in headless Chromium (tests/browser.py's ``RecordingPage``), seeks it to
-the end of the first attempt (where the body points have moved farthest
-from ξ_0, the ghost shows and the caption reads "attempt 1 of 3"), and
-saves the frame as ``tutorials/images/TASK_recording.png``. Prints a
-table of the simulation and screenshot times. Regenerate the README's
-pictures with
+For each task (default: lift and push), runs and records the reaction as
+``incapability simulate TASK --record OUT/TASK.html`` does, and with
+``--compare-baseline`` the attempt beside the baseline; opens the HTML in
+headless Chromium (tests/browser.py's ``RecordingPage``), lets it
+autoplay from the start (no seeking) until late in the first attempt
+(where the body points have moved far from ξ_0, the ghost shows and the
+caption reads "attempt 1 of 3"), pauses there and saves the frame as
+``tutorials/images/TASK_recording.png`` (``lift_vs_baseline.png``).
+Prints a table of the times, the frame's time and its caption.
+Regenerate the README's pictures with
 
     .venv/bin/python benchmarks/recording_frames.py
 """
@@ -27,10 +29,11 @@ from incapability.diagrams.outputs.recording import (  # noqa: E402
     MakeMeshcat,
     RecordReaction,
 )
+from incapability.diagrams.reaction_run import RunReaction  # noqa: E402
 from incapability.models.scenario import LoadScenario  # noqa: E402
 
-# Seconds before the end of the first attempt at which the frame is taken.
-BEFORE_END = 0.05
+# Where in the first attempt the frame is taken (0: start, 1: end).
+INTO_ATTEMPT = 0.7
 
 
 def main(argv=None) -> int:
@@ -47,27 +50,43 @@ def main(argv=None) -> int:
         help="where the PNG frames go (default: tutorials/images/)",
     )
     args = parser.parse_args(argv)
-    print("| task | simulate + record, s | frame, s | caption | PNG |")
-    print("|---|---:|---:|---|---|")
-    for task in args.tasks:
+    print(
+        "| recording | simulate + record, s | frame, s | at, s | caption "
+        "| PNG |"
+    )
+    print("|---|---:|---:|---:|---|---|")
+    jobs = [(task, False) for task in args.tasks] + [("lift", True)]
+    for task, compare in jobs:
+        name = f"{task}_vs_baseline" if compare else task
         t0 = time.perf_counter()
+        scenario = LoadScenario(task)
+        baselines = [None, "repeated-failure"] if compare else [None]
+        runs = [RunReaction(scenario, baseline=b) for b in baselines]
         meshcat = MakeMeshcat()
-        recording = RecordReaction(LoadScenario(task), meshcat)
+        recording = RecordReaction(scenario, runs, meshcat)
         html = WriteAtomically(
-            Path(args.out) / f"{task}.html", recording.Html(meshcat)
+            Path(args.out) / f"{name}.html", recording.Html(meshcat)
         )
         t1 = time.perf_counter()
         (attempt,) = [
-            p for p in recording[0]["phases"] if p["name"] == "attempt_1"
+            p for p in recording.logs[0]["phases"] if p["name"] == "attempt_1"
         ]
-        png = Path(args.images) / f"{task}_recording.png"
+        start, end = (
+            float(recording.timeline.Play(attempt[k])) for k in ("start", "end")
+        )
+        png = Path(args.images) / f"{name}_recording.png"
         png.parent.mkdir(parents=True, exist_ok=True)
-        with RecordingPage(html) as page:
-            page.Seek(attempt["end"] - BEFORE_END)
+        with RecordingPage(html, autoplay=True) as page:
+            at = page.PlayUntil(start + INTO_ATTEMPT * (end - start))
             page.Frame(png)
-            caption = page.Caption(0)
+            caption = " | ".join(
+                page.Caption(i) for i in range(len(runs))
+            ).replace("|", "/")
         t2 = time.perf_counter()
-        print(f"| {task} | {t1 - t0:.1f} | {t2 - t1:.1f} | {caption} | {png} |")
+        print(
+            f"| {name} | {t1 - t0:.1f} | {t2 - t1:.1f} | {at:.2f} | "
+            f"{caption} | {png} |"
+        )
     return 0
 
 

@@ -36,9 +36,11 @@ class RecordingPage:
             text = page.Caption(0)
     """
 
-    def __init__(self, html: Path, *, size=(1024, 768)):
+    def __init__(self, html: Path, *, size=(1024, 768), autoplay=False):
         self._html = Path(html)
         self._size = size
+        # Leave the animation playing (see PlayUntil).
+        self._autoplay = autoplay
 
     def __enter__(self):
         executable = Chromium()
@@ -59,12 +61,38 @@ class RecordingPage:
             "window.viewer && viewer.animator.actions.length > 0",
             timeout=90_000,
         )
-        self.page.evaluate("viewer.animator.pause()")
+        if not self._autoplay:
+            self.page.evaluate("viewer.animator.pause()")
         return self
 
     def __exit__(self, *exc):
         self._browser.close()
         self._playwright.stop()
+
+    def PlayUntil(self, t: float, timeout_s: float = 120.0) -> float:
+        """Lets the animation play on (no seeking) until the first frame
+        drawn at time ≥ t, pauses there and returns that frame's time (a
+        slow renderer overshoots t by up to one frame's interval)."""
+        self.page.evaluate(
+            "(() => { const a = viewer.animator; const after = "
+            "a.after_render.bind(a); a.after_render = function () { "
+            "after(); const now = Math.max(...a.actions.map(x => x.time));"
+            f" if (a.playing && now >= {t} && now < {t} + 5) a.pause(); "
+            "}; })()"
+        )
+        self.page.wait_for_function(
+            "!viewer.animator.playing", timeout=int(1000 * timeout_s)
+        )
+        self.page.evaluate(
+            "new Promise(done => { let n = 3; const f = () => "
+            "--n ? requestAnimationFrame(f) : done(); "
+            "requestAnimationFrame(f); })"
+        )
+        return float(
+            self.page.evaluate(
+                "Math.max(...viewer.animator.actions.map(x => x.time))"
+            )
+        )
 
     def Duration(self) -> float:
         return float(self.page.evaluate("viewer.animator.duration"))

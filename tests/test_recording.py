@@ -363,6 +363,38 @@ def test_side_by_side_panes_see_each_robot_alike_and_large(
     ) > (np.mean(np.abs(left[rows] - right[rows])))
 
 
+def test_simulate_compare_baseline_runs_both_then_records(tmp_path, capsys):
+    """`incapability simulate lift --record … --compare-baseline`, with one
+    repetition: what it prints, and a recording of both runs on one
+    timeline."""
+    html = tmp_path / "lift.html"
+    code = cli.main(
+        [
+            "simulate",
+            "lift",
+            "--record",
+            str(html),
+            "--compare-baseline",
+            "--repetitions",
+            "1",
+        ]
+    )
+    assert code == 0
+    printed = capsys.readouterr().out
+    attempt, baseline = printed.split("beside it, the baseline:")
+    assert "plan 1" in attempt and "drift" in attempt
+    # The baseline's numbers, without a plan it did not play or an
+    # attempt it did not make.
+    assert "repeated-failure baseline" in baseline
+    assert "stuck at t =" in baseline and "object moved" in baseline
+    assert "plan " not in baseline.replace("phases:", "")
+    assert "drift" not in baseline
+    assert "Meshcat listening" not in printed
+    text = html.read_text()
+    assert "expressive attempt" in text and "repeated failure" in text
+    assert '"views": [{' in text
+
+
 def _Boxes_overlap(a, b):
     return not (
         a[0] + a[2] <= b[0]

@@ -85,8 +85,9 @@ def Run(args) -> int:
     )
     with args.command_run.Polling() as should_stop:
         if args.record or args.meshcat:
-            meshcat, logs = _Record(args, scenario, options, should_stop)
-            html = logs.Html(meshcat) if args.record else None
+            meshcat, recording = _Record(args, scenario, options, should_stop)
+            logs = recording.logs
+            html = recording.Html(meshcat) if args.record else None
         else:
             from incapability.diagrams.outputs.reaction_log import (
                 ReactionRunToJson,
@@ -118,13 +119,15 @@ def Run(args) -> int:
 
 
 def _Record(args, scenario, options, should_stop):
-    """Runs the reaction into a Meshcat (live or for a recording); returns
-    the Meshcat and the runs' logs."""
+    """Runs the reaction (and the baseline beside it), shown live in a
+    Meshcat with ``--meshcat``, then records the finished runs into that
+    Meshcat; returns the Meshcat and the ``Recording``."""
     from incapability.diagrams.outputs.recording import (
         MakeMeshcat,
         RecordReaction,
         VisualAids,
     )
+    from incapability.diagrams.reaction_run import RunReaction
 
     meshcat = MakeMeshcat(args.port, live=args.meshcat)
     if args.meshcat:
@@ -142,17 +145,22 @@ def _Record(args, scenario, options, should_stop):
         captions=not args.no_captions,
         view=args.camera,
     )
-    logs = RecordReaction(
-        scenario,
-        meshcat,
-        capable=args.capable,
-        options=options,
-        aids=aids,
-        compare_baseline=args.compare_baseline,
-        live=args.meshcat,
-        should_stop=should_stop,
-    )
-    return meshcat, logs
+    baselines = [None] + (["repeated-failure"] if args.compare_baseline else [])
+    runs = [
+        RunReaction(
+            scenario,
+            capable=args.capable,
+            options=options,
+            baseline=baseline,
+            # Live: the run is shown at real time while it is simulated.
+            meshcat=meshcat if args.meshcat else None,
+            visualizer_prefix=f"live_{k}",
+            realtime_rate=1.0 if args.meshcat else 0.0,
+            should_stop=should_stop,
+        )
+        for k, baseline in enumerate(baselines)
+    ]
+    return meshcat, RecordReaction(scenario, runs, meshcat, aids=aids)
 
 
 def _PrintRun(scenario, log, indent=""):

@@ -10,12 +10,18 @@ sample, normalized-lerp between samples) when the log has them, and stays
 at its scene pose otherwise.
 
 The camera is the task's default view (``camera.CameraPose``: from the
-side for motions along x or z, from behind and to the right for y). Burnt
-into each frame, each optional: the phase (``approach``, ``attempt 2``, …)
-and markers at x_f (red) and x_d (green), projected with the camera's
-intrinsics (drawn on top, never occluded). With ``baseline_log`` the two
-runs play side by side (attempt | baseline), the shorter holding its last
-frame.
+side for motions along x or z, from behind and to the right for y), lit
+by a light at the camera and one from above (``LIGHTS``: without them
+VTK's single headlight left the table nearly black). Burnt into each
+frame, each optional, in the words and colours of recordings
+(``vocabulary``): a title line (the task, what the robot tries, why it
+cannot; by default shown with the captions, so a study stimulus without
+captions has none), the phase's caption ("stuck: …", "backs off 2 of
+3"), markers at x_f (yellow) and x_d (lime) in dark rings, projected with
+the camera's intrinsics (drawn on top, never occluded), and a legend of
+the markers. With ``baseline_log`` the two runs play side by side
+("expressive attempt" | "repeated failure"), the shorter holding its
+last frame.
 
 Output by the file's suffix: ``.mp4`` (H.264, yuv420p, plays in browsers)
 or ``.gif``, written through a temporary file and renamed.
@@ -31,9 +37,11 @@ from pydrake.common.eigen_geometry import AngleAxis, Quaternion
 from pydrake.geometry import (
     ClippingRange,
     ColorRenderCamera,
+    LightParameter,
     MakeRenderEngineVtk,
     RenderCameraCore,
     RenderEngineVtkParams,
+    Rgba,
 )
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
@@ -42,6 +50,14 @@ from pydrake.systems.sensors import CameraInfo
 
 from incapability.diagrams.outputs.camera import CameraPose
 from incapability.diagrams.outputs.io import AtomicPath
+from incapability.diagrams.outputs.vocabulary import (
+    LABELS,
+    Legend,
+    PhaseCaptions,
+    Rgb255,
+    Subtitle,
+    Title,
+)
 from incapability.diagrams.scene import AddRobotAndScene, FinalizeTaskPlant
 from incapability.models import InputError
 from incapability.models.scenario import Scenario
@@ -50,8 +66,18 @@ _LOG = logging.getLogger(__name__)
 RENDERER = "vtk"
 # Vertical field of view of the camera, rad.
 FOV_Y = np.pi / 4
-_X_F_RGB = (220, 30, 30)
-_X_D_RGB = (30, 170, 60)
+# A light at the camera and a softer one from above (world frame), so that
+# the wooden table and the white-and-red cup are lit and told apart.
+LIGHTS = (
+    LightParameter(type="directional", frame="camera", intensity=0.75),
+    LightParameter(
+        type="directional",
+        frame="world",
+        direction=[0.3, 0.4, -1.0],
+        intensity=0.6,
+        color=Rgba(1.0, 0.98, 0.95, 1.0),
+    ),
+)
 
 
 @dc.dataclass
@@ -151,7 +177,7 @@ class SceneRenderer:
         handles = AddRobotAndScene(plant, scenario)
         FinalizeTaskPlant(plant, scene_graph, handles)
         scene_graph.AddRenderer(
-            RENDERER, MakeRenderEngineVtk(RenderEngineVtkParams())
+            RENDERER, MakeRenderEngineVtk(RenderEngineVtkParams(lights=LIGHTS))
         )
         self._diagram = builder.Build()
         self._context = self._diagram.CreateDefaultContext()
@@ -240,13 +266,47 @@ class SceneRenderer:
         return np.array(image.data[:, :, :3], dtype=np.uint8)
 
 
-def _Font(height: int):
+def _Font(height: int, scale: float = 1.0):
     from PIL import ImageFont
 
     try:
-        return ImageFont.load_default(size=max(12, height // 22))
+        return ImageFont.load_default(size=max(10, int(scale * height / 22)))
     except (TypeError, OSError):
         return ImageFont.load_default()
+
+
+def _Wrap(draw, text: str, font, width: float) -> list[str]:
+    """``text`` broken at spaces into lines at most ``width`` pixels wide
+    (a word longer than that stays on its own line)."""
+    lines, line = [], ""
+    for word in text.split():
+        trial = f"{line} {word}".strip()
+        if line and draw.textlength(trial, font=font) > width:
+            lines.append(line)
+            line = word
+        else:
+            line = trial
+    return lines + ([line] if line else [])
+
+
+def _TextBox(draw, xy, lines, font, pad, fill=(20, 20, 20)):
+    """Lines of white text on a dark box from its top-left ``xy``; returns
+    the box's bottom."""
+    x, y = xy
+    if not lines:
+        return y
+    step = font.size + pad if hasattr(font, "size") else 14
+    width = max(draw.textlength(line, font=font) for line in lines)
+    bottom = y + step * len(lines) + pad
+    draw.rectangle([x, y, x + width + 2 * pad, bottom], fill=fill)
+    for k, line in enumerate(lines):
+        draw.text(
+            (x + pad, y + pad // 2 + k * step),
+            line,
+            fill=(255, 255, 255),
+            font=font,
+        )
+    return bottom
 
 
 def Annotate(
@@ -254,34 +314,67 @@ def Annotate(
     *,
     caption: str | None,
     markers: list[tuple[tuple[float, float], tuple[int, int, int]]],
+    title: list[str] | None = None,
+    legend: list | None = None,
+    panes: list[tuple[int, int, str]] | None = None,
 ) -> np.ndarray:
-    """Draws ``caption`` (top left, on a dark box) and disc ``markers``
-    ((u, v), rgb) onto a copy of ``image``."""
+    """Draws onto a copy of ``image``: disc ``markers`` ((u, v), rgb) in
+    dark rings, the ``title`` lines (top, across the image), ``caption``
+    below the title (or one caption per pane, ``panes`` = [(left, width,
+    text)], each wrapped to its pane) and the ``legend``
+    (vocabulary.LegendEntry, bottom), each on a dark box."""
     from PIL import Image, ImageDraw
 
-    h = image.shape[0]
+    h, w = image.shape[:2]
     picture = Image.fromarray(image)
     draw = ImageDraw.Draw(picture)
     r = max(3, h // 80)
+    ring = max(1, r // 3)
     for (u, v), rgb in markers:
         draw.ellipse(
-            [u - r, v - r, u + r, v + r], fill=rgb, outline=(255, 255, 255)
+            [u - r - ring, v - r - ring, u + r + ring, v + r + ring],
+            fill=(20, 20, 26),
         )
+        draw.ellipse([u - r, v - r, u + r, v + r], fill=rgb)
+    pad = max(3, h // 90)
+    top = pad
+    if title:
+        font = _Font(h, 0.8)
+        lines = [
+            line
+            for text in title
+            for line in _Wrap(draw, text, font, w - 4 * pad)
+        ]
+        top = _TextBox(draw, (pad, top), lines, font, pad) + pad
     if caption:
+        panes = [(0, w, caption)]
+    for left, width, text in panes or []:
+        if not text:
+            continue
         font = _Font(h)
-        pad = max(3, h // 90)
-        box = draw.textbbox((2 * pad, 2 * pad), caption, font=font)
-        draw.rectangle(
-            [box[0] - pad, box[1] - pad, box[2] + pad, box[3] + pad],
-            fill=(20, 20, 20),
-        )
-        draw.text((2 * pad, 2 * pad), caption, fill=(255, 255, 255), font=font)
+        lines = _Wrap(draw, text, font, width - 4 * pad)
+        _TextBox(draw, (left + pad, top), lines, font, pad)
+    if legend:
+        font = _Font(h, 0.6)
+        size = font.size if hasattr(font, "size") else 10
+        x, y = pad, h - pad - size - pad
+        draw.rectangle([0, y - pad, w, h], fill=(20, 20, 20))
+        for entry in legend:
+            rgb = tuple(round(255 * c) for c in entry.rgb)
+            cx, cy, rr = x + size // 2, y + size // 2 + 1, size // 2
+            draw.ellipse([cx - rr, cy - rr, cx + rr, cy + rr], fill=rgb)
+            x += size + pad
+            draw.text((x, y), entry.text, fill=(255, 255, 255), font=font)
+            x += int(draw.textlength(entry.text, font=font)) + 3 * pad
     return np.asarray(picture)
 
 
-def _PhaseCaption(label: str, phase: str) -> str:
-    text = phase.replace("_", " ")
-    return f"{label}: {text}" if label else text
+def _CaptionAt(captions, t: float) -> str:
+    text = ""
+    for c in captions:
+        if c.start <= t + 1e-9:
+            text = c.text
+    return text
 
 
 def RunVideoFrames(
@@ -292,13 +385,20 @@ def RunVideoFrames(
     size=(1280, 720),
     caption: bool = True,
     markers: bool = True,
+    title: bool | None = None,
     baseline_log: dict | None = None,
     renderer: SceneRenderer | None = None,
 ):
-    """Yields the frames of the video, (h, w, 3) uint8 (module doc)."""
+    """Yields the frames of the video, (h, w, 3) uint8 (module doc).
+    ``title`` None: a title line exactly when there are captions."""
     w, h = int(size[0]), int(size[1])
+    title = caption if title is None else title
     logs = [log] if baseline_log is None else [log, baseline_log]
-    labels = [""] if baseline_log is None else ["attempt", "baseline"]
+    labels = (
+        [""]
+        if baseline_log is None
+        else [LABELS["attempt"], LABELS["baseline"]]
+    )
     for k, run in enumerate(logs):
         _Check(run, where=f"log {k + 1}")
     renderer = renderer or SceneRenderer(scenario=scenario)
@@ -309,24 +409,35 @@ def RunVideoFrames(
     t1 = max(float(r["times"][-1]) for r in logs)
     times = t0 + np.arange(FrameCount(t1 - t0, fps)) / fps
     runs = [ResampleRun(r, times=times) for r in logs]
+    captions = [
+        PhaseCaptions(r["phases"], scenario, baseline=bool(r.get("baseline")))
+        for r in logs
+    ]
+    capable = logs[0].get("variant") == "capable"
+    title_lines = (
+        [Title(scenario), Subtitle(scenario, capable=capable)]
+        if title
+        else None
+    )
+    legend = (
+        Legend(goal=True, ghost=False, body_arrows=False) if markers else None
+    )
     goals = []
     for run, width in zip(logs, widths, strict=True):
         info = CameraInfo(width, h, FOV_Y)
         marks = []
         if markers:
-            for key, rgb in (("x_f", _X_F_RGB), ("x_d", _X_D_RGB)):
+            for key in ("x_f", "x_d"):
                 p = run.get(key) or (
                     run.get("x_f_scenario") if key == "x_f" else None
                 )
                 uv = Project(info, X_WC, p) if p is not None else None
                 if uv is not None:
-                    marks.append((uv, rgb))
+                    marks.append((uv, Rgb255(key)))
         goals.append(marks)
-    for i in range(len(times)):
+    for i, t in enumerate(times):
         panes = []
-        for run, width, label, marks in zip(
-            runs, widths, labels, goals, strict=True
-        ):
+        for run, width, marks in zip(runs, widths, goals, strict=True):
             image = renderer.Render(
                 q=run.positions[i],
                 object_pose=None
@@ -335,11 +446,29 @@ def RunVideoFrames(
                 size=(width, h),
                 X_WC=X_WC,
             )
-            text = _PhaseCaption(label, run.phases[i]) if caption else None
-            if text or marks:
-                image = Annotate(image, caption=text, markers=marks)
+            if marks:
+                image = Annotate(image, caption=None, markers=marks)
             panes.append(image)
-        yield np.concatenate(panes, axis=1) if len(panes) > 1 else panes[0]
+        frame = np.concatenate(panes, axis=1) if len(panes) > 1 else panes[0]
+        if caption or title_lines or legend:
+            texts = []
+            left = 0
+            for k, width in enumerate(widths):
+                text = ""
+                if caption:
+                    text = _CaptionAt(captions[k], t)
+                    text = f"{labels[k]}: {text}" if labels[k] else text
+                texts.append((left, width, text))
+                left += width
+            frame = Annotate(
+                frame,
+                caption=None,
+                markers=[],
+                title=title_lines,
+                legend=legend,
+                panes=texts,
+            )
+        yield frame
 
 
 def EncodeVideo(frames, *, out, fps: float, size) -> Path:
@@ -395,12 +524,15 @@ def RenderRunVideo(
     size=(1280, 720),
     caption: bool = True,
     markers: bool = True,
+    title: bool | None = None,
     baseline_log: dict | None = None,
     renderer: SceneRenderer | None = None,
 ) -> Path:
     """Renders the run ``log`` (and ``baseline_log`` beside it) into
-    ``out`` (.mp4 or .gif); see the module doc. ``renderer`` reuses a
-    SceneRenderer of the same scenario across videos."""
+    ``out`` (.mp4 or .gif); see the module doc. ``title`` None: a title
+    line exactly when there are captions (a study stimulus without
+    captions has none). ``renderer`` reuses a SceneRenderer of the same
+    scenario across videos."""
     w, h = int(size[0]), int(size[1])
     if w < 16 or h < 16 or w % 2 or h % 2:
         raise InputError(f"video size {w}x{h}: expected even numbers ≥ 16")
@@ -413,6 +545,7 @@ def RenderRunVideo(
         size=(w, h),
         caption=caption,
         markers=markers,
+        title=title,
         baseline_log=baseline_log,
         renderer=renderer,
     )
