@@ -33,7 +33,7 @@ from incapability.diagrams.reaction_run import RunReaction  # noqa: E402
 from incapability.models.scenario import LoadScenario  # noqa: E402
 
 # Where in the first attempt the frame is taken (0: start, 1: end).
-INTO_ATTEMPT = 0.7
+INTO_ATTEMPT = 0.5
 
 
 def main(argv=None) -> int:

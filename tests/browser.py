@@ -72,7 +72,10 @@ class RecordingPage:
     def PlayUntil(self, t: float, timeout_s: float = 120.0) -> float:
         """Lets the animation play on (no seeking) until the first frame
         drawn at time ≥ t, pauses there and returns that frame's time (a
-        slow renderer overshoots t by up to one frame's interval)."""
+        slow renderer overshoots t by up to one frame's interval, so the
+        canvas plays at a quarter of its pixels, then is redrawn in full
+        once paused)."""
+        self.page.evaluate("viewer.renderer.setPixelRatio(0.5)")
         self.page.evaluate(
             "(() => { const a = viewer.animator; const after = "
             "a.after_render.bind(a); a.after_render = function () { "
@@ -82,6 +85,10 @@ class RecordingPage:
         )
         self.page.wait_for_function(
             "!viewer.animator.playing", timeout=int(1000 * timeout_s)
+        )
+        self.page.evaluate(
+            "viewer.renderer.setPixelRatio(window.devicePixelRatio); "
+            "viewer.set_dirty()"
         )
         self.page.evaluate(
             "new Promise(done => { let n = 3; const f = () => "

@@ -139,15 +139,180 @@ def test_object_poses_move_the_object(renderer, scenario):
     assert np.abs(plain[-1].astype(int) - moved[-1].astype(int)).max() > 40
 
 
-def test_markers_and_caption_are_drawn(renderer, scenario):
+def _Near(image, uv, radius):
+    h, w = image.shape[:2]
+    v, u = np.mgrid[:h, :w]
+    return (u - uv[0]) ** 2 + (v - uv[1]) ** 2 < radius**2
+
+
+def _Yellow(image):
+    r, g, b = np.moveaxis(image.astype(float), -1, 0)
+    return (r > 200) & (g > 160) & (b < 90)
+
+
+def _Lime(image):
+    r, g, b = np.moveaxis(image.astype(float), -1, 0)
+    return (g > 200) & (r > 90) & (r < 190) & (b < 110)
+
+
+def test_markers_are_ringed_and_stand_out_on_the_cup(renderer, scenario):
+    """x_f (yellow) sits on the white-and-red cup, x_d (lime) above it;
+    each is a disc in a dark ring, unlike the pixels around it."""
+    log = _Log(renderer, joint_move=np.zeros(renderer.num_robot_positions))
+    size = (640, 360)
+    kw = dict(log=log, scenario=scenario, fps=1.0, size=size, renderer=renderer)
+    bare = next(mut.RunVideoFrames(caption=False, markers=False, **kw))
+    marked = next(mut.RunVideoFrames(caption=False, markers=True, **kw))
+    eye, target = mut.CameraPose(scenario)
+    info = mut.CameraInfo(*size, mut.FOV_Y)
+    X_WC = mut.LookAt(eye, target)
+    r = max(3, size[1] // 80)
+    for key, Mask in (("x_f", _Yellow), ("x_d", _Lime)):
+        uv = mut.Project(info, X_WC, log[key])
+        disc = _Near(marked, uv, r)
+        ring = _Near(marked, uv, r + 2) & ~_Near(marked, uv, r + 0.5)
+        assert (Mask(marked) & disc).sum() >= 0.6 * disc.sum(), key
+        # Nothing of the marker's colour there without the markers.
+        assert (Mask(bare) & _Near(bare, uv, 3 * r)).sum() == 0, key
+        # The ring is dark: luminance well under the disc's and the scene's.
+        lum = marked.astype(float).mean(axis=-1) / 255
+        around = _Near(bare, uv, 4 * r) & ~_Near(bare, uv, r + 2)
+        scene_lum = bare.astype(float).mean(axis=-1)[around].mean() / 255
+        # (The median: the annulus is cut from a pixel grid.)
+        rim = np.median(lum[ring])
+        assert rim < 0.15
+        assert lum[disc].mean() - rim > 0.4
+        assert scene_lum - rim > 0.2, key
+
+
+def test_table_and_cup_are_lit_and_distinct(renderer, scenario):
+    """Under the video's lights the wooden table is not black and its
+    colour differs from the cup's."""
+    size = (640, 360)
+    eye, target = mut.CameraPose(scenario)
+    X_WC = mut.LookAt(eye, target)
+    info = mut.CameraInfo(*size, mut.FOV_Y)
+    image = (
+        renderer.Render(
+            q=renderer.default_robot_positions,
+            object_pose=None,
+            size=size,
+            X_WC=X_WC,
+        ).astype(float)
+        / 255
+    )
+    # On the table top (z = 0.70), clear of the cup, and on the cup.
+    table = [
+        mut.Project(info, X_WC, p)
+        for p in ([0.95, -0.45, 0.701], [1.0, -0.2, 0.701])
+    ]
+    cup = mut.Project(info, X_WC, [0.65, -0.235, 0.76])
+
+    def Mean(uv):
+        return image[_Near(image, uv, 3)].mean(axis=0)
+
+    for uv in table:
+        wood = Mean(uv)
+        assert wood.mean() > 0.3, wood
+        # Brown: red over blue.
+        assert wood[0] - wood[2] > 0.1, wood
+        assert np.linalg.norm(wood - Mean(cup)) > 0.15
+
+
+def _PhasesLog(renderer):
+    """A still robot through the phases of a reaction, 1 s each."""
+    names = ["approach", "task", "plan", "attempt_1", "rewind_1", "hold"]
+    log = _Log(
+        renderer,
+        joint_move=np.zeros(renderer.num_robot_positions),
+        duration=float(len(names)),
+    )
+    log["phases"] = [
+        dict(name=n, start=float(k), end=k + 1.0) for k, n in enumerate(names)
+    ]
+    return log
+
+
+def test_decoded_frames_have_their_phase_caption_and_the_legend(
+    renderer, scenario, tmp_path
+):
+    from incapability.diagrams.outputs import vocabulary
+
+    log = _PhasesLog(renderer)
+    size = (640, 360)
+    path = mut.RenderRunVideo(
+        log=log,
+        scenario=scenario,
+        out=tmp_path / "phases.mp4",
+        fps=4.0,
+        size=size,
+        renderer=renderer,
+    )
+    _, frames = _Decode(path)
+    captions = vocabulary.PhaseCaptions(log["phases"], scenario, baseline=False)
+    title = [vocabulary.Title(scenario), vocabulary.Subtitle(scenario)]
+    legend = vocabulary.Legend(ghost=False, body_arrows=False)
+    blank = np.zeros((size[1], size[0], 3), np.uint8)
+
+    def Reference(text):
+        return mut.Annotate(
+            blank,
+            caption=None,
+            markers=[],
+            title=title,
+            legend=legend,
+            panes=[(0, size[0], text)],
+        ).astype(float)
+
+    references = [Reference(c.text) for c in captions]
+    for k, c in enumerate(captions):
+        frame = frames[int(4 * (c.start + 0.5))].astype(float)
+        for j, other in enumerate(references):
+            if j == k:
+                continue
+            own = references[k]
+            # Where the two captions' texts differ, on both text boxes.
+            mask = (
+                (np.abs(own - other).max(axis=-1) > 60)
+                & (own.max(axis=-1) > 0)
+                & (other.max(axis=-1) > 0)
+            )
+            assert mask.sum() > 30, (c.text, captions[j].text)
+            near_own = np.abs(frame[mask] - own[mask]).mean()
+            near_other = np.abs(frame[mask] - other[mask]).mean()
+            assert near_own < 0.5 * near_other, (c.text, captions[j].text)
+        # The legend: the bottom band as drawn, with both marker swatches.
+        band = slice(size[1] - 22, size[1])
+        assert np.abs(frame[band] - own[band]).mean() < 25
+        assert _Yellow(frame[band]).sum() > 10 and _Lime(frame[band]).sum() > 10
+    # The title line, on its box, in the first frame and the last.
+    box = references[0][:20].max(axis=-1) > 0
+    assert box.sum() > 2000
+    for frame in (frames[0], frames[-1]):
+        assert np.abs(frame[:20][box] - references[0][:20][box]).mean() < 25
+
+
+def test_no_caption_means_no_title(renderer, scenario):
     log = _Log(renderer, joint_move=np.zeros(renderer.num_robot_positions))
     kw = dict(log=log, scenario=scenario, fps=1.0, size=SIZE, renderer=renderer)
     bare = next(mut.RunVideoFrames(caption=False, markers=False, **kw))
-    marked = next(mut.RunVideoFrames(caption=False, markers=True, **kw))
-    captioned = next(mut.RunVideoFrames(caption=True, markers=False, **kw))
-    red = (marked[..., 0] > 200) & (marked[..., 1] < 60) & (marked[..., 2] < 60)
-    assert red.sum() > 5 and not np.array_equal(bare, marked)
-    assert not np.array_equal(bare[:30, :120], captioned[:30, :120])
+    titled = next(
+        mut.RunVideoFrames(caption=False, markers=False, title=True, **kw)
+    )
+    # A study stimulus (captions off) has no title; asked for, it has one.
+    assert not np.array_equal(bare[:20], titled[:20])
+    assert np.array_equal(
+        bare, next(mut.RunVideoFrames(caption=False, markers=False, **kw))
+    )
+    plain = mut.SceneRenderer(scenario=scenario)
+    assert np.array_equal(
+        bare,
+        next(
+            mut.RunVideoFrames(
+                caption=False, markers=False, **{**kw, "renderer": plain}
+            )
+        ),
+    )
 
 
 def test_projection_of_the_target_is_the_image_centre():

@@ -329,7 +329,7 @@ def Annotate(
     picture = Image.fromarray(image)
     draw = ImageDraw.Draw(picture)
     r = max(3, h // 80)
-    ring = max(1, r // 3)
+    ring = max(2, r // 2)
     for (u, v), rgb in markers:
         draw.ellipse(
             [u - r - ring, v - r - ring, u + r + ring, v + r + ring],
