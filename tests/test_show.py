@@ -21,6 +21,27 @@ def test_show_frames_the_task_and_names_the_body_points(tmp_path, capsys):
         image = page.Frame()
         text = page.Text()
         uv_f, uv_d = (page.Project(p) for p in (scenario.x_f, scenario.x_d))
+        boxes = page.page.evaluate(
+            "Array.from(document.querySelectorAll('.track')).map(b => { "
+            "const r = b.getBoundingClientRect(); return [b.innerText, "
+            "r.x, r.y, r.width, r.height]; }).filter(b => b[3] > 0)"
+        )
+    # x_f's name and the end-effector's (both at x_f at q_f) do not overlap.
+    (x_f,) = [b[1:] for b in boxes if b[0].startswith("x_f")]
+    (ee,) = [b[1:] for b in boxes if b[0] == "ee"]
+    assert (
+        x_f[0] + x_f[2] <= ee[0]
+        or ee[0] + ee[2] <= x_f[0]
+        or x_f[1] + x_f[3] <= ee[1]
+        or ee[1] + ee[3] <= x_f[1]
+    ), (x_f, ee)
+    # x_f's yellow marker is seen, though it is inside the cup.
+    h, w = image.shape[:2]
+    v, u = np.mgrid[:h, :w]
+    near = (u - uv_f[0]) ** 2 + (v - uv_f[1]) ** 2 < 20**2
+    r, g, b = np.moveaxis(image, -1, 0)
+    yellow = (r > 0.75) & (g > 0.6) & (b < 0.35) & (r - b > 0.45)
+    assert (yellow & near).sum() > 50
     for name in ("ee", "shoulder", "elbow", "x_f", "x_d", "q_f"):
         assert name in text
     # x_f and x_d are in the view, x_d's marker is seen there.

@@ -1,7 +1,12 @@
 """A Meshcat view of a task: the robot at q_s, then at the failure point,
 with the end-effector and body-point frames drawn (and named) so that a
 user can check a robot description, and the failure point x_f and the goal
-x_d marked."""
+x_d marked (the markers and the words of recordings: ``vocabulary``).
+
+The triads are short (8 cm; the end-effector's 6 cm) so that they do not
+cross the arm, in the usual x red, y green, z blue, which no marker
+uses; x_f and x_d are drawn over the scene (x_f is inside the cup), and
+x_f's name sits below it, clear of the end-effector's."""
 
 import numpy as np
 from pydrake.geometry import (
@@ -15,8 +20,20 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.visualization import AddFrameTriadIllustration
 
 from incapability.diagrams.outputs.camera import CameraView, FramedCameraPose
-from incapability.diagrams.outputs.overlay import Caption, Overlay, Track
-from incapability.diagrams.outputs.recording import COLOURS, DrawGoal
+from incapability.diagrams.outputs.overlay import (
+    Caption,
+    LegendItem,
+    NodeStyle,
+    Overlay,
+    Track,
+)
+from incapability.diagrams.outputs.recording import DrawGoal, GoalStyles
+from incapability.diagrams.outputs.vocabulary import (
+    AXIS_COLOURS,
+    Legend,
+    Subtitle,
+    Title,
+)
 from incapability.diagrams.scene import (
     AddRobotAndScene,
     FinalizeTaskPlant,
@@ -65,8 +82,8 @@ def RecordTaskPoses(
         AddFrameTriadIllustration(
             scene_graph=scene_graph,
             frame=frame,
-            length=0.12 if name == "ee" else 0.2,
-            radius=0.004,
+            length=0.06 if name == "ee" else 0.08,
+            radius=0.003,
             name=f"frame_{name}",
         )
     visualizer = MeshcatVisualizer.AddToBuilder(
@@ -121,12 +138,13 @@ def ShowOverlay(scenario: Scenario, points: dict) -> Overlay:
     tracks = [
         Track(
             label=f"{name}: {text}",
-            anchor=(np.asarray(p) + [0.0, 0.0, 0.05]).tolist(),
+            anchor=(np.asarray(p) + [0.0, 0.0, dz]).tolist(),
             small=True,
         )
-        for name, text, p in (
-            ("x_f", "the failure point", scenario.x_f),
-            ("x_d", "the goal", scenario.x_d),
+        for name, text, p, dz in (
+            # Below x_f: the end-effector is named at x_f at q_f.
+            ("x_f", "where the hand gets stuck", scenario.x_f, -0.1),
+            ("x_d", "where it was going", scenario.x_d, 0.05),
         )
     ]
     for pose, (start, stop) in windows.items():
@@ -141,22 +159,36 @@ def ShowOverlay(scenario: Scenario, points: dict) -> Overlay:
     tracks.append(
         Track(
             captions=[
-                Caption(0.0, hold_s, "q_s: the start configuration"),
+                Caption(
+                    0.0,
+                    hold_s,
+                    "q_s: the start configuration (the pose "
+                    "each run starts in)",
+                ),
                 Caption(hold_s, hold_s + move, "moving to x_f"),
-                Caption(*windows["q_f"], "q_f: the tool frame at x_f"),
+                Caption(
+                    *windows["q_f"],
+                    "q_f: the failure configuration (the hand at x_f, "
+                    "where the task fails)",
+                ),
                 Caption(windows["q_f"][1], end, "back to q_s"),
             ]
         )
     )
     return Overlay(
-        title=f"{scenario.name}: the robot tries to {scenario.attempt}",
-        subtitle=f"It cannot: {scenario.reason}.",
+        title=Title(scenario),
+        subtitle=Subtitle(scenario),
         tracks=tracks,
         legend=[
-            (COLOURS["x_f"][:3], "x_f"),
-            (COLOURS["x_d"][:3], "x_d"),
-            ((1.0, 0.0, 0.0), "frame x"),
-            ((0.0, 1.0, 0.0), "y"),
-            ((0.0, 0.0, 1.0), "z"),
+            *Legend(ghost=False, body_arrows=False),
+            *(
+                LegendItem(list(rgb), f"frame {axis} axis")
+                for rgb, axis in zip(AXIS_COLOURS, "xyz", strict=True)
+            ),
         ],
+        styles=[
+            NodeStyle(path="/aids", on_top=True),
+            *GoalStyles("/aids/goal"),
+        ],
+        controls=True,
     )
