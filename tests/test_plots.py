@@ -1,5 +1,6 @@
 """Figures of a simulate log."""
 
+import itertools
 import json
 
 import matplotlib.image
@@ -11,6 +12,7 @@ from incapability.diagrams.outputs.reaction_log import (
     LoadLog,
     ReactionRunToJson,
 )
+from incapability.diagrams.outputs.vocabulary import Rgb, ShortPhaseText
 from incapability.diagrams.reaction_run import RunReaction
 from incapability.models.scenario import LoadScenario
 
@@ -34,12 +36,34 @@ def test_timeline(log, tmp_path):
     assert len(np.unique(image.reshape(-1, 3), axis=0)) > 20
 
 
+def test_timeline_labels_do_not_overprint_and_are_explained(log):
+    import matplotlib.pyplot as plt
+
+    fig = mut.TimelineFigure(log)
+    try:
+        fig.canvas.draw()
+        renderer = fig.canvas.get_renderer()
+        names = {
+            ShortPhaseText(p["name"], baseline=False) for p in log["phases"]
+        }
+        labels = [t for t in fig.axes[0].texts if t.get_text() in names]
+        assert len(labels) == len(log["phases"])
+        boxes = [t.get_window_extent(renderer) for t in labels]
+        for a, b in itertools.combinations(boxes, 2):
+            assert not a.overlaps(b)
+        legend = [t.get_text() for t in fig.texts]
+        assert any("stuck" in t and "try k" in t for t in legend)
+    finally:
+        plt.close(fig)
+
+
 def test_body_paths(log, tmp_path):
     image = _Image(mut.BodyPathsPng(log), tmp_path / "paths.png")
     assert image.std() > 0.05
-    # The elbow's path is drawn in matplotlib's red (0.84, 0.15, 0.16).
-    red = np.linalg.norm(image - [0.839, 0.153, 0.157], axis=-1) < 0.1
-    assert red.sum() > 50
+    # The elbow's path is in the recordings' magenta, not x_f's colour.
+    elbow = np.linalg.norm(image - Rgb("elbow"), axis=-1) < 0.1
+    assert elbow.sum() > 50
+    assert np.linalg.norm(np.subtract(Rgb("elbow"), Rgb("x_f"))) > 0.5
 
 
 def test_load_log_names_what_is_missing(tmp_path):

@@ -10,19 +10,19 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from incapability.diagrams.outputs.figures import ViewAxes  # noqa: E402
+from incapability.diagrams.outputs.vocabulary import (  # noqa: E402
+    PHASE_SHADES,
+    Rgb,
+    ShortPhaseLegend,
+    ShortPhaseText,
+)
 from incapability.models import InputError  # noqa: E402
 from incapability.models.robot import LoadRobotConfig  # noqa: E402
 from incapability.systems.robot_model import MakeRobotOnlyModel  # noqa: E402
 
-_PHASE_COLOURS = {
-    "approach": "0.92",
-    "task": "#dbe9f6",
-    "plan": "#fde2c4",
-    "attempt": "#f7c6c6",
-    "rewind": "#d9f0d3",
-    "hold": "0.85",
-    "resumed": "#e5d8f0",
-}
+# A phase narrower than this share of the time axis gets its label on a
+# second (or third) row, so that neighbouring labels do not overprint.
+_NARROW = 0.06
 
 
 def _Png(fig) -> bytes:
@@ -32,15 +32,32 @@ def _Png(fig) -> bytes:
     return buffer.getvalue()
 
 
-def _ShadePhases(ax, phases, label=False):
+def PhaseLabelRows(phases, span: float) -> list[int]:
+    """The row (0, 1, 2) of each phase's label on the timeline: a label
+    closer than ``_NARROW`` × span to the previous one on its row moves up
+    a row."""
+    rows, last = [], {}
     for p in phases:
+        x = 0.5 * (p["start"] + p["end"])
+        row = 0
+        while row < 2 and x - last.get(row, -np.inf) < _NARROW * span:
+            row += 1
+        last[row] = x
+        rows.append(row)
+    return rows
+
+
+def _ShadePhases(ax, phases, label=False, baseline=False):
+    span = max(p["end"] for p in phases) - min(p["start"] for p in phases)
+    rows = PhaseLabelRows(phases, span)
+    for p, row in zip(phases, rows, strict=True):
         kind = p["name"].split("_")[0]
-        ax.axvspan(p["start"], p["end"], color=_PHASE_COLOURS.get(kind, "w"))
+        ax.axvspan(p["start"], p["end"], color=PHASE_SHADES.get(kind, "w"))
         if label:
             ax.text(
                 0.5 * (p["start"] + p["end"]),
-                1.02,
-                p["name"].replace("attempt_", "a").replace("rewind_", "r"),
+                1.03 + 0.17 * row,
+                ShortPhaseText(p["name"], baseline=baseline),
                 transform=ax.get_xaxis_transform(),
                 ha="center",
                 fontsize=7,
@@ -49,7 +66,13 @@ def _ShadePhases(ax, phases, label=False):
 
 def TimelinePng(log: dict) -> bytes:
     """Contact force, object displacement, tracking lead and the stuck flag
-    over time, with the phases shaded."""
+    over time, with the phases shaded and labelled (the labels explained
+    under the plots)."""
+    return _Png(TimelineFigure(log))
+
+
+def TimelineFigure(log: dict):
+    """The figure of ``TimelinePng`` (the caller closes it)."""
     t = np.asarray(log["times"])
     names = log["detector"]["names"]
     values = np.asarray(log["detector"]["values"])
@@ -65,7 +88,12 @@ def TimelinePng(log: dict) -> bytes:
     ]
     fig, axes = plt.subplots(len(rows), 1, figsize=(10, 7), sharex=True)
     for i, (ax, (label, y)) in enumerate(zip(axes, rows, strict=True)):
-        _ShadePhases(ax, log["phases"], label=i == 0)
+        _ShadePhases(
+            ax,
+            log["phases"],
+            label=i == 0,
+            baseline=bool(log.get("baseline")),
+        )
         ax.plot(t, y, "k-", lw=1.2)
         ax.set_ylabel(label, fontsize=8)
         ax.grid(alpha=0.3)
@@ -73,8 +101,18 @@ def TimelinePng(log: dict) -> bytes:
     axes[-1].set_yticks([0, 1])
     baseline = f", baseline {log['baseline']}" if log.get("baseline") else ""
     fig.suptitle(f"{log['task']} ({log['variant']}{baseline})")
-    fig.tight_layout()
-    return _Png(fig)
+    # What the phase labels mean, under the plots.
+    fig.text(
+        0.5,
+        0.005,
+        ShortPhaseLegend(baseline=bool(log.get("baseline"))),
+        ha="center",
+        va="bottom",
+        fontsize=7,
+        wrap=True,
+    )
+    fig.tight_layout(rect=(0, 0.04, 1, 1))
+    return fig
 
 
 @functools.lru_cache(maxsize=4)
@@ -111,9 +149,8 @@ def BodyPathsPng(log: dict) -> bytes:
     i, j = ViewAxes(x_d - x_f)
     if mask.any():
         paths = BodyPaths(log, np.asarray(log["positions"])[mask])
-        palette = ("tab:green", "tab:orange", "tab:red", "tab:purple")
-        for k, (b, p) in enumerate(paths.items()):
-            colour = "k" if b == "ee" else palette[k % len(palette)]
+        for b, p in paths.items():
+            colour = Rgb(b) if b in ("base", "shoulder", "elbow", "ee") else "k"
             ax.plot(p[:, i], p[:, j], "-", color=colour, lw=2, label=b)
             ax.plot(p[0, i], p[0, j], "o", color=colour, ms=4)
     else:
@@ -124,13 +161,23 @@ def BodyPathsPng(log: dict) -> bytes:
             transform=ax.transAxes,
             ha="center",
         )
-    ax.plot(x_f[i], x_f[j], "rs", ms=8, label="x_f")
-    ax.plot(x_d[i], x_d[j], "g*", ms=12, label="x_d")
+    for key, text in (("x_f", "where the hand got stuck"), ("x_d", "goal")):
+        p = x_f if key == "x_f" else x_d
+        ax.plot(
+            p[i],
+            p[j],
+            "o",
+            ms=10,
+            color=Rgb(key),
+            markeredgecolor=Rgb("ring"),
+            markeredgewidth=2,
+            label=f"{key}: {text}",
+        )
     ax.annotate(
         "",
         xy=x_d[[i, j]],
         xytext=x_f[[i, j]],
-        arrowprops=dict(arrowstyle="->", color="g", ls="--"),
+        arrowprops=dict(arrowstyle="->", color=Rgb("goal_arrow"), ls="--"),
     )
     ax.set_aspect("equal")
     ax.set_xlabel("xyz"[i] + " (m)")
