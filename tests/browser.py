@@ -71,17 +71,19 @@ class RecordingPage:
 
     def PlayUntil(self, t: float, timeout_s: float = 120.0) -> float:
         """Lets the animation play on (no seeking) until the first frame
-        drawn at time ≥ t, pauses there and returns that frame's time (a
+        drawn at time ≥ t after one before t (in this loop or the next),
+        pauses there and returns that frame's time (a
         slow renderer overshoots t by up to one frame's interval, so the
         canvas plays at a quarter of its pixels, then is redrawn in full
         once paused)."""
         self.page.evaluate("viewer.renderer.setPixelRatio(0.5)")
         self.page.evaluate(
             "(() => { const a = viewer.animator; const after = "
-            "a.after_render.bind(a); a.after_render = function () { "
-            "after(); const now = Math.max(...a.actions.map(x => x.time));"
-            f" if (a.playing && now >= {t} && now < {t} + 5) a.pause(); "
-            "}; })()"
+            "a.after_render.bind(a); let previous = null; "
+            "a.after_render = function () { after(); "
+            "const now = Math.max(...a.actions.map(x => x.time)); "
+            f"if (a.playing && previous !== null && previous < {t} && "
+            f"now >= {t}) a.pause(); previous = now; }}; }})()"
         )
         self.page.wait_for_function(
             "!viewer.animator.playing", timeout=int(1000 * timeout_s)

@@ -9,12 +9,37 @@ from incapability.diagrams.cli.exits import CommandRun
 from incapability.diagrams.cli.options import FinishParser
 from incapability.diagrams.cli.registry import COMMANDS
 
+# Shown under the top-level help.
+EXAMPLES = """examples:
+  incapability simulate lift --record out/lift.html   # run and record lift
+  incapability simulate lift --compare-baseline --record out/both.html
+  incapability plan push                   # plan push's expressive attempt
+  incapability show lift --html out/show.html   # the task's poses, named
+  incapability tasks --strength            # the built-in tasks
+  incapability COMMAND --help              # a command's options
+"""
+
+
+def Version() -> str:
+    """The installed package's version."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("incapability")
+    except PackageNotFoundError:
+        return "unknown (not installed)"
+
 
 def MakeParser() -> argparse.ArgumentParser:
     """The parser of every command in ``registry.COMMANDS``: each module's
     ``Add(parser)`` declares its arguments, and ``args.run`` is its
     ``Run``."""
-    parser = argparse.ArgumentParser(prog="incapability", description=__doc__)
+    parser = argparse.ArgumentParser(
+        prog="incapability", description=__doc__, epilog=EXAMPLES
+    )
+    parser.add_argument(
+        "--version", action="version", version=f"incapability {Version()}"
+    )
     sub = parser.add_subparsers(dest="command", required=True)
     for info in COMMANDS:
         command = info.Load()

@@ -127,9 +127,10 @@ def OutputPathArg(text: str) -> str:
 OUTPUT_OPTIONS = ("--out", "--json", "--log", "--record", "--html")
 
 
-class DefaultsHelpFormatter(argparse.HelpFormatter):
+class DefaultsHelpFormatter(argparse.RawDescriptionHelpFormatter):
     """Appends each option's default to its help, unless the help already
-    says it or there is none to say (a flag, a required option)."""
+    says it or there is none to say (a flag, a required option); keeps the
+    line breaks of descriptions and epilogs (the examples)."""
 
     def _get_help_string(self, action):
         text = action.help or ""
@@ -215,22 +216,45 @@ PLAN_FLAGS = (
     FieldFlag(
         "cost",
         "--cost",
-        "similarity cost: c_ee, c_b or c_q (Sec. 3)",
+        "how the body's motion is compared with the motion to the goal: "
+        "the end-effector's motion carried by base, shoulder and elbow, "
+        "those body points alone, or the joints (c_ee, c_b or c_q; "
+        "Sec. 3)",
         choices=COSTS,
     ),
     FieldFlag(
         "distance",
         "--distance",
-        "distance: d_proj, d_dot or d_l2 (Sec. 3)",
+        "how alike two motions count: by their directions' cosine "
+        "raised to k, by their dot product, or by the distance between "
+        "them (d_proj, d_dot or d_l2; Sec. 3)",
         choices=DISTANCES,
     ),
-    FieldFlag("k", "--k", "d_proj's k", type=Bounded(float, 1.0, 20.0)),
-    FieldFlag("lam", "--lam", "smoothness λ", type=Bounded(float, 1e-6, 1e6)),
-    FieldFlag("alpha", "--alpha", "bias α", type=Bounded(float, -1e6, 1e6)),
+    FieldFlag(
+        "k",
+        "--k",
+        "how strongly a motion off the goal's direction counts against it; "
+        "larger keeps the body closer to that direction (d_proj's k)",
+        type=Bounded(float, 1.0, 20.0),
+    ),
+    FieldFlag(
+        "lam",
+        "--lam",
+        "how much larger motion is worth over smoothness: larger lets the "
+        "body move farther (λ)",
+        type=Bounded(float, 1e-6, 1e6),
+    ),
+    FieldFlag(
+        "alpha",
+        "--alpha",
+        "a constant added to the objective; it changes no plan here, as "
+        "the README explains (bias α)",
+        type=Bounded(float, -1e6, 1e6),
+    ),
     FieldFlag(
         "num_steps",
         "--knots",
-        "number of knots T + 1",
+        "how many poses the attempt passes through (knots, T + 1)",
         type=Bounded(int, 2, 200),
         from_field=lambda steps: steps + 1,
         to_field=lambda knots: knots - 1,
@@ -238,13 +262,15 @@ PLAN_FLAGS = (
     FieldFlag(
         "num_seeds",
         "--seeds",
-        "IK seeds for ξ_0 candidates",
+        "how many other starting poses with the hand at x_f are tried "
+        "(IK seeds for ξ_0 candidates)",
         type=Bounded(int, 0, 64),
     ),
     FieldFlag(
         "fixed_base_fk",
         "--fixed-base-fk",
-        "non-base body points with the base held at ξ_0 (paper fn. 3)",
+        "compare the shoulder's and elbow's motion as if the base stayed "
+        "where the attempt starts (ξ_0; paper fn. 3)",
         store_true=True,
     ),
     FieldFlag(
@@ -289,19 +315,19 @@ RUN_FLAGS = (
     FieldFlag(
         "repetitions",
         "--repetitions",
-        "attempt repetitions N",
+        "how many times the robot tries before it gives up (N)",
         type=Bounded(int, 1, 100),
     ),
     FieldFlag(
         "attempt_speed",
         "--attempt-speed",
-        "speed of the attempt",
+        "how fast each try moves (the paper's Fast is twice Moderate)",
         choices=SPEED_NAMES,
     ),
     FieldFlag(
         "rewind_speed",
         "--rewind-speed",
-        "speed of the rewind",
+        "how fast the robot moves back before it tries again",
         choices=SPEED_NAMES,
     ),
 )

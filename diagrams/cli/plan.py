@@ -28,6 +28,20 @@ def CandidateSummary(result, options) -> str:
     return text
 
 
+def MotionText(d, goal) -> str:
+    """A body point's motion in words: along each axis, its length, and
+    its cosine with the goal's motion ``goal`` (x_d − x_f)."""
+    import numpy as np
+
+    d, goal = np.asarray(d, float), np.asarray(goal, float)
+    n = float(np.linalg.norm(d))
+    text = f"moves x {d[0]:+.3f}  y {d[1]:+.3f}  z {d[2]:+.3f}  ({n:.3f} m"
+    if n < 1e-3:
+        return text + ": still)"
+    cos = float(d @ goal) / (n * float(np.linalg.norm(goal)))
+    return text + f", cos {cos:+.2f})"
+
+
 def Run(args) -> int:
     from incapability.diagrams.outputs.io import WriteJson
     from incapability.diagrams.outputs.plan_json import AttemptToJson
@@ -50,6 +64,10 @@ def Run(args) -> int:
     )
     if result.weakness:
         print(f"  weak: {result.weakness}")
+    print(
+        "  from ξ_0 to ξ_T, world frame (x forward, y left, z up), m; cos: "
+        "with x_d − x_f, the motion the task needed"
+    )
     for b, d in result.displacements.items():
-        print(f"  {b:9s} moves {d[0]:+.3f} {d[1]:+.3f} {d[2]:+.3f} m")
+        print(f"  {b:9s} {MotionText(d, scenario.displacement)}")
     return 0 if result.success else EXIT_FAILED
