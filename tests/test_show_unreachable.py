@@ -21,14 +21,14 @@ grasp: {width: 0.07, force: 200.0}
 """
 
 
-def _Yellows(image, uv, radius=40):
-    """The unreachable marker's yellow near (u, v) (x_f's own marker is
-    red)."""
+def _Magentas(image, uv, radius=40):
+    """The unreachable marker's magenta near (u, v) (x_f's own marker is
+    yellow, x_d's lime: neither is magenta)."""
     r, g, b = np.moveaxis(image, -1, 0)
     h, w = image.shape[:2]
     v, u = np.mgrid[:h, :w]
     near = (u - uv[0]) ** 2 + (v - uv[1]) ** 2 < radius**2
-    return ((r > 0.5) & (g > 0.4) & (r - b > 0.3) & (g - b > 0.25) & near).sum()
+    return ((r > 0.45) & (b > 0.45) & (g < 0.35) & near).sum()
 
 
 def test_show_draws_the_scene_and_marks_an_unreachable_x_f(tmp_path, capsys):
@@ -46,4 +46,4 @@ def test_show_draws_the_scene_and_marks_an_unreachable_x_f(tmp_path, capsys):
         uv = page.Project([1.65, -0.20, 0.76])
     assert "cannot reach: x_f" in text
     assert 0 < uv[0] < 1024 and 0 < uv[1] < 768
-    assert _Yellows(image, uv) > 100
+    assert _Magentas(image, uv) > 100

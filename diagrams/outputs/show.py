@@ -1,7 +1,12 @@
 """A Meshcat view of a task: the robot at q_s, then at the failure point,
 with the end-effector and body-point frames drawn (and named) so that a
 user can check a robot description, and the failure point x_f and the goal
-x_d marked."""
+x_d marked (the markers and the words of recordings: ``vocabulary``).
+
+The triads are short (8 cm; the end-effector's 6 cm) so that they do not
+cross the arm, in the usual x red, y green, z blue, which no marker
+uses; x_f and x_d are drawn over the scene (x_f is inside the cup), and
+x_f's name sits below it, clear of the end-effector's."""
 
 import numpy as np
 from pydrake.geometry import (
@@ -18,8 +23,22 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.visualization import AddFrameTriadIllustration
 
 from incapability.diagrams.outputs.camera import CameraView, FramedCameraPose
-from incapability.diagrams.outputs.overlay import Caption, Overlay, Track
-from incapability.diagrams.outputs.recording import COLOURS, DrawGoal
+from incapability.diagrams.outputs.overlay import (
+    Caption,
+    LegendItem,
+    NodeStyle,
+    Overlay,
+    Track,
+)
+from incapability.diagrams.outputs.recording import DrawGoal, GoalStyles
+from incapability.diagrams.outputs.vocabulary import (
+    AXIS_COLOURS,
+    COLOURS,
+    Legend,
+    Rgb,
+    Subtitle,
+    Title,
+)
 from incapability.diagrams.scene import (
     AddRobotAndScene,
     FinalizeTaskPlant,
@@ -32,8 +51,6 @@ from incapability.models.scenario import Scenario
 
 # Seconds the recording holds q_s, moves to q_f, holds q_f and moves back.
 _TIMES = (1.0, 1.5, 2.5, 1.5)
-# The marker of a target the robot cannot reach (RGB).
-UNREACHABLE_COLOUR = (1.0, 0.85, 0.0)
 # Frames per second of the recording.
 _FPS = 20.0
 
@@ -72,7 +89,7 @@ def RecordTaskPosesOrUnreachable(
     scenario: Scenario, meshcat: Meshcat, *, view: CameraView | None = None
 ) -> tuple[Overlay, UnreachableTarget | None]:
     """RecordTaskPoses; when a target is out of reach, the scene with the
-    robot held at q_s and the failing target marked (a translucent yellow
+    robot held at q_s and the failing target marked (a translucent magenta
     sphere around it, named with its field) instead, and the error beside
     the overlay, so that a user sees the scene when IK fails."""
     try:
@@ -83,7 +100,7 @@ def RecordTaskPosesOrUnreachable(
     q_s = StartConfiguration(planning_scene, scenario)
     _Record(scenario, meshcat, q_s, q_s, view=view, target=unreachable.p_WT)
     meshcat.SetObject(
-        "/aids/unreachable", Sphere(0.05), Rgba(*UNREACHABLE_COLOUR, 0.6)
+        "/aids/unreachable", Sphere(0.05), Rgba(*COLOURS["unreachable"])
     )
     meshcat.SetTransform("/aids/unreachable", RigidTransform(unreachable.p_WT))
     return UnreachableOverlay(scenario, unreachable), unreachable
@@ -111,9 +128,8 @@ def UnreachableOverlay(scenario: Scenario, e: UnreachableTarget) -> Overlay:
         subtitle=str(e),
         tracks=tracks,
         legend=[
-            (UNREACHABLE_COLOUR, f"unreachable {e.field}"),
-            (COLOURS["x_f"][:3], "x_f"),
-            (COLOURS["x_d"][:3], "x_d"),
+            LegendItem(list(Rgb("unreachable")), f"cannot reach {e.field}"),
+            *Legend(ghost=False, body_arrows=False),
         ],
     )
 
@@ -130,8 +146,8 @@ def _Record(scenario, meshcat, q_s, q_f, *, view, target=None) -> Overlay:
         AddFrameTriadIllustration(
             scene_graph=scene_graph,
             frame=frame,
-            length=0.12 if name == "ee" else 0.2,
-            radius=0.004,
+            length=0.06 if name == "ee" else 0.08,
+            radius=0.003,
             name=f"frame_{name}",
         )
     visualizer = MeshcatVisualizer.AddToBuilder(
@@ -186,12 +202,13 @@ def ShowOverlay(scenario: Scenario, points: dict) -> Overlay:
     tracks = [
         Track(
             label=f"{name}: {text}",
-            anchor=(np.asarray(p) + [0.0, 0.0, 0.05]).tolist(),
+            anchor=(np.asarray(p) + [0.0, 0.0, dz]).tolist(),
             small=True,
         )
-        for name, text, p in (
-            ("x_f", "the failure point", scenario.x_f),
-            ("x_d", "the goal", scenario.x_d),
+        for name, text, p, dz in (
+            # Below x_f: the end-effector is named at x_f at q_f.
+            ("x_f", "where the hand gets stuck", scenario.x_f, -0.1),
+            ("x_d", "where it was going", scenario.x_d, 0.05),
         )
     ]
     for pose, (start, stop) in windows.items():
@@ -206,22 +223,36 @@ def ShowOverlay(scenario: Scenario, points: dict) -> Overlay:
     tracks.append(
         Track(
             captions=[
-                Caption(0.0, hold_s, "q_s: the start configuration"),
+                Caption(
+                    0.0,
+                    hold_s,
+                    "q_s: the start configuration (the pose "
+                    "each run starts in)",
+                ),
                 Caption(hold_s, hold_s + move, "moving to x_f"),
-                Caption(*windows["q_f"], "q_f: the tool frame at x_f"),
+                Caption(
+                    *windows["q_f"],
+                    "q_f: the failure configuration (the hand at x_f, "
+                    "where the task fails)",
+                ),
                 Caption(windows["q_f"][1], end, "back to q_s"),
             ]
         )
     )
     return Overlay(
-        title=f"{scenario.name}: the robot tries to {scenario.attempt}",
-        subtitle=f"It cannot: {scenario.reason}.",
+        title=Title(scenario),
+        subtitle=Subtitle(scenario),
         tracks=tracks,
         legend=[
-            (COLOURS["x_f"][:3], "x_f"),
-            (COLOURS["x_d"][:3], "x_d"),
-            ((1.0, 0.0, 0.0), "frame x"),
-            ((0.0, 1.0, 0.0), "y"),
-            ((0.0, 0.0, 1.0), "z"),
+            *Legend(ghost=False, body_arrows=False),
+            *(
+                LegendItem(list(rgb), f"frame {axis} axis")
+                for rgb, axis in zip(AXIS_COLOURS, "xyz", strict=True)
+            ),
         ],
+        styles=[
+            NodeStyle(path="/aids", on_top=True),
+            *GoalStyles("/aids/goal"),
+        ],
+        controls=True,
     )
