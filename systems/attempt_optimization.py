@@ -19,8 +19,10 @@ and q_d = argmin ||q − ξ_0||² s.t. φ_ee(q) = x_d (Eq. 2). As in the paper
 configurations the caller supplies) and ξ_1 … ξ_T are optimized for it.
 
 Each candidate is solved in two stages: stage 1 optimizes the final knot
-ξ_T alone, with the smoothness of the straight line ξ_0 → ξ_T; stage 2
-optimizes the whole trajectory from that straight line. Candidates are
+ξ_T alone, with the smoothness of the straight line ξ_0 → ξ_T, from
+several starts that break the symmetry at ξ_T = ξ_0 (a stationary point of
+d_proj: see _Starts) and keeps the best; stage 2 optimizes the whole
+trajectory from that straight line. Candidates are
 ranked by their stage-1 objective, a lower bound of their full objective
 for that ξ_T, and the first one whose trajectory solves wins
 (``refine_all_candidates`` refines them all and keeps the lowest full
@@ -114,8 +116,14 @@ class AttemptOptions:
     max_base_yaw: float = 0.35
     # How far the base may travel from ξ_0 along x and along y, m.
     max_base_travel: float = 0.25
-    # Size of the initial step along the tool's null space, rad (norm).
+    # How far a continuous joint (no limits) may turn from ξ_0, rad.
+    max_roll: float = np.pi
+    # Size of the stage-1 starts' steps along the tool's null space, rad
+    # (norm).
     initial_step: float = 0.2
+    # Seeded random null-space directions among the stage-1 starts, besides
+    # the reward's and q_d's (see _Starts).
+    stage1_random_starts: int = 2
     # "snopt" or "ipopt".
     solver: str = "snopt"
     # Major iteration limit of each solve.
@@ -179,6 +187,9 @@ class AttemptResult:
     max_ee_drift: float = np.inf
     # Which candidate won: "supplied_<i>" or "ik_<i>".
     xi_0_source: str = ""
+    # Which stage-1 start gave its ξ_T ("reward", "q_d", "random_<i>",
+    # "guess"; see _Starts).
+    stage1_start: str = ""
     solver: str = ""
     solver_status: str = ""
     # Wall time of the whole call, and of the winning candidate's solve, s.
@@ -277,6 +288,7 @@ def ValidateAttempt(problem: AttemptProblem, options: AttemptOptions):
         ("lam", options.lam > 0),
         ("num_steps", options.num_steps >= 1),
         ("num_seeds", options.num_seeds >= 0),
+        ("stage1_random_starts", options.stage1_random_starts >= 0),
         ("position_tolerance", 0 < options.position_tolerance <= 1e-3),
         ("max_iterations", options.max_iterations >= 1),
     ]
@@ -403,7 +415,7 @@ def _SolverOptions(solver, options: AttemptOptions) -> SolverOptions:
         sid = solver.solver_id()
         out.SetOption(sid, "Major iterations limit", options.max_iterations)
         out.SetOption(sid, "Iterations limit", 50 * options.max_iterations)
-        out.SetOption(sid, "Major optimality tolerance", 1e-5)
+        out.SetOption(sid, "Major optimality tolerance", 1e-6)
         out.SetOption(sid, "Major feasibility tolerance", 1e-6)
     else:
         sid = solver.solver_id()
@@ -543,28 +555,71 @@ def _GoalConfiguration(ctx: _Context, xi_0):
     )
 
 
-def _InitialStep(ctx: _Context, cost: _SimilarityCost, xi_0, q_d):
-    """A step of norm ``initial_step`` from ξ_0 along the tool's null space,
-    in the direction the cost wants (d_proj and d_dot have no gradient at
-    ξ_T = ξ_0, so repeating ξ_0 would leave the solver stuck)."""
-    o = ctx.options
+def _NullSpaceStep(ctx: _Context, xi_0, direction):
+    """The step of norm ``initial_step`` from ξ_0 along ``direction``
+    (over the free positions) projected onto the null space of the tool's
+    position Jacobian at ξ_0, or None when the projection is below 1e-6 of
+    the direction's norm: normalizing what is left would turn rounding
+    noise into a start that depends on the 16th digit."""
     free = ctx.free
     J = ctx.kinematics.Points(xi_0, xi_0, ["ee"])["ee"][1][:, free]
     N = np.eye(free.sum()) - np.linalg.pinv(J) @ J
+    d = np.asarray(direction, dtype=float)[free]
+    step = N @ d
+    norm = np.linalg.norm(step)
+    if not norm > 1e-6 * max(np.linalg.norm(d), 1e-12):
+        return None
+    full = np.zeros_like(xi_0)
+    full[free] = ctx.options.initial_step * step / norm
+    return full
+
+
+def _Starts(ctx: _Context, cost: _SimilarityCost, xi_0, q_d):
+    """Initial guesses of ξ_T for stage 1, [(name, ξ_T)] in a fixed order.
+
+    ξ_T = ξ_0 is a stationary point of d_proj (its reward and gradient
+    vanish at v1 = 0, paper Eq. 8) and of d_dot's constrained problem, so
+    a solve started there, or pulled back there, can stay: the attempt
+    would then depend on rounding. No start is ξ_0: each is a step of norm
+    ``initial_step`` within the tool's null space, along
+    - ``reward``: the direction in which the similarity reward grows
+      first, Σ_b J_bᵀ (its target) for c_ee and c_b, q_d − ξ_0 for c_q;
+    - ``q_d``: toward q_d, the configuration that reaches x_d (Eq. 2);
+    - ``random_<i>``: ``stage1_random_starts`` directions drawn with
+      ``random_seed`` (the same for every candidate);
+    and, first, the caller's ``xi_T_guess`` (a re-plan's previous ξ_T).
+    Starts that point the same way (cos > 0.999) are kept once."""
+    o, free = ctx.options, ctx.free
+    directions = []
     if o.cost == "q":
-        direction = (q_d - xi_0)[free]
+        directions.append(("reward", q_d - xi_0))
     else:
-        direction = np.zeros(free.sum())
+        reward = np.zeros_like(xi_0)
         points = ctx.kinematics.Points(xi_0, xi_0, cost.points)
         for b, (_, Jb) in points.items():
-            direction += Jb[:, free].T @ cost.targets[b]
-    step = N @ direction
-    if np.linalg.norm(step) < 1e-9:
-        rng = np.random.default_rng(o.random_seed)
-        step = N @ rng.normal(size=free.sum())
-    full = np.zeros_like(xi_0)
-    full[free] = o.initial_step * step / np.linalg.norm(step)
-    return full
+            reward += Jb.T @ cost.targets[b]
+        directions.append(("reward", reward))
+    directions.append(("q_d", q_d - xi_0))
+    rng = np.random.default_rng(o.random_seed)
+    for i in range(o.stage1_random_starts):
+        d = np.zeros_like(xi_0)
+        d[free] = rng.normal(size=free.sum())
+        directions.append((f"random_{i}", d))
+    starts = []
+    if ctx.problem.xi_T_guess is not None:
+        starts.append(
+            ("guess", np.asarray(ctx.problem.xi_T_guess, dtype=float))
+        )
+    steps = []
+    for name, d in directions:
+        step = _NullSpaceStep(ctx, xi_0, np.where(free, d, 0.0))
+        if step is None:
+            continue
+        if any(step @ s > 0.999 * (step @ step) for s in steps):
+            continue
+        steps.append(step)
+        starts.append((name, xi_0 + step))
+    return starts
 
 
 def _SmoothnessCost(n, T, lam, xi_0):
@@ -579,10 +634,17 @@ def _SmoothnessCost(n, T, lam, xi_0):
 
 def _Bounds(ctx: _Context, xi_0):
     """Position bounds of ξ_1 … ξ_T: joint limits for the free joints (the
-    base yaw within max_base_yaw of ξ_0), ξ_0 for the others."""
+    base yaw within max_base_yaw of ξ_0, a continuous joint within
+    ``max_roll`` of ξ_0), ξ_0 for the others."""
     o = ctx.options
     lower = np.where(ctx.free, ctx.lower, xi_0)
     upper = np.where(ctx.free, ctx.upper, xi_0)
+    # A continuous joint has no limit, and a reward that grows with motion
+    # (d_dot; c_q's d_proj along it) would spin it: c_q with d_dot on lift
+    # ran the wrist rolls 9 rad, ending wherever SNOPT's iteration limit
+    # stopped it.
+    lower = np.where(np.isfinite(lower), lower, xi_0 - o.max_roll)
+    upper = np.where(np.isfinite(upper), upper, xi_0 + o.max_roll)
     base = ctx.kinematics.base_indices
     if len(base) == 3 and ctx.free[base[2]]:
         for i, reach in (
@@ -688,20 +750,22 @@ def _Accepted(ctx: _Context, result, knots, lower, upper, R_WT0=None):
 
 def _Failure(prog, result, elapsed, stage):
     names = result.GetInfeasibleConstraintNames(prog)
+    info = getattr(result.get_solver_details(), "info", None)
+    code = "" if info is None else f" (SNOPT info {info})"
     return dict(
         success=False,
         status=(
-            f"{stage}: {result.get_solution_result().name}: infeasible "
+            f"{stage}: {result.get_solution_result().name}{code}: infeasible "
             f"{', '.join(names[:4]) or 'none'}"
         ),
         time=elapsed,
     )
 
 
-def _SolveFinalKnot(ctx: _Context, cost, xi_0, q_d, lower, upper):
-    """Stage 1: ξ_T alone. A straight line from ξ_0 to ξ_T in T equal steps
-    has smoothness ||ξ_T − ξ_0||²/(λT), so ξ_T minimizes c(ξ_T) plus that,
-    subject to the knot constraints."""
+def _SolveFinalKnot(ctx: _Context, cost, xi_0, guess, lower, upper):
+    """Stage 1 from one start: ξ_T alone. A straight line from ξ_0 to ξ_T
+    in T equal steps has smoothness ||ξ_T − ξ_0||²/(λT), so ξ_T minimizes
+    c(ξ_T) plus that, subject to the knot constraints."""
     o = ctx.options
     prog = MathematicalProgram()
     q = prog.NewContinuousVariables(len(xi_0), "xi_T")
@@ -715,10 +779,6 @@ def _SolveFinalKnot(ctx: _Context, cost, xi_0, q_d, lower, upper):
         f"similarity c_{o.cost} with d_{o.distance}"
     )
     _AddKnotConstraints(ctx, prog, q, "final knot", _ToolRotation(ctx, xi_0))
-    if ctx.problem.xi_T_guess is not None:
-        guess = np.asarray(ctx.problem.xi_T_guess, dtype=float)
-    else:
-        guess = xi_0 + _InitialStep(ctx, cost, xi_0, q_d)
     prog.SetInitialGuess(q, np.clip(guess, lower, upper))
     return prog, q, *_Solve(ctx, prog)
 
@@ -738,30 +798,72 @@ class _Stage1:
     # with this ξ_T (a straight line is the smoothest path between them).
     objective: float
     time: float
+    # Which start of _Starts gave ξ_T.
+    start: str = ""
+
+
+# Stage-1 objectives closer than this are a tie, won by the earlier start
+# (so that rounding cannot swap two starts that reach the same optimum).
+_TIE = 1e-7
+# Two stage-1 ends closer than this in every position are the same, rad/m.
+_SAME = 1e-3
 
 
 def _SolveStage1(ctx: _Context, source, xi_0, q_d):
-    """Returns a _Stage1, or a failure dict."""
+    """Stage 1 from every start (_Starts). Returns the _Stage1 of the
+    lowest objective among the ξ_T that at least two starts reach (within
+    ``_SAME``), or of the lowest one if no two agree; or a failure dict
+    (the first start's reason). An optimum that a single start finds is
+    one a rounding-sized change of that start can miss: the reward start
+    of c_b with d_dot on push_sideways found a 1 % better ξ_T that a
+    1e-9 rad change of the start did not."""
     o = ctx.options
     cost = _SimilarityCost(
         ctx.kinematics, o, xi_0, q_d, ctx.problem.x_f, ctx.problem.x_d
     )
     lower, upper = _Bounds(ctx, xi_0)
-    prog, q, result, elapsed, _ = _SolveFinalKnot(
-        ctx, cost, xi_0, q_d, lower, upper
-    )
-    xi_T = result.GetSolution(q)
     R_WT0 = _ToolRotation(ctx, xi_0)
-    if _Accepted(ctx, result, [xi_T], lower, upper, R_WT0) is None:
-        return _Failure(prog, result, elapsed, "final knot")
-    objective = (
-        cost.Eval(xi_T)[0]
-        + o.alpha
-        + float(np.sum((xi_T - xi_0) ** 2)) / (o.lam * o.num_steps)
-    )
+    ends, failure, elapsed = [], None, 0.0
+    for start, guess in _Starts(ctx, cost, xi_0, q_d):
+        prog, q, result, seconds, _ = _SolveFinalKnot(
+            ctx, cost, xi_0, guess, lower, upper
+        )
+        elapsed += seconds
+        xi_T = result.GetSolution(q)
+        if _Accepted(ctx, result, [xi_T], lower, upper, R_WT0) is None:
+            failure = failure or _Failure(
+                prog, result, elapsed, f"final knot from {start}"
+            )
+            continue
+        objective = (
+            cost.Eval(xi_T)[0]
+            + o.alpha
+            + float(np.sum((xi_T - xi_0) ** 2)) / (o.lam * o.num_steps)
+        )
+        ends.append((start, xi_T, objective))
+    if not ends:
+        failure = failure or dict(
+            success=False, status="final knot: no start", time=elapsed
+        )
+        failure["time"] = elapsed
+        return failure
+    agreed = [
+        e
+        for e in ends
+        if sum(np.max(np.abs(e[1] - f[1])) <= _SAME for f in ends) >= 2
+    ]
+    best = None
+    for start, xi_T, objective in agreed or ends:
+        if best is None or objective < best[2] - _TIE:
+            best = (start, xi_T, objective)
+    start, xi_T, objective = best
     return _Stage1(
-        source, xi_0, q_d, cost, lower, upper, xi_T, objective, elapsed
+        source, xi_0, q_d, cost, lower, upper, xi_T, objective, elapsed, start
     )
+
+
+# How many times stage 2 is solved again from a rejected end.
+_STAGE2_RESTARTS = 3
 
 
 def _SolveStage2(ctx: _Context, s1: _Stage1):
@@ -788,13 +890,26 @@ def _SolveStage2(ctx: _Context, s1: _Stage1):
     for t in range(T):
         _AddKnotConstraints(ctx, prog, Q[:, t], f"knot {t + 1}", R_WT0)
     guess = xi_0[:, None] + np.outer(s1.xi_T - xi_0, np.arange(1, T + 1) / T)
-    prog.SetInitialGuess(Q, guess)
-    result, elapsed, solver_name = _Solve(ctx, prog)
-    elapsed += s1.time
-    knots = np.vstack([xi_0, result.GetSolution(Q).T])
-    status = _Accepted(ctx, result, knots[1:], lower, upper, R_WT0)
-    if status is None:
+    elapsed = s1.time
+    # An end short of SNOPT's optimality test (rejected: the knots are not
+    # quite feasible, often on a collision boundary; or accepted with info
+    # 41/32) is solved again from where it stopped: where a solve stops on
+    # a flat objective, and whether it passes, can hang on rounding.
+    accepted = None
+    for _ in range(1 + _STAGE2_RESTARTS):
+        prog.SetInitialGuess(Q, guess)
+        result, seconds, solver_name = _Solve(ctx, prog)
+        elapsed += seconds
+        guess = result.GetSolution(Q)
+        knots = np.vstack([xi_0, guess.T])
+        status = _Accepted(ctx, result, knots[1:], lower, upper, R_WT0)
+        if status is not None:
+            accepted = (result, knots, status)
+        if result.is_success():
+            break
+    if accepted is None:
         return _Failure(prog, result, elapsed, "trajectory")
+    result, knots, status = accepted
     similarity = s1.cost.Eval(knots[-1])[0]
     smoothness = float(np.sum(np.diff(knots, axis=0) ** 2)) / o.lam
     return dict(
@@ -834,21 +949,28 @@ def PlanAttempt(
             reasons.append(f"{source}: {solved['status']}")
             continue
         stage1.append(solved)
-    # Refine in the order of the stage-1 bound; unless refining all, the
-    # first candidate whose trajectory solves wins.
+    # Refine in the order of the stage-1 bound (stable: candidates keep
+    # their order on a tie); unless refining all, stop at the first
+    # candidate whose bound is not below the best full objective so far:
+    # its trajectory cannot beat it. Stopping at the first success instead
+    # made the winner depend on which of two nearly equal bounds came first.
     stage1.sort(key=lambda s1: s1.objective)
     best, best_s1, succeeded, refined = None, None, 0, 0
     for s1 in stage1:
+        if (
+            best is not None
+            and not options.refine_all_candidates
+            and s1.objective >= best["objective"] + _TIE
+        ):
+            break
         refined += 1
         solved = _SolveStage2(ctx, s1)
         if not solved["success"]:
             reasons.append(f"{s1.source}: {solved['status']}")
             continue
         succeeded += 1
-        if best is None or solved["objective"] < best["objective"]:
+        if best is None or solved["objective"] < best["objective"] - _TIE:
             best, best_s1 = solved, s1
-        if not options.refine_all_candidates:
-            break
     elapsed = time.perf_counter() - start
     if best is None:
         why = (
@@ -890,6 +1012,7 @@ def PlanAttempt(
         displacements=displacements,
         max_ee_drift=max(_ToolDrift(ctx, q, x_f) for q in knots),
         xi_0_source=best_s1.source,
+        stage1_start=best_s1.start,
         solver=best["solver"],
         solver_status=best["status"],
         solve_time_s=elapsed,
