@@ -1020,3 +1020,46 @@ def PlanAttempt(
         seeds_tried=tried,
         seeds_succeeded=succeeded,
     )
+
+
+def FinalKnotAtBounds(
+    problem: AttemptProblem, options: AttemptOptions, result: AttemptResult
+) -> list[str]:
+    """The positions (plant names) of ξ_T that sit on a bound of the
+    attempt (joint limit, base travel or yaw, continuous-joint roll),
+    within 1e-4: the bounds that decide where the attempt stops."""
+    if not result.success:
+        return []
+    ctx = _MakeContext(problem, options)
+    lower, upper = _Bounds(ctx, result.xi_0)
+    q = result.knots[-1]
+    names = ctx.plant.GetPositionNames(
+        add_model_instance_prefix=False, always_add_suffix=False
+    )
+    return [
+        name
+        for name, free, lo, hi, x in zip(
+            names, ctx.free, lower, upper, q, strict=True
+        )
+        if free and (x <= lo + 1e-4 or x >= hi - 1e-4)
+    ]
+
+
+def SimilarityTargets(
+    problem: AttemptProblem, options: AttemptOptions, result: AttemptResult
+) -> dict[str, np.ndarray]:
+    """The motion each body point's term of the cost asks for, world frame:
+    x_d − x_f for c_ee, φ'_b(q_d) − φ'_b(ξ_0) for c_b (with the base held
+    at ξ_0 under fixed_base_fk); empty for c_q."""
+    if not result.success or options.cost == "q":
+        return {}
+    ctx = _MakeContext(problem, options)
+    cost = _SimilarityCost(
+        ctx.kinematics,
+        options,
+        result.xi_0,
+        result.q_d,
+        problem.x_f,
+        problem.x_d,
+    )
+    return dict(cost.targets)

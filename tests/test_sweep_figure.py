@@ -118,10 +118,13 @@ def test_sweep_shows_progress_on_stderr_only(sweep):
     lines = [
         line for line in result.stderr.splitlines() if line.startswith("sweep")
     ]
-    # Not a terminal: one line per plan of the 5 × 5 grid.
-    assert len(lines) == 25
-    assert lines[0].startswith("sweep [ 1/25]   4% ETA ")
+    # Not a terminal: one line per plan of the 5 × 5 grid, in full and in
+    # fixed-base kinematics (the paper's).
+    assert len(lines) == 50
+    assert lines[0].startswith("sweep [ 1/50]   2% ETA ")
     assert lines[0].endswith(" lift λ 10 α 0")
-    assert lines[-1].startswith("sweep [25/25] 100% ETA 0:00 ")
+    assert lines[-1].startswith("sweep [50/50] 100% ETA 0:00 ")
+    assert lines[-1].endswith(" lift λ 160 α 2 (fixed_base)")
     assert "ETA" not in result.stdout
-    assert "| lift | ee | proj | 10 | 0 |" in result.stdout
+    assert "| lift | ee | proj | 10 | 0 | full |" in result.stdout
+    assert "| lift | ee | proj | 10 | 0 | fixed base (paper) |" in result.stdout
