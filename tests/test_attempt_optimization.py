@@ -1,10 +1,12 @@
 """The attempt optimizer (paper Sec. 3–4) on the five tasks."""
 
 import dataclasses as dc
+from pathlib import Path
 
 import numpy as np
 import pytest
 
+import incapability.models
 import incapability.systems.attempt_optimization as mut
 from incapability.diagrams.planning import MakeAttemptProblem
 from incapability.models.robot import BuiltinRobotNames
@@ -266,3 +268,87 @@ def test_an_attempt_that_hardly_moves_is_weak(problems, results):
         np.linalg.norm(d) for b, d in dut.displacements.items() if b != "ee"
     )
     assert dut.max_body_motion == pytest.approx(largest)
+
+
+def _ObstacleScene(tmp_path, center, size):
+    """lift's scene with a static box of ``size`` (m) at ``center``."""
+    source = LoadScenario("lift").scene
+    prefix = "package://incapability/"
+    assert source.startswith(prefix)
+    models = Path(incapability.models.__file__).parent
+    text = (models / source.removeprefix(prefix)).read_text()
+    box = f"""
+    <link name="obstacle">
+      <pose>{center[0]} {center[1]} {center[2]} 0 0 0</pose>
+      <collision name="obstacle">
+        <geometry><box><size>{size} {size} {size}</size></box></geometry>
+      </collision>
+    </link>
+    <joint name="obstacle_weld" type="fixed">
+      <parent>world</parent><child>obstacle</child>
+    </joint>
+  </model>"""
+    path = tmp_path / "lift_obstacle.sdf"
+    path.write_text(text.replace("</model>", box, 1))
+    return str(path)
+
+
+def test_the_attempt_goes_around_an_obstacle_in_its_way(
+    tmp_path, problems, results
+):
+    """A box where the unobstructed attempt puts the elbow: the attempt
+    must stop short of it (the collision constraint at every knot decides)
+    and keep the margin; without the constraint it would end inside."""
+    free = results["lift"]
+    robot = problems["lift"].planning_scene.robot
+    elbow_T = robot.PointPaths(free.knots[-1:])["elbow"][0]
+    scenario = dc.replace(
+        LoadScenario("lift"), scene=_ObstacleScene(tmp_path, elbow_T, 0.06)
+    )
+    problem = MakeAttemptProblem(scenario)
+    blocked = _MinDistance(problem, free.knots[-1])
+    assert blocked < 0, "the box must be where the free attempt ends"
+    dut = mut.PlanAttempt(problem)
+    assert dut.success, dut.status
+    for q in dut.knots:
+        assert _MinDistance(problem, q) >= 0.5 * 0.005
+    moved = robot.PointPaths(dut.knots[-1:])["elbow"][0]
+    assert np.linalg.norm(moved - elbow_T) > 0.03
+
+
+@pytest.mark.parametrize("robot", ROBOTS)
+@pytest.mark.parametrize("task", TASKS)
+def test_every_knot_keeps_the_collision_margin(robot, task, robot_results):
+    """Not only no penetration: at least half the 5 mm margin of the
+    constraint (what _Verified accepts) at every knot, and the straight
+    line between knots (what the sequencer's spline nearly follows) clear
+    of penetration."""
+    problem, dut = robot_results[robot, task]
+    assert dut.success, dut.status
+    for q in dut.knots:
+        assert _MinDistance(problem, q) >= 0.5 * 0.005
+    for q0, q1 in zip(dut.knots[:-1], dut.knots[1:], strict=True):
+        assert _MinDistance(problem, 0.5 * (q0 + q1)) >= 0.0
+
+
+@pytest.mark.parametrize("robot", ROBOTS)
+@pytest.mark.parametrize("task", TASKS)
+def test_the_last_step_still_gains_similarity(robot, task, robot_results):
+    """The similarity cost is on ξ_T (Eq. 1: c(ξ; x_f, x_d) compares ξ_T
+    with ξ_0): the last step improves it by at least a quarter of the mean
+    step's gain. Put on ξ_{T−1}, the smoothness term would make the last
+    step empty and its gain 0."""
+    problem, dut = robot_results[robot, task]
+    ctx = mut._MakeContext(problem, mut.AttemptOptions())
+    cost = mut._SimilarityCost(
+        ctx.kinematics,
+        mut.AttemptOptions(),
+        dut.xi_0,
+        dut.q_d,
+        problem.x_f,
+        problem.x_d,
+    )
+    c = [cost.Eval(q)[0] for q in dut.knots]
+    mean_gain = (c[0] - c[-1]) / (len(c) - 1)
+    assert mean_gain > 0
+    assert c[-2] - c[-1] >= 0.25 * mean_gain, c
