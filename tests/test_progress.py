@@ -105,9 +105,9 @@ def test_an_interrupted_line_is_ended(monkeypatch):
 
 
 def test_report_steps():
-    # Section 1: 1 task (quick) or 2 × 3 costs × 3 distances, and a c_ee
-    # plan per task; section 2: 2 runs per task; 3: 2 or 4 conditions;
-    # 4: a speed measurement per task.
-    assert ReportSteps(quick=True) == 9 + 2 * (1 + 2 + 1) + 2
+    # Section 1: 2 kinematics × (1 task (quick) or 2) × 3 costs × 3
+    # distances, and a c_ee plan per task; section 2: 2 runs per task;
+    # 3: 2 or 4 conditions; 4: a speed measurement per task.
+    assert ReportSteps(quick=True) == 2 * 9 + 2 * (1 + 2 + 1) + 2
     tasks = len(BuiltinTaskNames())
-    assert ReportSteps(quick=False) == 18 + tasks * (1 + 2 + 1) + 4
+    assert ReportSteps(quick=False) == 2 * 18 + tasks * (1 + 2 + 1) + 4

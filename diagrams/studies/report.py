@@ -29,10 +29,17 @@ from incapability.diagrams.studies.analysis import PAPER
 from incapability.diagrams.studies.comparison import (
     SECTION_4,
     ComparisonCells,
+    Contrasts,
+    ContrastsToMarkdown,
     RowsToMarkdown,
     RunComparison,
+    SideBySideMarkdown,
 )
 from incapability.diagrams.studies.goal_observer import CANDIDATES, InferGoal
+from incapability.diagrams.studies.legibility_observer import (
+    Legibility,
+    SeenPath,
+)
 from incapability.models.scenario import BuiltinTaskNames, LoadScenario
 from incapability.systems.attempt_optimization import COSTS, PlanAttempt
 from incapability.systems.similarity import DISTANCES
@@ -58,10 +65,33 @@ def ObservedDisplacements(log: dict, prefix: str = "attempt") -> np.ndarray:
     return np.mean(moves, axis=0)
 
 
+def ObservedLegibility(log: dict, task: str, prefix: str = "attempt"):
+    """The legibility observer's P(correct goal) (Dragan and Srinivasa's
+    legibility of the seen path, legibility_observer.Legibility), averaged
+    over the phases named ``prefix``_k; None if there are none."""
+    t = np.asarray(log["times"])
+    q = np.asarray(log["positions"])
+    x_f = np.asarray(log["x_f"] or log["x_f_scenario"], dtype=float)
+    reach = float(np.linalg.norm(np.asarray(log["x_d"]) - x_f))
+    scores = []
+    for p in log["phases"]:
+        if not p["name"].startswith(prefix):
+            continue
+        inside = (t >= p["start"]) & (t <= p["end"])
+        if inside.sum() < 2:
+            continue
+        path = SeenPath(BodyPaths(log, q[inside]))
+        inference = Legibility(path, CANDIDATES[task], reach=reach)
+        scores.append(float(inference.probabilities[0]))
+    return float(np.mean(scores)) if scores else None
+
+
 def Recognition(task: str, log: dict) -> dict:
     candidates = CANDIDATES[task]
     inference = InferGoal(ObservedDisplacements(log), candidates)
+    legible = ObservedLegibility(log, task)
     return dict(
+        p_legible=np.nan if legible is None else legible,
         task=task,
         top=inference.top(),
         correct_top=bool(inference.ranks[0] == 1),
@@ -146,6 +176,25 @@ def MakeReport(
         progress=lambda what: step(f"1. cost × distance: {what}"),
     )
     md.append("\n## 1. Cost functions and distance metrics (paper Sec. 4)\n\n")
+    md.append(
+        "Every cost × distance in both kinematics settings: full forward "
+        "kinematics, and the paper's (its footnote 3: the non-base body "
+        "points computed with the base held at ξ_0). Largest body-point "
+        "motion from ξ_0 to ξ_T and mean cos with x_d − x_f, side by "
+        "side:\n\n"
+    )
+    md.append(SideBySideMarkdown(rows))
+    md.append(
+        "\nThe paper's contrasts on lift and push, judged in each setting "
+        "(thresholds in `comparison.Contrasts`, fixed before measuring):"
+        "\n\n"
+    )
+    md.append(
+        ContrastsToMarkdown(
+            Contrasts(rows, results, {t: problems[t] for t in compare_tasks})
+        )
+    )
+    md.append("\nEvery row:\n\n")
     md.append(RowsToMarkdown(rows))
     for task in compare_tasks:
         p = problems[task]
@@ -212,8 +261,10 @@ def MakeReport(
                 task,
                 f"{a['top']} ({a['p_correct']:.2f})",
                 a["rank"],
+                f"{a['p_legible']:.2f}",
                 f"{b['top']} ({b['p_correct']:.2f})",
                 b["rank"],
+                f"{b['p_legible']:.2f}",
             ]
         )
     md.append(
@@ -221,11 +272,23 @@ def MakeReport(
         "the correct goal, for the optimized attempt and for the "
         "repeated-failure baseline. The observer sees the body points' "
         "mean displacement over the fast phases (the attempts; for the "
-        "baseline, its return to ξ_0).\n\n"
+        "baseline, its return to ξ_0). P legible: the legibility "
+        "observer's probability of the correct goal (Dragan and "
+        "Srinivasa's model over the seen path, "
+        "`incapability.diagrams.studies.legibility_observer`), averaged "
+        "over those phases.\n\n"
     )
     md.append(
         _Table(
-            ["task", "attempt: top goal", "rank", "baseline: top goal", "rank"],
+            [
+                "task",
+                "attempt: top goal",
+                "rank",
+                "P legible",
+                "baseline: top goal",
+                "rank",
+                "P legible",
+            ],
             rows,
         )
     )
@@ -240,6 +303,7 @@ def MakeReport(
                 f"{np.mean([x['rank'] for x in r]):.2f}",
                 f"{PAPER['goal_rank'][index]:.2f}",
                 f"{np.mean([x['p_correct'] for x in r]):.2f}",
+                f"{np.nanmean([x['p_legible'] for x in r]):.2f}",
             ]
         )
     md.append("\nOverall, next to the paper's participants:\n\n")
@@ -252,6 +316,7 @@ def MakeReport(
                 "mean rank (observer)",
                 "(paper)",
                 "P(correct) (observer)",
+                "P(correct) (legibility)",
             ],
             summary,
         )
