@@ -111,6 +111,10 @@ def test_sweep_writes_the_figure_beside_the_tables(sweep):
     image = _Decode(stem.with_suffix(".png").read_bytes())
     width, height = (round(mut.SWEEP_DPI * x) for x in mut.SWEEP_FIGSIZE)
     assert image.shape == (height, width, 3)
+    # The paper's fixed-base setting beside it; on lift the base is fixed,
+    # so the two grids are the same plans.
+    fixed = out / "sweep_lift_ee_proj_fixed_base.png"
+    assert _Decode(fixed.read_bytes()).shape == (height, width, 3)
 
 
 def test_sweep_shows_progress_on_stderr_only(sweep):

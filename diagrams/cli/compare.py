@@ -32,8 +32,8 @@ def Run(args) -> int:
     from incapability.diagrams.outputs.progress import Progress
     from incapability.diagrams.studies.comparison import (
         ComparisonCells,
+        ComparisonMarkdown,
         RowsToCsv,
-        RowsToMarkdown,
         RunComparison,
     )
     from incapability.systems.attempt_optimization import COSTS
@@ -48,7 +48,8 @@ def Run(args) -> int:
             )
         out = Path(args.out)
         WriteAtomically(out / "comparison.csv", RowsToCsv(rows))
-        WriteAtomically(out / "comparison.md", RowsToMarkdown(rows))
+        md = ComparisonMarkdown(rows, results, problems)
+        WriteAtomically(out / "comparison.md", md)
         for task, problem in problems.items():
             png = AttemptGridPng(
                 problem.planning_scene.robot,
@@ -60,6 +61,6 @@ def Run(args) -> int:
                 DISTANCES,
             )
             WriteAtomically(out / f"{task}.png", png)
-        print(RowsToMarkdown(rows))
+        print(md)
         print(f"wrote {out.resolve()}/comparison.csv, comparison.md and PNGs")
         return 0

@@ -45,7 +45,16 @@ def Run(args) -> int:
         stem = f"sweep_{task}_{args.cost}_{args.distance}"
         WriteAtomically(out / f"{stem}.csv", RowsToCsv(rows))
         WriteAtomically(out / f"{stem}.md", RowsToMarkdown(rows))
-        WriteAtomically(out / f"{stem}.png", SweepPng(MakeSweepGrid(rows)))
+        # Full kinematics, and the paper's fixed-base FK (footnote 3).
+        WriteAtomically(
+            out / f"{stem}.png", SweepPng(MakeSweepGrid(rows, "full"))
+        )
+        WriteAtomically(
+            out / f"{stem}_fixed_base.png",
+            SweepPng(MakeSweepGrid(rows, "fixed_base")),
+        )
         print(RowsToMarkdown(rows))
-        print(f"wrote {out.resolve()}/{stem}.csv, .md and .png")
+        print(
+            f"wrote {out.resolve()}/{stem}.csv, .md, .png and _fixed_base.png"
+        )
         return 0

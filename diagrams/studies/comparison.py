@@ -561,3 +561,20 @@ def ContrastsToMarkdown(contrasts: list[Contrast]) -> str:
         ]
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
+
+
+def ComparisonMarkdown(rows, results, problems) -> str:
+    """compare's comparison.md: both kinematics side by side, the paper's
+    contrasts (when lift and push were planned) and every row."""
+    md = [
+        "Largest body-point motion and mean cos with x_d − x_f, full and "
+        "fixed-base kinematics (the paper's, footnote 3):\n\n",
+        SideBySideMarkdown(rows),
+    ]
+    if {"lift", "push"} <= set(problems):
+        md += [
+            "\nThe paper's contrasts:\n\n",
+            ContrastsToMarkdown(Contrasts(rows, results, problems)),
+        ]
+    md += ["\nEvery row:\n\n", RowsToMarkdown(rows)]
+    return "".join(md)
