@@ -27,4 +27,5 @@ def MakeAttemptProblem(scenario: Scenario) -> AttemptProblem:
         base_free=scenario.base_free,
         R_WT=RollPitchYaw(scenario.rpy_f).ToRotationMatrix(),
         initial_configurations=[q_f],
+        hand_freedom=scenario.hand_freedom.AsProblemField(),
     )

@@ -72,6 +72,62 @@ class TaskObject:
     lock_deflection: float = 0.002
 
 
+# --- The hand's freedom at x_f (issue 25) -------------------------------
+HAND_FREEDOM_KINDS = ("none", "axis", "cone")
+
+
+@dc.dataclass
+class HandFreedom:
+    """How the hand may turn at x_f without levering the object, beyond
+    the attempt's orientation tolerance (AttemptOptions)."""
+
+    # "none": the tolerance only; "axis": free about `axis` (a hand on a
+    # handle bar can roll about the bar); "cone": any turn up to `angle`
+    # (a cup held from the side may tilt a little).
+    kind: str = "none"
+    # For "axis": the axis in the tool frame (any length).
+    axis: list[float] = dc.field(default_factory=lambda: [0.0, 0.0, 1.0])
+    # For "cone": the largest turn of the hand, rad.
+    angle: float = 0.3
+
+    def AsProblemField(self):
+        """AttemptProblem.hand_freedom: None, ("axis", a_T), ("cone", θ)."""
+        if self.kind == "axis":
+            return ("axis", np.asarray(self.axis, dtype=float))
+        if self.kind == "cone":
+            return ("cone", float(self.angle))
+        return None
+
+
+def ValidateHandFreedom(freedom: HandFreedom, where: str):
+    """Raises ScenarioError naming the malformed hand_freedom field."""
+    _Check(
+        freedom.kind in HAND_FREEDOM_KINDS,
+        where,
+        "hand_freedom.kind",
+        f"one of {', '.join(HAND_FREEDOM_KINDS)}, got {freedom.kind!r}",
+    )
+    if freedom.kind == "axis":
+        _CheckVector(freedom.axis, 3, where, "hand_freedom.axis")
+        _Check(
+            np.linalg.norm(freedom.axis) > 1e-6,
+            where,
+            "hand_freedom.axis",
+            f"a non-zero axis, got {freedom.axis!r}",
+        )
+    if freedom.kind == "cone":
+        _Check(
+            isinstance(freedom.angle, (int, float))
+            and 0.0 <= freedom.angle <= np.pi / 2,
+            where,
+            "hand_freedom.angle",
+            f"an angle from 0 to pi/2 rad, got {freedom.angle!r}",
+        )
+
+
+# --- end of the hand's freedom ----------------------------------------
+
+
 @dc.dataclass
 class RobotTaskOverrides:
     """What a task changes for one robot (``per_robot``): each field given
@@ -153,6 +209,8 @@ class Scenario:
     approach_offset: list[float] = dc.field(
         default_factory=lambda: [-0.12, 0.0, 0.0]
     )
+    # How the grasp lets the hand turn at x_f during the attempt (issue 25).
+    hand_freedom: HandFreedom = dc.field(default_factory=HandFreedom)
 
     @property
     def x_d(self) -> np.ndarray:
@@ -333,6 +391,7 @@ def ValidateScenario(scenario: Scenario, where: str = "<scenario>"):
             f"start_positions.{joint}",
             "a joint position",
         )
+    ValidateHandFreedom(scenario.hand_freedom, where)
     scene = ResolveUrl(scenario.scene)
     _Check(Path(scene).is_file(), where, "scene", f"an existing file: {scene}")
 

@@ -51,6 +51,7 @@ import numpy as np
 from pydrake.autodiffutils import AutoDiffXd, ExtractGradient, ExtractValue
 from pydrake.math import RotationMatrix
 from pydrake.multibody.inverse_kinematics import (
+    AngleBetweenVectorsConstraint,
     MinimumDistanceLowerBoundConstraint,
     OrientationConstraint,
     PositionConstraint,
@@ -164,6 +165,13 @@ class AttemptProblem:
     # transition to reach them (a wrist flipped to another IK branch).
     # None: no limit.
     max_candidate_distance: float | None = None
+    # How the grasp lets the hand turn at x_f without levering the object
+    # (Scenario.hand_freedom), where options.orientation_tolerance holds
+    # the hand: None, as the options say; ("axis", a_T): free about the
+    # tool-frame axis a_T (a handle bar's), a_T itself within the
+    # tolerance; ("cone", θ): any rotation up to θ rad (a cup held from
+    # the side may tilt a little).
+    hand_freedom: tuple | None = None
 
 
 @dc.dataclass
@@ -216,8 +224,30 @@ class AttemptResult:
 WEAK_MOTION = 0.02
 
 
-def _Weakness(displacements: dict, problem, options) -> tuple[float, str]:
-    """(largest body-point motion, why the attempt is weak or "")."""
+def _Redundancy(ctx, xi_0) -> int:
+    """Null-space dimension of the tool's pose (6-D) over the free arm
+    joints (base excluded) at ξ_0: the arm's own freedom with the hand
+    held in place and orientation."""
+    plant = ctx.plant
+    arm = ctx.free.copy()
+    arm[list(ctx.kinematics.base_indices)] = False
+    plant.SetPositions(ctx.plant_context, xi_0)
+    J = plant.CalcJacobianSpatialVelocity(
+        ctx.plant_context,
+        JacobianWrtVariable.kQDot,
+        ctx.kinematics.ee_frame,
+        np.zeros(3),
+        plant.world_frame(),
+        plant.world_frame(),
+    )[:, arm]
+    return int(arm.sum() - np.linalg.matrix_rank(J, tol=1e-6))
+
+
+def _Weakness(ctx, displacements: dict, xi_0) -> tuple[float, str]:
+    """(largest body-point motion, why the attempt is weak or ""): which
+    freedom is missing (redundancy, base, orientation) and what would give
+    it."""
+    problem, options = ctx.problem, ctx.options
     motions = {
         b: float(np.linalg.norm(d))
         for b, d in displacements.items()
@@ -227,20 +257,33 @@ def _Weakness(displacements: dict, problem, options) -> tuple[float, str]:
     if largest >= WEAK_MOTION:
         return largest, ""
     mover = max(motions, key=motions.get) if motions else "none"
-    hints = []
-    if not problem.base_free:
-        hints.append("the base is fixed (base_free: false)")
-    if options.orientation_tolerance is not None:
-        hints.append(
-            f"the hand may turn at most {options.orientation_tolerance} rad"
+    missing = []
+    redundancy = _Redundancy(ctx, xi_0)
+    if redundancy == 0:
+        missing.append(
+            "redundancy: no arm joint is left once the hand's position "
+            "and orientation are held (a body point that can move needs a "
+            "redundant joint, e.g. an upper-arm roll)"
         )
-    hints.append("with the hand at x_f in this orientation (rpy_f) the arm")
+    if not problem.base_free:
+        missing.append("base: fixed (base_free: true would free it)")
+    kind, _ = _HandFreedom(ctx)
+    if kind == "none":
+        missing.append(
+            f"orientation: the hand may turn at most "
+            f"{options.orientation_tolerance} rad (a grasp that allows "
+            "turning: hand_freedom axis or cone, or another rpy_f)"
+        )
+    if not missing:
+        missing.append(
+            "none of redundancy, base or orientation: the cost's trade-off "
+            "decides (try the "
+            + " or ".join(f"c_{c}" for c in COSTS if c != options.cost)
+            + " cost)"
+        )
     return largest, (
         f"the body points move at most {largest:.3f} m ({mover}), below "
-        f"{WEAK_MOTION} m: " + "; ".join(hints) + " has little freedom left; "
-        "try another rpy_f, base_free: true, or the "
-        + " or ".join(f"c_{c}" for c in COSTS if c != options.cost)
-        + " cost"
+        f"{WEAK_MOTION} m; missing freedom: " + "; ".join(missing)
     )
 
 
@@ -667,7 +710,23 @@ def _AddKnotConstraints(ctx: _Context, prog, q, label, R_WT0=None):
     plant, o = ctx.plant, ctx.options
     x_f = np.asarray(ctx.problem.x_f, dtype=float)
     tol = o.position_tolerance
-    if R_WT0 is not None and o.orientation_tolerance is not None:
+    kind, value = _HandFreedom(ctx)
+    if R_WT0 is not None and kind == "axis":
+        a_T = np.asarray(value, dtype=float) / np.linalg.norm(value)
+        prog.AddConstraint(
+            AngleBetweenVectorsConstraint(
+                plant,
+                plant.world_frame(),
+                R_WT0 @ a_T,
+                ctx.kinematics.ee_frame,
+                a_T,
+                0.0,
+                o.orientation_tolerance,
+                ctx.plant_context,
+            ),
+            q,
+        ).evaluator().set_description(f"tool axis (free about it), {label}")
+    elif R_WT0 is not None and kind is not None:
         prog.AddConstraint(
             OrientationConstraint(
                 plant,
@@ -675,7 +734,7 @@ def _AddKnotConstraints(ctx: _Context, prog, q, label, R_WT0=None):
                 R_WT0,
                 ctx.kinematics.ee_frame,
                 RotationMatrix(),
-                o.orientation_tolerance,
+                value,
                 ctx.plant_context,
             ),
             q,
@@ -720,20 +779,42 @@ def _Verified(ctx: _Context, q, lower, upper, R_WT0=None) -> bool:
     o = ctx.options
     x_f = np.asarray(ctx.problem.x_f, dtype=float)
     p = ctx.kinematics.Points(q, q, ["ee"], jacobians=False)["ee"][0]
-    turned = 0.0
-    if R_WT0 is not None and o.orientation_tolerance is not None:
+    kind, value = _HandFreedom(ctx)
+    turned, limit = 0.0, np.inf
+    if R_WT0 is not None and kind == "axis":
+        a_T = np.asarray(value, dtype=float) / np.linalg.norm(value)
+        a_W = _ToolRotation(ctx, q) @ a_T
+        turned = float(np.arccos(np.clip(a_W @ (R_WT0 @ a_T), -1.0, 1.0)))
+        limit = o.orientation_tolerance
+    elif R_WT0 is not None and kind is not None:
         R = R_WT0.inverse() @ _ToolRotation(ctx, q)
-        turned = abs(R.ToAngleAxis().angle())
+        turned, limit = abs(R.ToAngleAxis().angle()), value
     return bool(
         np.all(q >= lower - 1e-9)
         and np.all(q <= upper + 1e-9)
         and np.max(np.abs(p - x_f)) <= o.position_tolerance + 1e-6
         and _MinDistance(ctx, q) >= 0.5 * o.min_distance
-        and (
-            o.orientation_tolerance is None
-            or turned <= o.orientation_tolerance + 1e-6
-        )
+        and turned <= limit + 1e-6
     )
+
+
+def _HandFreedom(ctx: _Context):
+    """(kind, value) of the orientation constraint at every knot: (None,
+    None) when the options leave the orientation free (the paper's Eq. 1);
+    ("axis", a_T); ("cone", θ) with θ the larger of the grasp's cone and
+    orientation_tolerance; ("none", orientation_tolerance)."""
+    o = ctx.options
+    if o.orientation_tolerance is None:
+        return None, None
+    freedom = ctx.problem.hand_freedom
+    if freedom is None or freedom[0] == "none":
+        return "none", o.orientation_tolerance
+    kind, value = freedom
+    if kind == "axis":
+        return "axis", value
+    if kind == "cone":
+        return "cone", max(float(value), o.orientation_tolerance)
+    raise InputError(f"hand_freedom: unknown kind {kind!r}")
 
 
 def _Accepted(ctx: _Context, result, knots, lower, upper, R_WT0=None):
@@ -996,7 +1077,7 @@ def PlanAttempt(
     pT = points.Points(knots[-1], knots[-1], names, jacobians=False)
     x_f = np.asarray(problem.x_f, dtype=float)
     displacements = {b: pT[b][0] - p0[b][0] for b in names}
-    largest, weakness = _Weakness(displacements, problem, options)
+    largest, weakness = _Weakness(ctx, displacements, knots[0])
     return AttemptResult(
         success=True,
         status="weak" if weakness else "success",
