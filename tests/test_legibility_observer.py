@@ -106,3 +106,29 @@ def test_the_attempt_is_legible_and_the_baseline_less(task, seen):
         a.probabilities,
         b.probabilities,
     )
+
+
+def test_the_report_reads_a_log_as_the_planned_path():
+    """report.ObservedLegibility on a log whose attempt phase plays the
+    knots equals Legibility of their seen path; no attempt phase: None."""
+    from incapability.diagrams.studies.report import ObservedLegibility
+
+    problem = MakeAttemptProblem(LoadScenario("push"))
+    attempt = PlanAttempt(problem)
+    robot = problem.planning_scene.robot
+    knots = attempt.knots
+    log = dict(
+        robot="pr2_like",
+        times=list(np.arange(len(knots), dtype=float)),
+        positions=knots.tolist(),
+        phases=[{"name": "attempt_1", "start": 0.0, "end": len(knots) - 1}],
+        x_f=list(problem.x_f),
+        x_d=list(problem.x_d),
+    )
+    reach = float(np.linalg.norm(problem.x_d - problem.x_f))
+    expected = mut.Legibility(
+        mut.SeenPath(robot.PointPaths(knots)), CANDIDATES["push"], reach=reach
+    ).probabilities[0]
+    assert ObservedLegibility(log, "push") == pytest.approx(expected)
+    log["phases"] = [{"name": "hold", "start": 0.0, "end": 1.0}]
+    assert ObservedLegibility(log, "push") is None
