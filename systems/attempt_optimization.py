@@ -948,9 +948,9 @@ _STAGE2_RESTARTS = 3
 
 
 def _SolveStage2(ctx: _Context, s1: _Stage1):
-    """Optimizes ξ_1 … ξ_T for a fixed ξ_0 from the straight line ξ_0 → ξ_T
-    (its intermediate knots are near the tool constraint, so SNOPT starts
-    almost feasible and near the optimum). Returns a dict."""
+    """Optimizes ξ_1 … ξ_T for a fixed ξ_0: first with ξ_T held at stage
+    1's from the straight line ξ_0 → ξ_T, then with ξ_T free from that
+    path. Returns a dict."""
     o, plant = ctx.options, ctx.plant
     n, T = plant.num_positions(), o.num_steps
     xi_0, lower, upper = s1.xi_0, s1.lower, s1.upper
@@ -972,6 +972,18 @@ def _SolveStage2(ctx: _Context, s1: _Stage1):
         _AddKnotConstraints(ctx, prog, Q[:, t], f"knot {t + 1}", R_WT0)
     guess = xi_0[:, None] + np.outer(s1.xi_T - xi_0, np.arange(1, T + 1) / T)
     elapsed = s1.time
+    # First the path to stage 1's ξ_T with ξ_T held there, then the whole
+    # trajectory from that path: from the straight line (its middle knots
+    # off the tool constraint) SNOPT reached one of several near-equal
+    # optima (c_ee with d_dot on push: 0.1243 or 0.1231, 72 mm apart)
+    # depending on a 1e-9 rad change of the start.
+    hold = prog.AddBoundingBoxConstraint(s1.xi_T, s1.xi_T, Q[:, T - 1])
+    prog.SetInitialGuess(Q, guess)
+    result, seconds, _ = _Solve(ctx, prog)
+    elapsed += seconds
+    if result.is_success():
+        guess = result.GetSolution(Q)
+    prog.RemoveConstraint(hold)
     # An end short of SNOPT's optimality test (rejected: the knots are not
     # quite feasible, often on a collision boundary; or accepted with info
     # 41/32) is solved again from where it stopped: where a solve stops on

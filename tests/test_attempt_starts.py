@@ -16,14 +16,14 @@ from incapability.models.robot import BuiltinRobotNames
 from incapability.models.scenario import BuiltinTaskNames, LoadScenario
 from incapability.systems.similarity import DISTANCES
 
-# Measured (1e-9 rad, seed 1): of the 90 rows these two still end at
-# another local optimum of stage 2 from the same stage-1 ξ_T (d_dot's
-# reward is linear, so its optimum lies on bounds and the trajectory has
-# several near-equal ones): 59 mm (objective -1.074 / -1.037) and 72 mm
-# (0.1243 / 0.1231). Strict: a fix makes these fail.
+# Measured (1e-9 rad, seed 1): of the 90 rows this one still ends at
+# another optimum (59 mm; objective -1.074 / -1.037, the second an
+# accepted SNOPT info 41): c_q with d_dot rewards every joint's motion
+# along q_d − ξ_0 linearly, so the optimum lies on bounds (the wrist roll's
+# ±π about ξ_0 among them), where the trajectory has several. Strict: a
+# fix makes it fail.
 _UNSTABLE = {
-    ("pr2_like", "lift", "q", "dot"): "stage 2 ends at another optimum",
-    ("pr2_like", "push", "ee", "dot"): "stage 2 ends at another optimum",
+    ("pr2_like", "lift", "q", "dot"): "c_q with d_dot: several optima",
 }
 
 
