@@ -9,6 +9,7 @@ import pytest
 import incapability.models
 import incapability.systems.attempt_optimization as mut
 from incapability.diagrams.planning import MakeAttemptProblem
+from incapability.diagrams.scene import MakePlanningScene
 from incapability.models.robot import BuiltinRobotNames
 from incapability.models.scenario import BuiltinTaskNames, LoadScenario
 
@@ -305,7 +306,13 @@ def test_the_attempt_goes_around_an_obstacle_in_its_way(
     scenario = dc.replace(
         LoadScenario("lift"), scene=_ObstacleScene(tmp_path, elbow_T, 0.06)
     )
-    problem = MakeAttemptProblem(scenario)
+    # The same problem (ξ_0 candidates, x_f, x_d) in the scene with the box
+    # (the robot's start pose q_s passes through it, so the scenario as a
+    # whole is refused; the attempt never goes there).
+    problem = dc.replace(
+        problems["lift"], planning_scene=MakePlanningScene(scenario)
+    )
+    assert _MinDistance(problem, free.knots[0]) > 0.005
     blocked = _MinDistance(problem, free.knots[-1])
     assert blocked < 0, "the box must be where the free attempt ends"
     dut = mut.PlanAttempt(problem)
