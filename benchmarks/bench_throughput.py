@@ -1,15 +1,20 @@
-"""Throughput of `incapability bench run`: tasks per minute, 1 vs N workers.
+"""Throughput of `incapability bench run`: jobs per minute on 1 and 2
+workers, plan jobs and reaction jobs, in one run.
 
-Generates a small bench once, then runs its jobs from scratch ``--repeats``
-times per worker count and prints the median and the min–max of tasks per
-minute, and the speedup over one worker. Plan jobs by default (each is a
-child process that builds its plants and plans); ``--reactions`` times
-whole tasks (plan and both reaction runs; about a minute of CPU per task).
-The machine's other load counts: the last column, a pure-CPU control
-(``workers`` busy loops against one), says how many free cores there were;
-the runner cannot scale beyond it.
+Generates a small bench once, then, per repeat, runs its plan jobs and
+then the reaction jobs (``incapable`` and ``capable`` of the first
+``--reaction-tasks`` tasks) from scratch on 1 and on 2 workers (the
+runner's pool of long-lived worker processes), and, as the reference,
+the same on 1 and 2 workers with a fresh process per job (the runner
+before the pool, ``fresh_processes=True``). Right after each repeat's
+runs, a pure-CPU control: plain busy loops, one process alone and then
+two processes at the same moment; its ratio is what the machine's free
+cores allowed just then (2.00× on an idle 2-core machine). Prints the
+median and min–max over the repeats and the ratios each is judged by:
+2 workers ≥ 1.7× one (issue 23), beside a control ≥ 1.9×.
 
-    python benchmarks/bench_throughput.py --tasks 12 --workers 1 2
+    python benchmarks/bench_throughput.py --tasks 8 --reaction-tasks 2 \\
+        --repeats 3
 """
 
 import argparse
@@ -21,78 +26,134 @@ from pathlib import Path
 
 import numpy as np
 
-from incapability.diagrams.bench.generate import GenerateBench
+from incapability.diagrams.bench.generate import (
+    GenerateBench,
+    LoadManifest,
+    WriteManifest,
+)
 from incapability.diagrams.bench.runner import RunBench
 
+REACTIONS = ("incapable", "capable")
 
-def _Burn(_) -> float:
+
+def _Burn(n: int) -> float:
     start = time.perf_counter()
     x = 0
-    for i in range(10_000_000):
+    for i in range(n):
         x += i
     return time.perf_counter() - start
 
 
-def ControlSpeedup(workers: int) -> float:
-    """How much faster ``workers`` pure-CPU processes finish their loops
-    than one process would in sequence: what the machine's free cores
-    allow right now (a shared machine gives less than ``workers``)."""
+def ControlSpeedup(n: int = 10_000_000) -> float:
+    """Two processes' busy loops against one's: how much more work two
+    processes finish per second than one, right now."""
     with multiprocessing.Pool(1) as pool:
-        alone = pool.map(_Burn, [0])[0]
-    start = time.perf_counter()
-    with multiprocessing.Pool(workers) as pool:
-        pool.map(_Burn, range(workers))
-    return workers * alone / (time.perf_counter() - start)
-
-
-def Measure(folder: Path, workers: int, variants, repeats: int) -> np.ndarray:
-    """Tasks per minute of each repeat."""
-    rates = []
-    for k in range(repeats):
-        run = folder.parent / f"run_{workers}_{k}"
-        shutil.copytree(folder, run)
+        alone = pool.map(_Burn, [n])[0]
+    with multiprocessing.Pool(2) as pool:
         start = time.perf_counter()
-        summary = RunBench(run, workers=workers, variants=variants)
+        pool.map(_Burn, [n, n], chunksize=1)
+        both = time.perf_counter() - start
+    return 2.0 * alone / both
+
+
+def JobsPerMinute(folder: Path, workers: int, variants, fresh: bool) -> float:
+    """Runs the folder's jobs of ``variants`` from scratch on a copy."""
+    run = folder.parent / f"run_{workers}_{int(fresh)}"
+    shutil.copytree(folder, run)
+    try:
+        start = time.perf_counter()
+        summary = RunBench(
+            run, workers=workers, variants=variants, fresh_processes=fresh
+        )
         elapsed = time.perf_counter() - start
         assert summary.failed == 0, f"{summary.failed} jobs failed in {run}"
-        n_tasks = summary.ran / len(variants)
-        rates.append(60.0 * n_tasks / elapsed)
+        return 60.0 * summary.ran / elapsed
+    finally:
         shutil.rmtree(run)
-    return np.array(rates)
+
+
+def _Cell(values) -> tuple[str, str]:
+    values = np.asarray(values)
+    return (
+        f"{np.median(values):.1f}",
+        f"{values.min():.1f}–{values.max():.1f}",
+    )
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--tasks", type=int, default=12)
-    parser.add_argument("--workers", type=int, nargs="+", default=[1, 2])
+    parser.add_argument("--tasks", type=int, default=8)
+    parser.add_argument("--reaction-tasks", type=int, default=2)
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--reactions", action="store_true")
+    parser.add_argument(
+        "--no-fresh",
+        action="store_true",
+        help="skip the fresh-process reference rows",
+    )
     args = parser.parse_args()
-    variants = ("plan", "incapable", "capable") if args.reactions else ("plan",)
+    modes = [("pool", False)] + ([] if args.no_fresh else [("fresh", True)])
     with tempfile.TemporaryDirectory(prefix="bench_throughput_") as tmp:
-        folder = Path(tmp) / "bench"
-        GenerateBench(n=args.tasks, seed=args.seed, out=folder, builtin=False)
+        plans = Path(tmp) / "plans"
+        GenerateBench(n=args.tasks, seed=args.seed, out=plans, builtin=False)
+        reactions = Path(tmp) / "reactions"
+        shutil.copytree(plans, reactions)
+        manifest = LoadManifest(reactions)
+        manifest.tasks = manifest.tasks[: args.reaction_tasks]
+        WriteManifest(reactions, manifest)
+        kinds = [
+            ("plan", plans, ("plan",)),
+            ("reaction", reactions, REACTIONS),
+        ]
+        rates = {
+            (kind, mode, w): []
+            for kind, _, _ in kinds
+            for mode, _ in modes
+            for w in (1, 2)
+        }
+        control = []
+        for k in range(args.repeats):
+            for kind, folder, variants in kinds:
+                for mode, fresh in modes:
+                    for workers in (1, 2):
+                        rate = JobsPerMinute(folder, workers, variants, fresh)
+                        rates[kind, mode, workers].append(rate)
+            control.append(ControlSpeedup())
+            print(f"repeat {k + 1}/{args.repeats} done", flush=True)
         print(
-            f"{args.tasks} generated tasks, jobs: {', '.join(variants)}; "
-            f"{args.repeats} repeats"
+            f"\n{args.tasks} generated tasks' plan jobs; "
+            f"{2 * len(manifest.tasks)} reaction jobs (incapable and "
+            f"capable of {len(manifest.tasks)} tasks); {args.repeats} "
+            "repeats; jobs/min"
         )
         print(
-            "| workers | tasks/min (median) | min–max | speedup | CPU control |"
+            "| jobs | processes | 1 worker | min–max | 2 workers | min–max "
+            "| 2 / 1 (≥ 1.7×) | CPU control 2 / 1 (≥ 1.9×) |"
         )
-        print("|---|---|---|---|---|")
-        base = None
-        for workers in args.workers:
-            rates = Measure(folder, workers, variants, args.repeats)
-            control = ControlSpeedup(workers)
-            median = float(np.median(rates))
-            base = base or median
-            print(
-                f"| {workers} | {median:.1f} | {rates.min():.1f}–"
-                f"{rates.max():.1f} | {median / base:.2f}× | "
-                f"{control:.2f}× |",
-                flush=True,
-            )
+        print("|---|---|---|---|---|---|---|---|")
+        control = np.asarray(control)
+        c_range = f"{control.min():.2f}–{control.max():.2f}"
+        for kind, _, _ in kinds:
+            for mode, _ in modes:
+                one = np.asarray(rates[kind, mode, 1])
+                two = np.asarray(rates[kind, mode, 2])
+                ratio = two / one
+                print(
+                    f"| {kind} | {mode} | {' | '.join(_Cell(one))} | "
+                    f"{' | '.join(_Cell(two))} | {np.median(ratio):.2f}× "
+                    f"({ratio.min():.2f}–{ratio.max():.2f}) | "
+                    f"{np.median(control):.2f}× ({c_range}) |"
+                )
+        if not args.no_fresh:
+            print("\npool / fresh processes, same workers (median of ratios):")
+            for kind, _, _ in kinds:
+                cells = []
+                for w in (1, 2):
+                    gain = np.asarray(rates[kind, "pool", w]) / np.asarray(
+                        rates[kind, "fresh", w]
+                    )
+                    cells.append(f"{w} worker(s) {np.median(gain):.2f}×")
+                print(f"- {kind}: {', '.join(cells)}")
 
 
 if __name__ == "__main__":

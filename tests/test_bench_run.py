@@ -14,6 +14,7 @@ from incapability.diagrams.bench.generate import (
 )
 from incapability.diagrams.bench.report import MakeBenchReport
 from incapability.diagrams.bench.results import COLUMNS, LoadResultsCsv
+from incapability.diagrams.bench.worker import RunJobIsolated, WorkerPool
 from incapability.diagrams.cli.main import main
 
 # Columns that differ between two runs of the same jobs.
@@ -77,6 +78,51 @@ def test_dask_cluster_gives_the_serial_rows_and_a_rerun_resumes(
     again = mut.RunBench(serial, variants=("plan",), progress=lines.append)
     assert (again.ran, again.skipped, lines) == (0, 6, [])
     assert _Rows(serial) == rows
+
+
+def _Untimed(value):
+    """A job's result without what differs between two runs of it (its
+    timings: every key ending in time_s)."""
+    if isinstance(value, dict):
+        return {
+            k: _Untimed(v) for k, v in value.items() if not k.endswith("time_s")
+        }
+    if isinstance(value, list):
+        return [_Untimed(v) for v in value]
+    return value
+
+
+def test_the_pool_reuses_its_process_and_replaces_a_dead_or_hung_one(
+    generated,
+):
+    manifest = LoadManifest(generated)
+    first, second = mut.MakeJobs(
+        generated, dc.replace(manifest, tasks=manifest.tasks[:2]), ("plan",)
+    )
+    fresh = RunJobIsolated(second, 120.0)
+    assert fresh["row"]["status"] == "ok", fresh["row"]
+    with WorkerPool() as pool:
+        assert pool.Run(first, 120.0)["row"]["status"] == "ok"
+        (pid,) = pool.Pids()
+        # The second job, in the process that ran the first, gives what a
+        # fresh process gives: nothing of a job stays for the next.
+        assert _Untimed(pool.Run(second, 120.0)) == _Untimed(fresh)
+        raised = pool.Run({**first, "kind": "raise"}, 60.0)["row"]
+        assert raised["status"] == "failed"
+        assert "injected failure" in raised["reason"]
+        assert pool.Pids() == [pid] and pool.started == 1
+        exited = pool.Run({**first, "kind": "exit"}, 60.0)["row"]
+        assert exited["status"] == "crashed" and "code 3" in exited["reason"]
+        assert pool.Pids() == []
+        assert _Untimed(pool.Run(second, 120.0)) == _Untimed(fresh)
+        (replaced,) = pool.Pids()
+        assert replaced != pid and pool.started == 2
+        hung = pool.Run({**first, "kind": "hang"}, 3.0)["row"]
+        assert hung["status"] == "timeout" and "3 s" in hung["reason"]
+        assert pool.Pids() == []
+        assert pool.Run(first, 120.0)["row"]["status"] == "ok"
+        assert pool.started == 3
+    assert pool.Pids() == []
 
 
 def test_a_job_that_raises_hangs_crashes_or_is_malformed_is_a_row(

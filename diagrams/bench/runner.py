@@ -1,10 +1,12 @@
 """`incapability bench run`: every task's plan and reactions, in parallel.
 
 Per task there are three jobs (results.py): ``plan``, ``incapable`` and
-``capable``. Each job runs in a child process (worker.py) under a timeout;
-``workers`` threads each drive one child at a time (a local process
-pool), or, with ``scheduler``, the same jobs go to a Dask distributed
-cluster, where each worker runs its jobs the same way. Jobs and results are
+``capable``. Each job runs in a child process under a timeout (worker.py);
+the children live across jobs, so pydrake and the planning and simulation
+modules are imported once per child, not once per job. ``workers``
+threads each drive one child at a time (a local process pool), or, with
+``scheduler``, the same jobs go to a Dask distributed cluster, where each
+Dask worker keeps its own children the same way. Jobs and results are
 plain data: a job carries its task's YAML and scene as text.
 
 The folder gains::
@@ -28,7 +30,11 @@ from pydrake.common.yaml import yaml_load
 
 from incapability.diagrams.bench.generate import LoadManifest
 from incapability.diagrams.bench.results import VARIANTS, RowsToCsv
-from incapability.diagrams.bench.worker import RunJobIsolated
+from incapability.diagrams.bench.worker import (
+    RunJobIsolated,
+    RunJobPooled,
+    WorkerPool,
+)
 from incapability.diagrams.outputs.io import WriteAtomically, WriteJson
 from incapability.diagrams.outputs.progress import FormatProgress
 from incapability.models import InputError
@@ -186,7 +192,7 @@ def _Unreachable(job: dict) -> dict:
     return {"row": row}
 
 
-def _Submit(jobs, timeout, workers, scheduler):
+def _Submit(jobs, timeout, workers, scheduler, fresh_processes=False):
     """Yields (job, result) as jobs finish, on threads or on Dask."""
     if scheduler:
         from distributed import Client, as_completed
@@ -199,7 +205,7 @@ def _Submit(jobs, timeout, workers, scheduler):
             ) from None
         try:
             futures = {
-                client.submit(RunJobIsolated, job, timeout, pure=False): job
+                client.submit(RunJobPooled, job, timeout, pure=False): job
                 for job in jobs
             }
             for future in as_completed(futures):
@@ -211,10 +217,12 @@ def _Submit(jobs, timeout, workers, scheduler):
         finally:
             client.close()
         return
-    with concurrent.futures.ThreadPoolExecutor(workers) as pool:
-        futures = {
-            pool.submit(RunJobIsolated, job, timeout): job for job in jobs
-        }
+    with (
+        WorkerPool() as children,
+        concurrent.futures.ThreadPoolExecutor(workers) as threads,
+    ):
+        run = RunJobIsolated if fresh_processes else children.Run
+        futures = {threads.submit(run, job, timeout): job for job in jobs}
         for future in concurrent.futures.as_completed(futures):
             yield futures[future], future.result()
 
@@ -240,9 +248,12 @@ def RunBench(
     reaction_sample: int | None = None,
     retry_failed: bool = False,
     progress=None,
+    fresh_processes: bool = False,
 ) -> RunSummary:
     """Runs the jobs of the bench folder that have no stored row yet (see
-    the module doc), writes results.csv, and returns a summary."""
+    the module doc), writes results.csv, and returns a summary.
+    ``fresh_processes``: each local job in a new process, as before the
+    pool (what benchmarks/bench_throughput.py compares the pool with)."""
     folder = Path(folder)
     manifest = LoadManifest(folder)
     jobs = MakeJobs(
@@ -266,7 +277,8 @@ def RunBench(
             failed += 1
     last_csv = time.perf_counter()
     for done, (job, result) in enumerate(
-        _Submit(reachable, timeout, workers, scheduler), start=1
+        _Submit(reachable, timeout, workers, scheduler, fresh_processes),
+        start=1,
     ):
         row = _Store(folder, job, result)
         failed += row["status"] != "ok"
