@@ -118,8 +118,13 @@ def main():
                     for workers in (1, 2):
                         rate = JobsPerMinute(folder, workers, variants, fresh)
                         rates[kind, mode, workers].append(rate)
+                        print(
+                            f"repeat {k + 1}: {kind} {mode} {workers} "
+                            f"worker(s): {rate:.1f} jobs/min",
+                            flush=True,
+                        )
             control.append(ControlSpeedup())
-            print(f"repeat {k + 1}/{args.repeats} done", flush=True)
+            print(f"repeat {k + 1}: CPU control {control[-1]:.2f}×", flush=True)
         print(
             f"\n{args.tasks} generated tasks' plan jobs; "
             f"{2 * len(manifest.tasks)} reaction jobs (incapable and "

@@ -11,7 +11,9 @@ them. Two ways to run one:
   so a job no longer pays the interpreter's and Drake's start-up. The
   pool hands a job to an idle child (starting one when none is idle),
   waits for its answer up to the timeout, and kills and forgets a child
-  that hung or died; the next job gets a fresh one. ``RunJobPooled`` is
+  that hung or died; the next job gets a fresh one. The timeout counts
+  from the hand-over, so a fresh child's start-up counts against its
+  first job (as it did when every job had its own process). ``RunJobPooled`` is
   the same on a pool that belongs to the calling process (what a Dask
   worker calls).
 - ``RunJobIsolated``: one fresh child process for the one job (the
