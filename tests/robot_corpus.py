@@ -1,5 +1,7 @@
 """The corpus of robot-description pathologies (tests/robots/), for the
-tests: each fixture's fix is its lines marked "# fix"."""
+tests: each fixture's fix is its lines marked "# fix" (removed in the copy
+without the fix), or, where the fix is a default, a commented-out line
+marked "# unfixed" (uncommented in that copy)."""
 
 import re
 from pathlib import Path
@@ -9,13 +11,17 @@ CORPUS = Path(__file__).resolve().parent / "robots"
 
 def Fixture(name: str, tmp_path: Path, *, fixed: bool = True) -> str:
     """The fixture's description file: as written, or a copy in
-    ``tmp_path`` without its "# fix" lines (its relative paths made
-    absolute)."""
+    ``tmp_path`` without its "# fix" lines and with its "# unfixed" lines
+    uncommented (its relative paths made absolute)."""
     if fixed:
         return str(CORPUS / f"{name}.yaml")
     text = (CORPUS / f"{name}.yaml").read_text()
-    assert "# fix" in text, f"{name} has no fix to remove"
-    lines = [ln for ln in text.splitlines() if not ln.endswith("# fix")]
+    assert "# fix" in text or "# unfixed" in text, f"{name} has no fix"
+    lines = [
+        re.sub(r"^(\s*)# (.*?)\s*# unfixed$", r"\1\2", ln)
+        for ln in text.splitlines()
+        if not ln.endswith("# fix")
+    ]
     text = "\n".join(lines) + "\n"
     text = re.sub(
         r"^model: (?!package://)(\S+)$",

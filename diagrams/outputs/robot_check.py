@@ -16,6 +16,7 @@ from pydrake.systems.framework import DiagramBuilder
 
 from incapability.diagrams.scene import (
     START_POSE_TOLERANCE,
+    ApplyGripperSelfFilter,
     ApplyRobotCollisionFilters,
     DefaultRobotPositions,
     TaskStatics,
@@ -119,6 +120,7 @@ def CheckRobot(robot: str, *, tasks: list[str] | None = None) -> RobotReport:
     plant.Finalize()
     model = RobotModel(plant, instance, config)
     ApplyRobotCollisionFilters(plant, scene_graph, model)
+    ApplyGripperSelfFilter(plant, scene_graph, model)
     diagram = builder.Build()
     root = diagram.CreateDefaultContext()
     context = plant.GetMyMutableContextFromRoot(root)
