@@ -588,14 +588,23 @@ def CheckStartPose(planning_scene, scenario: Scenario, q_s: np.ndarray):
         if p.distance < -START_POSE_TOLERANCE
     ]
     if pairs:
+        config = planning_scene.robot.config
+        instance = plant.GetModelInstanceName(planning_scene.handles.robot)
+        gripper = {f"{instance}::{b}" for b in config.gripper.bodies}
+        hint = (
+            "; the gripper's own bodies overlap: gripper.filter_self: true "
+            "(the default) filters them"
+            if any({p.body_a, p.body_b} <= gripper for p in pairs)
+            else ""
+        )
         raise ScenarioError(
             f"scenario {scenario.name!r}: field 'start_positions': the "
-            f"start pose of robot {planning_scene.robot.config.name!r} "
+            f"start pose of robot {config.name!r} "
             f"(its held_positions and start_positions under the "
             f"scenario's) is in collision: "
             f"{'; '.join(map(str, pairs))}; move the joints, or filter "
             "pairs that overlap by construction (collision_filter_groups "
-            "in the robot's description)"
+            f"in the robot's description){hint}"
         )
 
 

@@ -55,6 +55,57 @@ def test_robots_check_lists_what_to_fix(capsys, tmp_path):
     assert "thing(s) to fix:" in out
 
 
+@pytest.mark.parametrize(
+    "name, fixed_text, unfixed_code, unfixed_text",
+    [
+        # Finger against finger: reported while the gripper does not filter
+        # its own bodies, gone with gripper.filter_self (the default).
+        (
+            "overlapping_fingers",
+            "start pose collisions:\n  none",
+            1,
+            "start pose in collision: overlapping_fingers::"
+            "r_gripper_l_finger_link ↔ overlapping_fingers::"
+            "r_gripper_r_finger_link (overlap by 20.0 mm)",
+        ),
+        # Without gripper.signs one value cannot drive both fingers.
+        (
+            "opposite_signs",
+            "r_gripper_r_finger (prismatic, gripper): [-0.045, 0]",
+            2,
+            "field 'gripper.open': 0.045 puts 'r_gripper_r_finger' at 0.045",
+        ),
+        # The mimic follower is listed as such; without gripper.widths the
+        # lift's grasp (a 7 cm cup) cannot become finger angles.
+        (
+            "mimic_fingers",
+            "r_gripper_r_finger (revolute, mimic): [0, 0.7]; effort no "
+            "actuator",
+            0,
+            "lift: cannot be set up: ",
+        ),
+    ],
+)
+def test_robots_check_reports_a_finger_pathology(
+    capsys, tmp_path, name, fixed_text, unfixed_code, unfixed_text
+):
+    code = main(
+        ["robots", "check", str(CORPUS / f"{name}.yaml"), "--task", "lift"]
+    )
+    out = capsys.readouterr().out
+    assert code == 0, out
+    assert fixed_text in out
+    assert "lift: arm force toward x_d at x_f ≤ 38 N" in out
+    assert "thing(s) to fix" not in out
+    unfixed = Fixture(name, tmp_path, fixed=False)
+    code = main(["robots", "check", unfixed, "--task", "lift"])
+    captured = capsys.readouterr()
+    assert code == unfixed_code, captured
+    assert unfixed_text in captured.out + captured.err
+    if name == "mimic_fingers":
+        assert "field 'gripper.widths'" in captured.out
+
+
 def test_robots_check_names_the_field_of_a_malformed_description(
     capsys, tmp_path
 ):
@@ -124,6 +175,9 @@ def test_simulate_exits_with_the_verdict(capsys, tmp_path):
         ("pedestal_arm", "base.mount"),
         ("no_collision_link", "start_positions"),
         ("second_arm", "start_positions"),
+        ("overlapping_fingers", "start_positions"),
+        ("opposite_signs", "gripper.open"),
+        ("mimic_fingers", "gripper.widths"),
     ],
 )
 def test_without_the_fix_plan_and_simulate_name_the_field(
@@ -138,7 +192,15 @@ def test_without_the_fix_plan_and_simulate_name_the_field(
 
 
 @pytest.mark.parametrize(
-    "name", ["no_collision_link", "second_arm", "shadowing_package"]
+    "name",
+    [
+        "no_collision_link",
+        "second_arm",
+        "shadowing_package",
+        "overlapping_fingers",
+        "opposite_signs",
+        "mimic_fingers",
+    ],
 )
 def test_with_the_fix_plan_works(capsys, name):
     code = main(["plan", "lift", "--robot", str(CORPUS / f"{name}.yaml")])
@@ -148,7 +210,15 @@ def test_with_the_fix_plan_works(capsys, name):
 @pytest.mark.slow
 @pytest.mark.parametrize(
     "name",
-    ["no_collision_link", "second_arm", "shadowing_package", "unlimited_base"],
+    [
+        "no_collision_link",
+        "second_arm",
+        "shadowing_package",
+        "unlimited_base",
+        "overlapping_fingers",
+        "opposite_signs",
+        "mimic_fingers",
+    ],
 )
 def test_with_the_fix_simulate_plays_the_reaction(capsys, name):
     code = main(["simulate", "lift", "--robot", str(CORPUS / f"{name}.yaml")])
