@@ -18,7 +18,10 @@ FIXTURES = sorted(p.stem for p in CORPUS.glob("*.yaml"))
 
 def test_the_corpus_is_there():
     assert FIXTURES == [
+        "mimic_fingers",
         "no_collision_link",
+        "opposite_signs",
+        "overlapping_fingers",
         "pedestal_arm",
         "second_arm",
         "shadowing_package",
@@ -134,7 +137,16 @@ def test_without_a_counterbalance_the_arm_cannot_hold_itself(tmp_path):
     assert "r_shoulder_lift needs 12." in statics.Describe()
 
 
-@pytest.mark.parametrize("name", ["pedestal_arm", "weak_shoulder"])
+@pytest.mark.parametrize(
+    "name",
+    [
+        "pedestal_arm",
+        "weak_shoulder",
+        "overlapping_fingers",
+        "opposite_signs",
+        "mimic_fingers",
+    ],
+)
 def test_fixed_descriptions_plan_lift(name):
     from incapability.diagrams.planning import MakeAttemptProblem
     from incapability.systems.attempt_optimization import (
@@ -153,6 +165,88 @@ def test_a_fixed_base_refuses_a_task_that_frees_the_base():
     with pytest.raises(ScenarioError, match="'base_free'.*fixed base"):
         TaskStatics(
             LoadScenario("push", robot=str(CORPUS / "pedestal_arm.yaml"))
+        )
+
+
+def _PadGap(robot, value: float, depth: float, inner: float) -> float:
+    """The distance between the two pads' inner faces ``depth`` along each
+    finger (in the finger's frame, the face ``inner`` off its origin
+    toward the midplane), by the plant's kinematics at gripper value
+    ``value``."""
+    plant = robot.plant
+    context = plant.CreateDefaultContext()
+    q = robot.SetGripper(plant.GetPositions(context), value)
+    plant.SetPositions(context, q)
+    points = []
+    for side, sign in (("l", -1.0), ("r", 1.0)):
+        body = plant.GetBodyByName(f"r_gripper_{side}_finger_link")
+        points.append(
+            body.EvalPoseInWorld(context) @ np.array([depth, sign * inner, 0])
+        )
+    return float(np.linalg.norm(points[0] - points[1]))
+
+
+def test_opposite_signs_drive_both_fingers(tmp_path):
+    with pytest.raises(RobotConfigError) as e:
+        MakeRobotOnlyModel(
+            LoadRobotConfig(Fixture("opposite_signs", tmp_path, fixed=False))
+        )
+    assert "'gripper.open'" in str(e.value)
+    assert "'r_gripper_r_finger' at 0.045" in str(e.value)
+    robot = MakeRobotOnlyModel(
+        LoadRobotConfig(str(CORPUS / "opposite_signs.yaml"))
+    )
+    q = robot.SetGripper(np.zeros(robot.plant.num_positions()), 0.045)
+    np.testing.assert_allclose(q[robot.gripper_positions], [0.045, -0.045])
+    # Both fingers open: the pads' inner faces (in each finger's y = 0
+    # plane) are as far apart as gripper.widths says, closed and open.
+    for value, width in robot.config.gripper.widths:
+        assert _PadGap(robot, value, 0.155, 0.0) == pytest.approx(width)
+
+
+def test_overlapping_fingers_are_named_until_the_gripper_filters_them(
+    tmp_path,
+):
+    with pytest.raises(ScenarioError) as e:
+        TaskStatics(
+            LoadScenario(
+                "lift",
+                robot=Fixture("overlapping_fingers", tmp_path, fixed=False),
+            )
+        )
+    message = str(e.value)
+    assert (
+        "overlapping_fingers::r_gripper_l_finger_link ↔ "
+        "overlapping_fingers::r_gripper_r_finger_link (overlap by 20.0 mm)"
+    ) in message
+    assert "gripper.filter_self: true" in message
+
+
+def test_mimic_fingers_follow_and_the_width_table_matches_the_model(
+    tmp_path,
+):
+    robot = MakeRobotOnlyModel(
+        LoadRobotConfig(str(CORPUS / "mimic_fingers.yaml"))
+    )
+    (coupler,) = robot.couplers
+    follower = robot.plant.GetJointByName("r_gripper_r_finger")
+    assert coupler.follower == follower.position_start()
+    assert robot.plant.num_actuators() == 9  # no actuator on the follower
+    # The table's widths are the pads' opening at the cup's depth (7 cm
+    # from the pivots, the inner faces 2 cm off them), the follower where
+    # the coupler puts it.
+    for value, width in robot.config.gripper.widths:
+        assert _PadGap(robot, value, 0.07, 0.02) == pytest.approx(
+            width, abs=1e-4
+        )
+    # The lift's 7 cm cup becomes finger angles: open fully on arrival,
+    # the squeeze inside the cup's 0.486 rad by 200 N's worth.
+    scenario = LoadScenario("lift", robot=str(CORPUS / "mimic_fingers.yaml"))
+    assert scenario.gripper_open == pytest.approx(0.7)
+    assert 0.45 < scenario.gripper_command < 0.486
+    with pytest.raises(ScenarioError, match="'gripper.widths'"):
+        LoadScenario(
+            "lift", robot=Fixture("mimic_fingers", tmp_path, fixed=False)
         )
 
 

@@ -25,6 +25,8 @@ gripper:
   # 2 mm inside the built-in lift's cup.
   squeeze: 0.033
   bodies: [r_wrist_roll_link, r_gripper_l_finger_link, r_gripper_r_finger_link]
+  # Each pad is the value's distance from the midplane.
+  widths: [[0.0, 0.0], [0.045, 0.09]]
   stiffness: 100000.0
 start_positions:
   torso_lift: 0.05
