@@ -107,40 +107,26 @@ GOAL_KEYWORDS = {
         ("shelf", "shelves", "bookcase"),
     ),
 }
+# The words of a cause "it will not move" (push, push_sideways).
+_IMMOVABLE = (
+    "fixed",
+    "bolted",
+    "attached",
+    "stuck",
+    "heavy",
+    "immovable",
+    "strong",
+    "strength",
+    "won't move",
+    "not move",
+    "can't move",
+)
 CAUSE_KEYWORDS = {
     "lift": (("heavy", "weight", "strong", "strength", "weak"),),
     "pull": (("lock", "stuck", "jammed", "shut", "strong", "strength"),),
     "pull_down": (("lock", "stuck", "jammed", "strong", "strength"),),
-    "push": (
-        (
-            "fixed",
-            "bolted",
-            "attached",
-            "stuck",
-            "heavy",
-            "immovable",
-            "strong",
-            "strength",
-            "won't move",
-            "not move",
-            "can't move",
-        ),
-    ),
-    "push_sideways": (
-        (
-            "fixed",
-            "bolted",
-            "attached",
-            "stuck",
-            "heavy",
-            "immovable",
-            "strong",
-            "strength",
-            "won't move",
-            "not move",
-            "can't move",
-        ),
-    ),
+    "push": (_IMMOVABLE,),
+    "push_sideways": (_IMMOVABLE,),
 }
 
 # Attention checks (instructed-response items, one per page that rates
