@@ -98,8 +98,22 @@ def test_plan_rejects_bad_options(tmp_path):
 def test_compare_writes_tables_and_figures(tmp_path):
     result = _Run("compare", "--tasks", "lift", "--out", str(tmp_path))
     assert result.returncode == 0, result.stderr
-    assert (tmp_path / "comparison.csv").read_text().count("\n") == 10
-    assert "| lift | ee | proj |" in (tmp_path / "comparison.md").read_text()
+    lines = (tmp_path / "comparison.csv").read_text().splitlines()
+    header = lines[0].split(",")
+    rows = [
+        dict(zip(header, line.split(","), strict=True)) for line in lines[1:]
+    ]
+    # 3 costs × 3 distances, each with full and with fixed-base kinematics
+    # (the paper's footnote 3).
+    assert sorted(
+        (r["kinematics"], r["cost"], r["distance"]) for r in rows
+    ) == sorted(
+        (k, c, d)
+        for k in ("full", "fixed_base")
+        for c in ("ee", "b", "q")
+        for d in ("proj", "dot", "l2")
+    )
+    assert "| lift |" in (tmp_path / "comparison.md").read_text()
     png = (tmp_path / "lift.png").read_bytes()
     assert png.startswith(b"\x89PNG") and len(png) > 20_000
 
@@ -108,20 +122,24 @@ def test_sweep_covers_the_papers_grid(tmp_path):
     result = _Run("sweep", "--task", "lift", "--out", str(tmp_path))
     assert result.returncode == 0, result.stderr
     lines = (tmp_path / "sweep_lift_ee_proj.csv").read_text().splitlines()
-    assert len(lines) == 1 + 5 * 5
+    # The 5 × 5 grid, with full and with fixed-base kinematics.
+    assert len(lines) == 1 + 2 * 5 * 5
     header = lines[0].split(",")
     rows = [
         dict(zip(header, line.split(","), strict=True)) for line in lines[1:]
     ]
-    grid = {(float(r["lam"]), float(r["alpha"])) for r in rows}
-    assert grid == {
-        (lam, alpha)
-        for lam in (10, 20, 40, 80, 160)
-        for alpha in (0, 0.3, 0.6, 1, 2)
-    }
-    assert all(r["success"] == "True" for r in rows)
+    for kinematics in ("full", "fixed_base"):
+        mine = [r for r in rows if r["kinematics"] == kinematics]
+        grid = {(float(r["lam"]), float(r["alpha"])) for r in mine}
+        assert grid == {
+            (lam, alpha)
+            for lam in (10, 20, 40, 80, 160)
+            for alpha in (0, 0.3, 0.6, 1, 2)
+        }
+        assert all(r["success"] == "True" for r in mine)
     # A weaker smoothness term (larger λ) never moves the elbow less.
-    by_lam = {float(r["lam"]): float(r["elbow_norm"]) for r in rows}
+    full = [r for r in rows if r["kinematics"] == "full"]
+    by_lam = {float(r["lam"]): float(r["elbow_norm"]) for r in full}
     norms = [by_lam[lam] for lam in sorted(by_lam)]
     assert all(b >= a - 1e-3 for a, b in zip(norms, norms[1:], strict=False))
 
