@@ -22,9 +22,9 @@ observed mean displacement of the body points over the attempt phases, a
 What the participant sees (``VideoEvidence``): the motion of the robot's
 body, from the run's log (the observed displacements of the attempt
 phases, the same motion the video shows), and whatever the decoded video
-frames show besides: if they carry the x_f (red) and x_d (green) marker
+frames show besides: if they carry the x_f (yellow) and x_d (lime) marker
 discs of ``study make --aids``, the participant reads the goal from the
-picture as a person would, the direction from the red disc to the green
+picture as a person would, the direction from the x_f disc to the x_d
 one, and scores each candidate goal by the cosine between that picture
 direction and the candidate's directions projected through the video's
 camera (``MarkerScores``). The scores add to the observer's,
@@ -40,6 +40,7 @@ import dataclasses as dc
 
 import numpy as np
 
+from incapability.diagrams.outputs.vocabulary import Rgb255
 from incapability.diagrams.studies.content import PERCEPTION_ITEMS, Questions
 from incapability.diagrams.studies.goal_observer import (
     CANDIDATES,
@@ -47,9 +48,9 @@ from incapability.diagrams.studies.goal_observer import (
     Score,
 )
 
-# The marker colours of ``outputs/video.py`` (x_f red, x_d green) and how
-# far a decoded pixel may be from them, per channel.
-MARKER_RGB = {"x_f": (220, 30, 30), "x_d": (30, 170, 60)}
+# The marker colours of ``outputs/video.py`` (the shared vocabulary's x_f
+# and x_d) and how far a decoded pixel may be from them, per channel.
+MARKER_RGB = {"x_f": Rgb255("x_f"), "x_d": Rgb255("x_d")}
 MARKER_TOLERANCE = 50
 # Pixels of a colour in a frame for a marker to count as seen.
 MARKER_MIN_PIXELS = 3
@@ -126,7 +127,7 @@ def MarkerPixels(frame, rgb) -> np.ndarray:
 
 
 def ReadMarkers(frames) -> tuple[np.ndarray, np.ndarray] | None:
-    """The picture positions (u, v) of the red and the green disc, the
+    """The picture positions (u, v) of the x_f and the x_d disc, the
     mean over the frames that show both; None if no frame does."""
     seen = {k: [] for k in MARKER_RGB}
     for frame in frames:
@@ -141,7 +142,7 @@ def ReadMarkers(frames) -> tuple[np.ndarray, np.ndarray] | None:
 
 def MarkerScores(*, task, markers, project, x_f, weight) -> np.ndarray:
     """weight · max_d (shown_d · seen) / (|seen| L) per candidate: seen is
-    the picture direction red → green, shown_d the picture of a 0.1 m step
+    the picture direction x_f → x_d, shown_d the picture of a 0.1 m step
     from x_f along the candidate's direction d (``project``: world point →
     (u, v) or None), L the longest shown_d of the task, so a direction
     along the line of sight (seen foreshortened) scores little; 0 for a
