@@ -27,8 +27,10 @@ from incapability.diagrams.studies.questionnaire import LoadStudy
 from incapability.models.scenario import BuiltinTaskNames, LoadScenario
 
 CONDITIONS = ["expressive", "repeated-failure"]
-# Smoke size: big enough for a 3-pixel marker disc and a caption box.
-SIZE, FPS = (128, 80), 3.0
+# Smoke size: big enough for a 3-pixel marker disc, a caption box, and the
+# title and legend of aided videos beside the scene (at 128 × 80 they cover
+# it, x_d included).
+SIZE, FPS = (256, 160), 3.0
 # The caption's box colour (outputs/video.py) and its tolerance.
 CAPTION_RGB, CAPTION_TOLERANCE = (20, 20, 20), 25
 
