@@ -118,9 +118,27 @@ def GoalPosterior(
     return p / p.sum()
 
 
+# The legend band of ``outputs/video.py``: full-width rows of this colour
+# at the bottom of the picture, whose swatches are not the scene's markers.
+LEGEND_RGB, LEGEND_SHARE = (20, 20, 20), 0.4
+
+
+def SceneRows(frame) -> int:
+    """The number of rows above the video's legend band (all of them when
+    there is none): a person reads the markers in the scene, not the
+    legend's swatches."""
+    near = np.abs(frame.astype(int) - np.asarray(LEGEND_RGB)).max(axis=-1)
+    dark = (near < MARKER_TOLERANCE).mean(axis=1) >= LEGEND_SHARE
+    rows = len(dark)
+    while rows > 0 and dark[rows - 1]:
+        rows -= 1
+    return rows
+
+
 def MarkerPixels(frame, rgb) -> np.ndarray:
     """(u, v) of the pixels of ``frame`` (h, w, 3) within the tolerance of
-    ``rgb``."""
+    ``rgb``, above the legend band."""
+    frame = frame[: SceneRows(frame)]
     near = np.abs(frame.astype(int) - np.asarray(rgb)).max(axis=-1)
     v, u = np.nonzero(near < MARKER_TOLERANCE)
     return np.stack([u, v], axis=1).astype(float)
