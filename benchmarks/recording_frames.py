@@ -6,7 +6,7 @@ For each task (default: lift and push), runs and records the reaction as
 headless Chromium (tests/browser.py's ``RecordingPage``), lets it
 autoplay from the start (no seeking) until late in the first attempt
 (where the body points have moved far from ξ_0, the ghost shows and the
-caption reads "attempt 1 of 3"), pauses there and saves the frame as
+caption reads "attempt 1 of 3: trying"), pauses there and saves the frame as
 ``tutorials/images/TASK_recording.png`` (``lift_vs_baseline.png``).
 Prints a table of the times, the frame's time and its caption.
 Regenerate the README's pictures with

@@ -51,23 +51,35 @@ class RecordingPage:
         from playwright.sync_api import sync_playwright
 
         self._playwright = sync_playwright().start()
-        self._browser = self._playwright.chromium.launch(
-            executable_path=executable, args=["--no-sandbox"]
-        )
-        w, h = self._size
-        self.page = self._browser.new_page(viewport={"width": w, "height": h})
-        self.page.goto(self._html.resolve().as_uri())
-        self.page.wait_for_function(
-            "window.viewer && viewer.animator.actions.length > 0",
-            timeout=90_000,
-        )
-        if not self._autoplay:
-            self.page.evaluate("viewer.animator.pause()")
+        self._browser = None
+        try:
+            self._browser = self._playwright.chromium.launch(
+                executable_path=executable, args=["--no-sandbox"]
+            )
+            w, h = self._size
+            self.page = self._browser.new_page(
+                viewport={"width": w, "height": h}
+            )
+            self.page.goto(self._html.resolve().as_uri())
+            self.page.wait_for_function(
+                "window.viewer && viewer.animator.actions.length > 0",
+                timeout=90_000,
+            )
+            if not self._autoplay:
+                self.page.evaluate("viewer.animator.pause()")
+        except BaseException:
+            # Playwright's loop must be stopped even when the page fails to
+            # load, or every later test's sync_playwright() refuses to start.
+            self.__exit__()
+            raise
         return self
 
     def __exit__(self, *exc):
-        self._browser.close()
-        self._playwright.stop()
+        try:
+            if self._browser is not None:
+                self._browser.close()
+        finally:
+            self._playwright.stop()
 
     def PlayUntil(self, t: float, timeout_s: float = 120.0) -> float:
         """Lets the animation play on (no seeking) until the first frame

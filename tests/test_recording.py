@@ -125,8 +125,8 @@ def test_phase_captions_say_what_is_played():
         "reaching for the shelf",
         "trying to push the shelf 0.2 m forward",
         "stuck: the shelf will not move (it is bolted to the floor)",
-        "attempt 1 of 1",
-        "rewind 1 of 1",
+        "attempt 1 of 1: trying",
+        "attempt 1 of 1: rewinding",
         "gives up: the shelf will not move (it is bolted to the floor)",
     ]
     texts = [
@@ -135,7 +135,10 @@ def test_phase_captions_say_what_is_played():
             log["phases"], scenario, baseline=True
         )
     ]
-    assert texts[3:5] == ["tries again 1 of 1", "backs off 1 of 1"]
+    assert texts[3:5] == [
+        "repeat 1 of 1: tries again",
+        "repeat 1 of 1: backs off",
+    ]
 
 
 def test_legend_has_an_entry_per_marker_and_arrow_colour():
@@ -311,9 +314,9 @@ def test_every_aid_is_seen_at_its_time(recording, tmp_path):
         during = page.Frame(tmp_path / f"{task}_attempt.png")
         uv = page.Project(scenario.x_d)
         assert page.Time() == pytest.approx(attempt[1] - 0.05, abs=0.05)
-        assert page.Caption(0) == f"attempt 1 of {REPETITIONS}"
+        assert page.Caption(0) == f"attempt 1 of {REPETITIONS}: trying"
         page.Seek(0.5 * sum(rewind))
-        assert page.Caption(0) == f"rewind 2 of {REPETITIONS}"
+        assert page.Caption(0) == f"attempt 2 of {REPETITIONS}: rewinding"
     # The x_d marker is seen where x_d is, also in push where it is inside
     # the shelf: a 3 cm sphere at ~1.3 m is ~500 pixels in this view.
     assert XdPixels(during, uv) > 250
@@ -340,7 +343,7 @@ def test_side_by_side_panes_see_each_robot_alike_and_large(
         image = page.Frame(tmp_path / "side_by_side_reach.png")
         (u0, v0), (u1, v1) = (page.Project(p) for p in RobotPoints())
         page.Seek(0.5 * sum(attempt))
-        assert page.Caption(0) == "attempt 1 of 1"
+        assert page.Caption(0) == "attempt 1 of 1: trying"
         t = dut.timeline.Run(0.5 * sum(attempt))
         (phase,) = [
             p for p in dut.logs[1]["phases"] if p["start"] <= t < p["end"]
@@ -541,6 +544,16 @@ def _CheckAutoplay(dut, watched, scenario, runs):
                 # Seen from its start to its end (as far as frames drawn
                 # a gap apart can tell).
                 assert max(seen) - min(seen) >= MIN_READ - 2 * gap - FRAME
+        # Which attempt is played ("attempt 2 of 3") stays up for the
+        # attempt and its rewind, long enough to read.
+        cycles = {}
+        for c in dut.overlay.tracks[run].captions:
+            if c.text.startswith(("attempt", "repeat")):
+                times = cycles.setdefault(c.text.split(":")[0], [])
+                times += [c.start, c.end]
+        assert cycles
+        for prefix, times in cycles.items():
+            assert max(times) - min(times) >= MIN_READ, prefix
     return len(samples), gap
 
 

@@ -3,7 +3,7 @@
 Meshcat has no text primitive, so a recording (``Meshcat.StaticHtml()``)
 gets a small self-contained ``<style>``/``<script>`` overlay: a title line,
 a legend, and per robot a label and the caption of the phase being played
-("attempt 2 of 3"). The script reads the animation's time from the page's
+("attempt 2 of 3: trying"). The script reads the animation's time from the page's
 Meshcat viewer (``viewer.animator``: the time of its longest clip action,
 which wraps when the recording loops) on every animation frame, so the
 captions follow playing, pausing and seeking. It also styles scene nodes in

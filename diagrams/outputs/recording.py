@@ -28,7 +28,7 @@ Visual aids, each switchable (words and colours from ``vocabulary``):
   moving body points (``camera.FramedCameraPose``);
 - ``captions``: a title line (the task, what the robot tries and why it
   fails), a legend (one entry per marker and arrow colour), and the phase
-  being played ("attempt 2 of 3"); the task object is translucent during
+  being played ("attempt 2 of 3: trying"); the task object is translucent during
   the reaction so that what it hides (x_d in ``push``) is seen.
 
 With two runs (the expressive attempt and the repeated-failure baseline,

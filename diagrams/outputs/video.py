@@ -16,8 +16,8 @@ VTK's single headlight left the table nearly black). Burnt into each
 frame, each optional, in the words and colours of recordings
 (``vocabulary``): a title line (the task, what the robot tries, why it
 cannot; by default shown with the captions, so a study stimulus without
-captions has none), the phase's caption ("stuck: …", "backs off 2 of
-3"), markers at x_f (yellow) and x_d (lime) in dark rings, projected with
+captions has none), the phase's caption ("stuck: …", "repeat 2
+of 3: backs off"), markers at x_f (yellow) and x_d (lime) in dark rings, projected with
 the camera's intrinsics (drawn on top, never occluded), and a legend of
 the markers. With ``baseline_log`` the two runs play side by side
 ("expressive attempt" | "repeated failure"), the shorter holding its

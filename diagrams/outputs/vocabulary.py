@@ -2,8 +2,8 @@
 the legend's entries and the colours of the aids.
 
 Recordings (Meshcat), videos (VTK), plots and ``show`` all take their
-captions, legend and colours from here, so that "backs off 2 of 3" in a
-recording is "backs off 2 of 3" in a video and in a plot, and the marker
+captions, legend and colours from here, so that "repeat 2 of 3: backs off" in
+a recording is the same words in a video and in a plot, and the marker
 of x_f has one colour everywhere. The phase names are the sequencer's
 (``systems/task_sequencing.py``: approach, task, plan, attempt_k,
 rewind_k, hold, resumed); the paper's baseline (Sec. 6) rewinds and then
@@ -143,12 +143,15 @@ def PhaseText(
         return f"trying to {scenario.attempt}"
     if kind == "plan":
         return f"stuck: {scenario.reason}"
-    if kind == "attempt":
-        verb = "tries again" if baseline else "attempt"
-        return f"{verb} {k} of {repetitions}"
-    if kind == "rewind":
-        verb = "backs off" if baseline else "rewind"
-        return f"{verb} {k} of {repetitions}"
+    if kind in ("attempt", "rewind"):
+        # One attempt and its rewind share a prefix, so that "attempt 2 of
+        # 3" stays on screen for the whole cycle (long enough to read) while
+        # the suffix names the part being played.
+        if baseline:
+            verb = "tries again" if kind == "attempt" else "backs off"
+            return f"repeat {k} of {repetitions}: {verb}"
+        verb = "trying" if kind == "attempt" else "rewinding"
+        return f"attempt {k} of {repetitions}: {verb}"
     if kind == "resumed":
         return f"the {body} gave way: finishing the task"
     if kind == "hold":
