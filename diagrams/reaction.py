@@ -364,6 +364,7 @@ def _AddPlanner(
             ),
             press_distance=options.press_distance,
             R_WT=RollPitchYaw(scenario.rpy_f).ToRotationMatrix(),
+            hand_freedom=scenario.hand_freedom.AsProblemField(),
             **planner_kwargs,
         ),
     )

@@ -41,6 +41,8 @@ class ExpressiveAttemptPlanner(LeafSystem):
         options: the attempt's hyperparameters.
         press_distance: how far beyond x_f the attempt presses, m.
         R_WT: tool orientation for the IK candidates (None: free).
+        hand_freedom: how the hand may turn at x_f (AttemptProblem's
+            field; None: as the options' orientation tolerance says).
         period: update period, s.
         plan_function: replaces PlanReaction (for fault-injection tests).
     """
@@ -54,6 +56,7 @@ class ExpressiveAttemptPlanner(LeafSystem):
         options: AttemptOptions | None = None,
         press_distance: float = 0.015,
         R_WT=None,
+        hand_freedom: tuple | None = None,
         period: float = 0.005,
         plan_function=PlanReaction,
     ):
@@ -64,6 +67,7 @@ class ExpressiveAttemptPlanner(LeafSystem):
         self._options = options or AttemptOptions()
         self._press = press_distance
         self._R_WT = R_WT
+        self._hand_freedom = hand_freedom
         self._plan_function = plan_function
         n = planning_scene.plant.num_positions()
         self._stuck_port = self.DeclareVectorInputPort(name="stuck", size=1)
@@ -146,6 +150,7 @@ class ExpressiveAttemptPlanner(LeafSystem):
                 repetition=repetition,
                 press_distance=self._press,
                 R_WT=self._R_WT,
+                hand_freedom=self._hand_freedom,
                 warm_start=good if replan else None,
             )
         except Exception as e:  # The robot must not stop for a planner bug.

@@ -101,13 +101,17 @@ def PlanReaction(
     repetition: int,
     press_distance: float = 0.015,
     R_WT=None,
+    hand_freedom: tuple | None = None,
     warm_start: "AttemptPlan | None" = None,
 ) -> AttemptPlan:
     """Plans the attempt from the measured configuration (see module doc).
 
-    With ``warm_start`` (a previous plan), only the measured configuration
-    is a ξ_0 candidate, and the previous ξ_T seeds the final knot.
-    Never raises for a planning failure: the plan has ``fallback=True``.
+    ``hand_freedom`` is AttemptProblem.hand_freedom (the scenario's
+    ``hand_freedom.AsProblemField()``), so that the reaction turns the
+    hand as ``plan`` does. With ``warm_start`` (a previous plan), only the
+    measured configuration is a ξ_0 candidate, and the previous ξ_T seeds
+    the final knot. Never raises for a planning failure: the plan has
+    ``fallback=True``.
     """
     start = time.perf_counter()
     x_f = np.asarray(x_f, dtype=float)
@@ -126,6 +130,7 @@ def PlanReaction(
         initial_configurations=[np.asarray(q_measured, dtype=float)],
         xi_T_guess=None if warm_start is None else warm_start.knots[-1],
         max_candidate_distance=MAX_CANDIDATE_DISTANCE,
+        hand_freedom=hand_freedom,
     )
     plan = AttemptPlan(
         plan_id=plan_id, repetition=repetition, x_f=x_f, target=target

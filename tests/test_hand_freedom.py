@@ -102,3 +102,50 @@ def test_a_weak_attempt_names_the_missing_freedom():
     assert pr2.status == "weak"
     # The PR2-like's 7-joint arm keeps one redundant joint.
     assert "redundancy" not in pr2.weakness, pr2.weakness
+
+
+def test_the_reaction_plans_with_the_scenario_hand_freedom():
+    """A task stating ``axis`` (the lever bar's) is planned alike by
+    ``plan``'s problem and by the reaction diagram's planner: the same
+    knots, and not those of a hand held as the options say."""
+    from pydrake.systems.analysis import Simulator
+
+    from incapability.diagrams.reaction import (
+        MakeReactionDiagram,
+        ReactionOptions,
+    )
+    from incapability.systems.reaction_planning import (
+        MAX_CANDIDATE_DISTANCE,
+    )
+
+    scenario = dc.replace(
+        LoadScenario("pull_down", robot="mobile_ur"),
+        hand_freedom=HandFreedom(kind="axis", axis=[0.0, 0.0, 1.0]),
+    )
+    reaction = MakeReactionDiagram(scenario)
+    planner = reaction.GetSubsystemByName("planner")
+    problem = MakeAttemptProblem(scenario)
+    context = planner.CreateDefaultContext()
+    planner.get_stuck_input_port().FixValue(context, [1.0])
+    planner.get_replan_request_input_port().FixValue(context, [0.0])
+    planner.get_x_f_input_port().FixValue(context, problem.x_f)
+    q_f = problem.q_reference
+    planner.get_robot_state_input_port().FixValue(context, np.r_[q_f, 0 * q_f])
+    Simulator(planner, context).AdvanceTo(0.001)
+    plan = planner.get_plan_output_port().Eval(context)
+    assert plan.success, plan.status
+
+    # `plan`'s problem, pressed as the reaction presses (PlanReaction).
+    press = ReactionOptions().press_distance
+    d = (problem.x_d - problem.x_f) / np.linalg.norm(problem.x_d - problem.x_f)
+    pressed = dc.replace(
+        problem,
+        x_f=problem.x_f + press * d,
+        x_d=problem.x_d + press * d,
+        max_candidate_distance=MAX_CANDIDATE_DISTANCE,
+    )
+    options = ReactionOptions().attempt
+    same = mut.PlanAttempt(pressed, options)
+    np.testing.assert_allclose(plan.knots, same.knots, atol=1e-9)
+    held = mut.PlanAttempt(dc.replace(pressed, hand_freedom=None), options)
+    assert np.max(np.abs(held.knots - same.knots)) > 1e-3
