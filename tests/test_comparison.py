@@ -236,3 +236,35 @@ def test_tables(rows):
     md = mut.RowsToMarkdown(table)
     assert md.count("\n") == len(table) + 2
     assert np.isfinite(rows["push", "ee", "proj"].objective)
+
+
+def test_compare_plans_the_kinematics_asked_for(tmp_path, capsys):
+    """``--kinematics fixed-base`` plans the paper's setting only (9 rows
+    for one task, not 18); ``--fixed-base-fk`` is not a compare option."""
+    from incapability.diagrams.cli.main import main
+
+    assert (
+        main(
+            [
+                "compare",
+                "--tasks",
+                "lift",
+                "--kinematics",
+                "fixed-base",
+                "--out",
+                str(tmp_path),
+            ]
+        )
+        == 0
+    )
+    lines = (tmp_path / "comparison.csv").read_text().splitlines()
+    column = lines[0].split(",").index("kinematics")
+    assert [line.split(",")[column] for line in lines[1:]] == [
+        "fixed_base"
+    ] * 9
+    md = (tmp_path / "comparison.md").read_text()
+    assert "fixed base (paper) kinematics" in md and "full:" not in md
+    with pytest.raises(SystemExit) as error:
+        main(["compare", "--fixed-base-fk", "--out", str(tmp_path)])
+    assert error.value.code == 2
+    assert "--fixed-base-fk" in capsys.readouterr().err

@@ -4,8 +4,11 @@ Section 4 comparison."""
 from pathlib import Path
 
 from incapability.diagrams.cli.options import (
+    KINEMATICS_CHOICES,
     SECTION_4_DEFAULTS,
+    SECTION_4_FLAGS,
     TASK_HELP,
+    AddKinematicsOption,
     AddPlanOptions,
     AddRobotOption,
     AttemptOptionsFrom,
@@ -19,7 +22,8 @@ def Add(parser):
         "--tasks", nargs="+", default=BuiltinTaskNames(), help=TASK_HELP
     )
     parser.add_argument("--out", required=True, help="output directory")
-    AddPlanOptions(parser, defaults=SECTION_4_DEFAULTS)
+    AddPlanOptions(parser, defaults=SECTION_4_DEFAULTS, flags=SECTION_4_FLAGS)
+    AddKinematicsOption(parser)
     AddRobotOption(parser)
 
 
@@ -41,10 +45,17 @@ def Run(args) -> int:
 
     with WrittenTogether():
         _, problems = LoadProblems(args.tasks, args.robot)
-        options = AttemptOptionsFrom(args, defaults=SECTION_4_DEFAULTS)
-        with Progress(len(ComparisonCells(problems)), "compare") as progress:
+        options = AttemptOptionsFrom(
+            args, defaults=SECTION_4_DEFAULTS, flags=SECTION_4_FLAGS
+        )
+        kinematics = KINEMATICS_CHOICES[args.kinematics]
+        cells = ComparisonCells(problems, kinematics)
+        with Progress(len(cells), "compare") as progress:
             rows, results = RunComparison(
-                problems, base=options, progress=progress
+                problems,
+                base=options,
+                progress=progress,
+                kinematics=kinematics,
             )
         out = Path(args.out)
         WriteAtomically(out / "comparison.csv", RowsToCsv(rows))

@@ -308,12 +308,40 @@ SECTION_4_DEFAULTS = dc.replace(AttemptOptions(), orientation_tolerance=None)
 PLAN_DEFAULTS = AttemptOptions()
 
 
-def AddPlanOptions(p, *, defaults=PLAN_DEFAULTS):
-    AddFlags(p, PLAN_FLAGS, defaults)
+# compare and sweep choose the kinematics with --kinematics instead of
+# --fixed-base-fk (AddKinematicsOption).
+SECTION_4_FLAGS = tuple(f for f in PLAN_FLAGS if f.field != "fixed_base_fk")
 
 
-def AttemptOptionsFrom(args, *, defaults=PLAN_DEFAULTS) -> AttemptOptions:
-    return Apply(PLAN_FLAGS, args, defaults)
+def AddPlanOptions(p, *, defaults=PLAN_DEFAULTS, flags=PLAN_FLAGS):
+    AddFlags(p, flags, defaults)
+
+
+def AttemptOptionsFrom(
+    args, *, defaults=PLAN_DEFAULTS, flags=PLAN_FLAGS
+) -> AttemptOptions:
+    return Apply(flags, args, defaults)
+
+
+# --kinematics of compare and sweep: the settings (studies.comparison's
+# KINEMATICS names) each choice plans.
+KINEMATICS_CHOICES = {
+    "full": ("full",),
+    "fixed-base": ("fixed_base",),
+    "both": ("full", "fixed_base"),
+}
+
+
+def AddKinematicsOption(p):
+    p.add_argument(
+        "--kinematics",
+        choices=list(KINEMATICS_CHOICES),
+        default="both",
+        help="how the cost sees the shoulder and elbow move: full (the "
+        "whole robot, the base's motion included), fixed-base (as if the "
+        "base stayed where the attempt starts, as the paper computes them, "
+        "its footnote 3), or both, side by side",
+    )
 
 
 # The reaction's timing and repetition (SequencerOptions), for simulate

@@ -4,8 +4,11 @@ distance."""
 from pathlib import Path
 
 from incapability.diagrams.cli.options import (
+    KINEMATICS_CHOICES,
     SECTION_4_DEFAULTS,
+    SECTION_4_FLAGS,
     TASK_HELP,
+    AddKinematicsOption,
     AddPlanOptions,
     AddRobotOption,
     AttemptOptionsFrom,
@@ -16,7 +19,8 @@ from incapability.diagrams.cli.options import (
 def Add(parser):
     parser.add_argument("--task", default="push", help=TASK_HELP)
     parser.add_argument("--out", required=True, help="output directory")
-    AddPlanOptions(parser, defaults=SECTION_4_DEFAULTS)
+    AddPlanOptions(parser, defaults=SECTION_4_DEFAULTS, flags=SECTION_4_FLAGS)
+    AddKinematicsOption(parser)
     AddRobotOption(parser)
 
 
@@ -38,23 +42,32 @@ def Run(args) -> int:
     with WrittenTogether():
         _, problems = LoadProblems([args.task], args.robot)
         ((task, problem),) = problems.items()
-        options = AttemptOptionsFrom(args, defaults=SECTION_4_DEFAULTS)
-        with Progress(len(SweepCells()), "sweep") as progress:
-            rows = RunSweep(task, problem, base=options, progress=progress)
+        options = AttemptOptionsFrom(
+            args, defaults=SECTION_4_DEFAULTS, flags=SECTION_4_FLAGS
+        )
+        kinematics = KINEMATICS_CHOICES[args.kinematics]
+        with Progress(len(SweepCells(kinematics)), "sweep") as progress:
+            rows = RunSweep(
+                task,
+                problem,
+                base=options,
+                progress=progress,
+                kinematics=kinematics,
+            )
         out = Path(args.out)
         stem = f"sweep_{task}_{args.cost}_{args.distance}"
         WriteAtomically(out / f"{stem}.csv", RowsToCsv(rows))
         WriteAtomically(out / f"{stem}.md", RowsToMarkdown(rows))
-        # Full kinematics, and the paper's fixed-base FK (footnote 3).
-        WriteAtomically(
-            out / f"{stem}.png", SweepPng(MakeSweepGrid(rows, "full"))
-        )
-        WriteAtomically(
-            out / f"{stem}_fixed_base.png",
-            SweepPng(MakeSweepGrid(rows, "fixed_base")),
-        )
+        # One figure per setting: full kinematics in {stem}.png, the
+        # paper's fixed-base FK (footnote 3) in {stem}_fixed_base.png.
+        written = []
+        for kin in kinematics:
+            name = f"{stem}.png" if kin == "full" else f"{stem}_{kin}.png"
+            WriteAtomically(out / name, SweepPng(MakeSweepGrid(rows, kin)))
+            written.append(name)
         print(RowsToMarkdown(rows))
         print(
-            f"wrote {out.resolve()}/{stem}.csv, .md, .png and _fixed_base.png"
+            f"wrote {out.resolve()}/{stem}.csv, {stem}.md and "
+            + ", ".join(written)
         )
         return 0

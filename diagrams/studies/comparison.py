@@ -566,9 +566,11 @@ def ContrastsToMarkdown(contrasts: list[Contrast]) -> str:
 def ComparisonMarkdown(rows, results, problems) -> str:
     """compare's comparison.md: both kinematics side by side, the paper's
     contrasts (when lift and push were planned) and every row."""
+    settings = [k for k in KINEMATICS if any(r.kinematics == k for r in rows)]
     md = [
-        "Largest body-point motion and mean cos with x_d − x_f, full and "
-        "fixed-base kinematics (the paper's, footnote 3):\n\n",
+        "Largest body-point motion and mean cos with x_d − x_f, "
+        + " and ".join(KinematicsLabel(k) for k in settings)
+        + " kinematics (the paper's: fixed base, footnote 3):\n\n",
         SideBySideMarkdown(rows),
     ]
     if {"lift", "push"} <= set(problems):
