@@ -1,63 +1,124 @@
-"""Wall time of PlanAttempt with the paper's defaults, per task.
+"""Wall time of PlanAttempt with the paper's defaults, per task, against
+another revision in the same run.
 
-Prints, per task, the median and 95th percentile (and min–max) over
-repeated runs of the whole call (ξ_0 candidates, q_d, both stages, all
-candidates) and of the winning candidate's solve. The paper reports about
-0.5 s per solve with a fixed base and a few seconds with a moving base.
+Prints, per robot and task, the median, 95th percentile and range over
+repeated runs of the whole call (ξ_0 candidates, q_d, both stages) and of
+the winning candidate's solve, beside the target (100 ms for a robot of
+primitive collision shapes, 300 ms for one with mesh collision geometry:
+issues 23 and 19). With ``--against REF`` (default ``main``) the same
+calls are timed with ``systems/attempt_optimization.py`` as it is at git
+revision REF, the two alternating run by run so that a busy machine slows
+both alike, and the table gives the ratio of the medians (this / REF)
+and both objectives. Only that module is taken from REF: the rest of the
+package (kinematics, similarity, scene) is the working tree's.
+``--refine-all`` adds the paper's selection (every candidate refined).
+The paper reports about 0.5 s per solve with a fixed base and a few
+seconds with a moving base.
 """
 
 import argparse
 import dataclasses as dc
+import importlib.util
+import subprocess
+import sys
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
+from pydrake.geometry import Convex, Mesh, Role
 
+import incapability.systems.attempt_optimization as this
 from incapability.diagrams.planning import MakeAttemptProblem
 from incapability.models.robot import BuiltinRobotNames
 from incapability.models.scenario import BuiltinTaskNames, LoadScenario
-from incapability.systems.attempt_optimization import (
-    AttemptOptions,
-    PlanAttempt,
-)
+
+# Targets of the whole call, ms (issue 23 item 2, issue 19 item 5).
+TARGET_MS = {"primitives": 100.0, "meshes": 300.0}
 
 
-def _Repeat(problem, options, runs):
-    PlanAttempt(problem, options)  # Warm-up (imports, first solver call).
-    whole, single = [], []
-    for _ in range(runs):
-        start = time.perf_counter()
-        result = PlanAttempt(problem, options)
-        whole.append(time.perf_counter() - start)
-        single.append(result.single_solve_time_s)
-        assert result.success, result.status
-    return np.array(whole), np.array(single), result
+def ModuleAt(revision: str):
+    """systems/attempt_optimization.py as it is at git ``revision``,
+    imported as a module of its own."""
+    root = Path(__file__).resolve().parents[1]
+    source = subprocess.run(
+        [
+            "git",
+            "-C",
+            str(root),
+            "show",
+            f"{revision}:systems/attempt_optimization.py",
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
+    path = Path(tempfile.mkdtemp()) / "attempt_optimization_ref.py"
+    path.write_text(source)
+    spec = importlib.util.spec_from_file_location(path.stem, path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[path.stem] = module
+    spec.loader.exec_module(module)
+    return module
 
 
-def Measure(
-    task: str, runs: int, options: AttemptOptions, robot: str | None = None
-) -> dict:
-    scenario = LoadScenario(task, robot=robot)
-    problem = MakeAttemptProblem(scenario)
-    whole, single, result = _Repeat(problem, options, runs)
-    # The paper's selection: refine every candidate, keep the best.
-    every = dc.replace(options, refine_all_candidates=True)
-    whole_all, _, result_all = _Repeat(problem, every, runs)
-    return dict(
-        robot=problem.planning_scene.robot.config.name,
-        task=task,
-        base="moves" if scenario.base_free else "fixed",
-        whole=whole,
-        single=single,
-        whole_all=whole_all,
-        candidates=result.seeds_tried,
-        objective=result.objective,
-        objective_all=result_all.objective,
-    )
+def CollisionShapes(planning_scene) -> str:
+    """ "meshes" if any robot collision geometry is a mesh or a convex
+    hull, else "primitives"."""
+    plant = planning_scene.plant
+    inspector = planning_scene.scene_graph.model_inspector()
+    robot = planning_scene.robot.instance
+    for body in plant.GetBodyIndices(robot):
+        frame = plant.GetBodyFrameIdIfExists(body)
+        if frame is None:
+            continue
+        for g in inspector.GetGeometries(frame, Role.kProximity):
+            if isinstance(inspector.GetShape(g), (Mesh, Convex)):
+                return "meshes"
+    return "primitives"
+
+
+def _Time(module, problem, options):
+    start = time.perf_counter()
+    result = module.PlanAttempt(problem, options)
+    elapsed = time.perf_counter() - start
+    assert result.success, result.status
+    return elapsed, result
+
+
+def Measure(problem, runs: int, modules: dict, refine_all: bool) -> dict:
+    """{name: (whole-call times, single-solve times, last result)} per
+    module (and per module + " all" with refine_all), alternating."""
+    variants = {}
+    for name, module in modules.items():
+        options = module.AttemptOptions()
+        variants[name] = (module, options)
+        if refine_all:
+            variants[name + " all"] = (
+                module,
+                dc.replace(options, refine_all_candidates=True),
+            )
+    for module, options in variants.values():
+        _Time(module, problem, options)  # Warm-up (first solver call).
+    times = {name: ([], [], None) for name in variants}
+    for run in range(runs):
+        # Alternate the order, so neither variant always runs first.
+        order = list(variants) if run % 2 == 0 else list(variants)[::-1]
+        for name in order:
+            module, options = variants[name]
+            elapsed, result = _Time(module, problem, options)
+            whole, single, _ = times[name]
+            whole.append(elapsed)
+            single.append(result.single_solve_time_s)
+            times[name] = (whole, single, result)
+    return {
+        name: (np.array(w), np.array(s), r) for name, (w, s, r) in times.items()
+    }
 
 
 def _Cell(x):
     return (
-        f"{1000 * np.median(x):6.1f} {1000 * np.percentile(x, 95):6.1f} "
+        f"{1000 * np.median(x):.0f} {1000 * np.percentile(x, 95):.0f} "
         f"({1000 * x.min():.0f}–{1000 * x.max():.0f})"
     )
 
@@ -72,30 +133,67 @@ def main():
         default=BuiltinRobotNames(),
         help="robots (built-in names or YAML files); default: every built-in",
     )
+    parser.add_argument(
+        "--against",
+        default="main",
+        metavar="REF",
+        help="git revision whose attempt_optimization.py is timed in the "
+        "same run (default main); 'none' times this tree only",
+    )
+    parser.add_argument(
+        "--refine-all",
+        action="store_true",
+        help="also time the paper's selection (every candidate refined)",
+    )
     args = parser.parse_args()
-    options = AttemptOptions()
+    modules = {"this": this}
+    if args.against != "none":
+        modules[args.against] = ModuleAt(args.against)
+    options = this.AttemptOptions()
     print(
         f"PlanAttempt, defaults (T = {options.num_steps}, "
         f"{options.num_seeds} seeds + q_f, collision constraints on), "
         f"{args.runs} runs; ms: median p95 (min–max)\n"
     )
-    print(
-        "| robot | task | base | candidates | whole call | single solve | "
-        "refine all: whole call | objective (refine all) |"
-    )
-    print("|---|---|---|---|---|---|---|---|")
+    names = list(modules)
+    header = ["robot", "task", "base", "candidates", "whole call", "target"]
+    if len(names) > 1:
+        header += [f"whole call ({names[1]})", "ratio this / ref"]
+    header += ["single solve"]
+    if args.refine_all:
+        header += ["refine all: whole call"]
+    header += ["objective"] + ([f"objective ({names[1]})"] * (len(names) > 1))
+    print("| " + " | ".join(header) + " |")
+    print("|" + "---|" * len(header))
     for robot in args.robot:
         for task in args.tasks:
-            _Row(Measure(task, args.runs, options, robot))
-
-
-def _Row(m):
-    print(
-        f"| {m['robot']} | {m['task']} | {m['base']} | {m['candidates']} | "
-        f"{_Cell(m['whole'])} | {_Cell(m['single'])} | "
-        f"{_Cell(m['whole_all'])} | "
-        f"{m['objective']:.4f} ({m['objective_all']:.4f}) |"
-    )
+            scenario = LoadScenario(task, robot=robot)
+            problem = MakeAttemptProblem(scenario)
+            m = Measure(problem, args.runs, modules, args.refine_all)
+            whole, single, result = m["this"]
+            target = TARGET_MS[CollisionShapes(problem.planning_scene)]
+            met = "met" if 1000 * np.median(whole) <= target else "not met"
+            cells = [
+                problem.planning_scene.robot.config.name,
+                task,
+                "moves" if scenario.base_free else "fixed",
+                str(result.seeds_tried),
+                _Cell(whole),
+                f"{target:.0f} ({met})",
+            ]
+            if len(names) > 1:
+                ref = m[names[1]]
+                cells += [
+                    _Cell(ref[0]),
+                    f"{np.median(whole) / np.median(ref[0]):.2f}",
+                ]
+            cells += [_Cell(single)]
+            if args.refine_all:
+                cells += [_Cell(m["this all"][0])]
+            cells += [f"{result.objective:.4f}"]
+            if len(names) > 1:
+                cells += [f"{m[names[1]][2].objective:.4f}"]
+            print("| " + " | ".join(cells) + " |", flush=True)
 
 
 if __name__ == "__main__":

@@ -125,6 +125,9 @@ class AttemptOptions:
     # Seeded random null-space directions among the stage-1 starts, besides
     # the reward's and q_d's (see _Starts).
     stage1_random_starts: int = 2
+    # Stop stage 1 at the first ξ_T that two starts reach (within 1 mm or
+    # mrad); False solves every start and keeps the best ξ_T that two reach.
+    stage1_stop_on_agreement: bool = True
     # "snopt" or "ipopt".
     solver: str = "snopt"
     # Major iteration limit of each solve.
@@ -362,13 +365,19 @@ class _Kinematics:
     def Points(self, q, xi_0, names, *, jacobians=True):
         """Returns {b: (p_WB, J)}; J is ∂p_WB/∂q (3 × n)."""
         out = {}
+        # Two configurations at most: q, and q with the base held at ξ_0's
+        # (fixed_base_fk). The plant caches its kinematics until the
+        # positions change, so the points of one share one SetPositions.
+        q_held = None
+        if self._fixed_base_fk:
+            q_held = np.array(q, dtype=float)
+            q_held[self.base_indices] = xi_0[self.base_indices]
+        current = None
         for b in names:
-            qb = q
             held = self._fixed_base_fk and b != "base"
-            if held:
-                qb = q.copy()
-                qb[self.base_indices] = xi_0[self.base_indices]
-            self._plant.SetPositions(self._context, qb)
+            if held is not current:
+                self._plant.SetPositions(self._context, q_held if held else q)
+                current = held
             frame = self._frames[b]
             p = frame.CalcPoseInWorld(self._context).translation()
             J = None
@@ -482,6 +491,8 @@ class _Context:
     free: np.ndarray
     lower: np.ndarray
     upper: np.ndarray
+    # The solver and its options, made once per call.
+    solver: tuple
 
 
 def _MakeContext(problem, options) -> _Context:
@@ -489,6 +500,7 @@ def _MakeContext(problem, options) -> _Context:
     plant = ps.plant
     free = ps.robot.FreeMask(base=problem.base_free)
     diagram_context = ps.diagram.CreateDefaultContext()
+    solver = _Solver(options.solver)
     return _Context(
         problem=problem,
         options=options,
@@ -499,6 +511,7 @@ def _MakeContext(problem, options) -> _Context:
         free=free,
         lower=plant.GetPositionLowerLimits(),
         upper=plant.GetPositionUpperLimits(),
+        solver=(solver, _SolverOptions(solver, options)),
     )
 
 
@@ -759,10 +772,11 @@ def _AddKnotConstraints(ctx: _Context, prog, q, label, R_WT0=None):
     ).evaluator().set_description(f"collision-free, {label}")
 
 
-def _Solve(ctx: _Context, prog):
-    solver = _Solver(ctx.options.solver)
+def _Solve(ctx: _Context, prog, initial_guess=None):
+    """Solves prog from ``initial_guess`` (None: the program's own)."""
+    solver, solver_options = ctx.solver
     start = time.perf_counter()
-    result = solver.Solve(prog, None, _SolverOptions(solver, ctx.options))
+    result = solver.Solve(prog, initial_guess, solver_options)
     return result, time.perf_counter() - start, solver.solver_id().name()
 
 
@@ -843,10 +857,11 @@ def _Failure(prog, result, elapsed, stage):
     )
 
 
-def _SolveFinalKnot(ctx: _Context, cost, xi_0, guess, lower, upper):
-    """Stage 1 from one start: ξ_T alone. A straight line from ξ_0 to ξ_T
-    in T equal steps has smoothness ||ξ_T − ξ_0||²/(λT), so ξ_T minimizes
-    c(ξ_T) plus that, subject to the knot constraints."""
+def _FinalKnotProgram(ctx: _Context, cost, xi_0, lower, upper):
+    """Stage 1's program: ξ_T alone. A straight line from ξ_0 to ξ_T in T
+    equal steps has smoothness ||ξ_T − ξ_0||²/(λT), so ξ_T minimizes
+    c(ξ_T) plus that, subject to the knot constraints. One program serves
+    every start (only the initial guess differs)."""
     o = ctx.options
     prog = MathematicalProgram()
     q = prog.NewContinuousVariables(len(xi_0), "xi_T")
@@ -860,8 +875,7 @@ def _SolveFinalKnot(ctx: _Context, cost, xi_0, guess, lower, upper):
         f"similarity c_{o.cost} with d_{o.distance}"
     )
     _AddKnotConstraints(ctx, prog, q, "final knot", _ToolRotation(ctx, xi_0))
-    prog.SetInitialGuess(q, np.clip(guess, lower, upper))
-    return prog, q, *_Solve(ctx, prog)
+    return prog, q
 
 
 @dc.dataclass
@@ -890,24 +904,34 @@ _TIE = 1e-7
 _SAME = 1e-3
 
 
+def _Same(a, b) -> bool:
+    return bool(np.max(np.abs(a - b)) <= _SAME)
+
+
 def _SolveStage1(ctx: _Context, source, xi_0, q_d):
-    """Stage 1 from every start (_Starts). Returns the _Stage1 of the
-    lowest objective among the ξ_T that at least two starts reach (within
-    ``_SAME``), or of the lowest one if no two agree; or a failure dict
-    (the first start's reason). An optimum that a single start finds is
-    one a rounding-sized change of that start can miss: the reward start
-    of c_b with d_dot on push_sideways found a 1 % better ξ_T that a
-    1e-9 rad change of the start did not."""
+    """Stage 1 from the starts of _Starts, in order, until two of them
+    reach the same ξ_T (within ``_SAME``; with
+    ``stage1_stop_on_agreement`` False, from every start). Returns the
+    _Stage1 of the lowest objective among the ξ_T that at least two starts
+    reach, or of the lowest one if no two agree; or a failure dict (the
+    first start's reason). An optimum that a single start finds is one a
+    rounding-sized change of that start can miss: the reward start of c_b
+    with d_dot on push_sideways found a 1 % better ξ_T that a 1e-9 rad
+    change of the start did not. Stopping at the first agreement solves
+    two starts instead of four on most candidates; the ξ_T it keeps is
+    as robust (two starts reach it) but may be a worse optimum than a
+    pair of later starts would reach."""
     o = ctx.options
     cost = _SimilarityCost(
         ctx.kinematics, o, xi_0, q_d, ctx.problem.x_f, ctx.problem.x_d
     )
     lower, upper = _Bounds(ctx, xi_0)
     R_WT0 = _ToolRotation(ctx, xi_0)
+    prog, q = _FinalKnotProgram(ctx, cost, xi_0, lower, upper)
     ends, failure, elapsed = [], None, 0.0
     for start, guess in _Starts(ctx, cost, xi_0, q_d):
-        prog, q, result, seconds, _ = _SolveFinalKnot(
-            ctx, cost, xi_0, guess, lower, upper
+        result, seconds, _ = _Solve(
+            ctx, prog, initial_guess=np.clip(guess, lower, upper)
         )
         elapsed += seconds
         xi_T = result.GetSolution(q)
@@ -922,17 +946,18 @@ def _SolveStage1(ctx: _Context, source, xi_0, q_d):
             + float(np.sum((xi_T - xi_0) ** 2)) / (o.lam * o.num_steps)
         )
         ends.append((start, xi_T, objective))
+        # The first pair that agrees is the only one: stop there.
+        if o.stage1_stop_on_agreement and any(
+            _Same(e[1], xi_T) for e in ends[:-1]
+        ):
+            break
     if not ends:
         failure = failure or dict(
             success=False, status="final knot: no start", time=elapsed
         )
         failure["time"] = elapsed
         return failure
-    agreed = [
-        e
-        for e in ends
-        if sum(np.max(np.abs(e[1] - f[1])) <= _SAME for f in ends) >= 2
-    ]
+    agreed = [e for e in ends if sum(_Same(e[1], f[1]) for f in ends) >= 2]
     best = None
     for start, xi_T, objective in agreed or ends:
         if best is None or objective < best[2] - _TIE:
