@@ -259,9 +259,7 @@ def test_compare_plans_the_kinematics_asked_for(tmp_path, capsys):
     )
     lines = (tmp_path / "comparison.csv").read_text().splitlines()
     column = lines[0].split(",").index("kinematics")
-    assert [line.split(",")[column] for line in lines[1:]] == [
-        "fixed_base"
-    ] * 9
+    assert [line.split(",")[column] for line in lines[1:]] == ["fixed_base"] * 9
     md = (tmp_path / "comparison.md").read_text()
     assert "fixed base (paper) kinematics" in md and "full:" not in md
     with pytest.raises(SystemExit) as error:
