@@ -19,6 +19,7 @@ seconds with a moving base.
 import argparse
 import dataclasses as dc
 import importlib.util
+import os
 import subprocess
 import sys
 import tempfile
@@ -153,7 +154,8 @@ def main():
     print(
         f"PlanAttempt, defaults (T = {options.num_steps}, "
         f"{options.num_seeds} seeds + q_f, collision constraints on), "
-        f"{args.runs} runs; ms: median p95 (min–max)\n"
+        f"{args.runs} runs; ms: median p95 (min–max); load average "
+        f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs at the start\n"
     )
     names = list(modules)
     header = ["robot", "task", "base", "candidates", "whole call", "target"]
