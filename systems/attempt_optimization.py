@@ -21,7 +21,8 @@ configurations the caller supplies) and ξ_1 … ξ_T are optimized for it.
 Each candidate is solved in two stages: stage 1 optimizes the final knot
 ξ_T alone, with the smoothness of the straight line ξ_0 → ξ_T, from
 several starts that break the symmetry at ξ_T = ξ_0 (a stationary point of
-d_proj: see _Starts) and keeps the best; stage 2 optimizes the whole
+d_proj: see _Starts), in order, until two reach the same ξ_T (see
+_SolveStage1); stage 2 optimizes the whole
 trajectory from that straight line. Candidates are
 ranked by their stage-1 objective, a lower bound of their full objective
 for that ξ_T, and the first one whose trajectory solves wins
