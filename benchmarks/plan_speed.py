@@ -164,7 +164,9 @@ def main():
     header += ["single solve"]
     if args.refine_all:
         header += ["refine all: whole call"]
-    header += ["objective"] + ([f"objective ({names[1]})"] * (len(names) > 1))
+    header += ["objective"]
+    if len(names) > 1:
+        header += [f"objective ({names[1]})"]
     print("| " + " | ".join(header) + " |")
     print("|" + "---|" * len(header))
     for robot in args.robot:
