@@ -63,9 +63,16 @@ MODULES = {
     "similarity": ["tests/test_similarity.py"],
     "timing": ["tests/test_timing.py"],
     "lock": ["tests/test_lock.py"],
-    # The Systems around two of them.
-    "stuck_object_detector": ["tests/test_stuck_object_detector.py"],
-    "task_sequencer": ["tests/test_task_sequencer.py"],
+    # The Systems around two of them, with the tests written for their
+    # survivors (named by the behaviour they pin).
+    "stuck_object_detector": [
+        "tests/test_stuck_object_detector.py",
+        "tests/integration/test_detector_observation_and_timing.py",
+    ],
+    "task_sequencer": [
+        "tests/test_task_sequencer.py",
+        "tests/integration/test_sequencer_commands_and_timing.py",
+    ],
 }
 
 # Operators not run. Each turns arithmetic on floats and arrays into a
@@ -660,10 +667,8 @@ def _CommittedTests(tests: list[str]) -> set[str] | None:
 
 
 def TestsOf(module: str) -> list[str]:
-    """MODULES[module], and tests/test_mutation_<module>.py if there is
-    one (tests written for the survivors of a System module)."""
-    extra = f"tests/test_mutation_{module}.py"
-    return MODULES[module] + ([extra] if (_ROOT / extra).exists() else [])
+    """MODULES[module]: the tests that run against the module's mutants."""
+    return MODULES[module]
 
 
 def _TestName(nodeid: str) -> str:

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-EXAMPLE = Path(__file__).resolve().parent.parent / "tutorials" / "drawer"
+EXAMPLE = Path(__file__).resolve().parents[2] / "tutorials" / "drawer"
 
 
 def _Cli(*args, cwd):

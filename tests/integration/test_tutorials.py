@@ -11,7 +11,7 @@ from nbclient import NotebookClient
 from incapability.diagrams.reaction import MakeReactionDiagram
 from incapability.models.scenario import LoadScenario
 
-FOLDER = Path(__file__).parents[1] / "tutorials"
+FOLDER = Path(__file__).parents[2] / "tutorials"
 TUTORIALS = sorted(FOLDER.glob("*.ipynb"))
 # Tutorial 01 shows this drawing where Graphviz's `dot` is not installed.
 SHIPPED_DIAGRAM = FOLDER / "images" / "diagram_reaction_lift.svg"

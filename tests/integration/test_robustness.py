@@ -28,7 +28,7 @@ from incapability.systems.attempt_optimization import (
 )
 
 LIFT = open(
-    os.path.join(os.path.dirname(__file__), "..", "models", "tasks.yaml")
+    os.path.join(os.path.dirname(__file__), "..", "..", "models", "tasks.yaml")
 ).read()
 
 
@@ -319,8 +319,8 @@ def test_ctrl_c_during_simulate_exits_cleanly(tmp_path):
         text=True,
     )  # fmt: skip
     # Interrupt once the simulation has started (the recording says so),
-    # not while Python is still importing (tests/test_signals.py covers
-    # that moment).
+    # not while Python is still importing (tests/integration/test_signals.py
+    # covers that moment).
     try:
         first = process.stderr.readline()
         assert "recording" in first, first
