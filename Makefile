@@ -19,8 +19,10 @@ demo: $(VENV)/.installed
 	@echo "Open $(OUT)/lift.html in a browser (works offline): the robot"
 	@echo "grasps the cup, cannot lift it, and lifts its elbow three times."
 
+# Two workers (pytest-xdist); tests of one xdist_group share a worker and
+# its session fixtures (tests/conftest.py).
 test: $(VENV)/.installed
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n 2 --dist loadgroup
 
 lint: $(VENV)/.installed
 	$(BIN)/ruff check systems models diagrams tests benchmarks

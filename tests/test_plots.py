@@ -6,21 +6,23 @@ import json
 import matplotlib.image
 import numpy as np
 import pytest
+from reaction_runs import DEFAULT_RUNS
 
 import incapability.diagrams.outputs.plots as mut
-from incapability.diagrams.outputs.reaction_log import (
-    LoadLog,
-    ReactionRunToJson,
-)
+from incapability.diagrams.outputs.reaction_log import LoadLog
 from incapability.diagrams.outputs.vocabulary import Rgb, ShortPhaseText
-from incapability.diagrams.reaction_run import RunReaction
+from incapability.diagrams.reaction import ReactionOptions
 from incapability.models.scenario import LoadScenario
+
+# pull_down's default run, which test_reaction.py reads too.
+pytestmark = pytest.mark.xdist_group(DEFAULT_RUNS)
 
 
 @pytest.fixture(scope="module")
-def log():
-    scenario = LoadScenario("pull_down")
-    return ReactionRunToJson(RunReaction(scenario))
+def log(reaction_runs):
+    return reaction_runs.Log(
+        LoadScenario("pull_down"), options=ReactionOptions()
+    )
 
 
 def _Image(png: bytes, path):

@@ -5,6 +5,7 @@ import logging
 import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
+from reaction_runs import DEFAULT_RUNS, RUNS
 
 import incapability.diagrams.reaction as mut
 from incapability.diagrams.outputs.reaction_log import ReactionRunToJson
@@ -24,19 +25,21 @@ EXPECTED_PHASES = [
     "hold",
 ]  # fmt: skip
 
-_RUNS = {}
+# The tests that read the default runs of the five tasks, which the
+# study's stimuli and the plots read too (tests/reaction_runs.py).
+default_runs = pytest.mark.xdist_group(DEFAULT_RUNS)
 
 
 def Run(task, capable=False, robot=None, **kwargs):
-    """Simulates once per (task, capable, robot, kwargs), keeps the log."""
-    key = (task, capable, robot, repr(sorted(kwargs.items())))
-    if key not in _RUNS:
-        scenario = LoadScenario(task, robot=robot)
-        options = kwargs.pop("options", None) or mut.ReactionOptions()
-        _RUNS[key] = ReactionRunToJson(
-            RunReaction(scenario, capable=capable, options=options, **kwargs)
-        )
-    return _RUNS[key]
+    """The log of one run, simulated once per session (and per distinct
+    task, variant, robot and keywords)."""
+    options = kwargs.pop("options", None) or mut.ReactionOptions()
+    return RUNS.Log(
+        LoadScenario(task, robot=robot),
+        capable=capable,
+        options=options,
+        **kwargs,
+    )
 
 
 def _Phase(log, name):
@@ -94,6 +97,7 @@ def test_the_default_context_is_the_experiments_start():
     )
 
 
+@default_runs
 @pytest.mark.slow
 @pytest.mark.parametrize("task", TASKS)
 def test_a_plain_simulator_runs_the_same_experiment(task):
@@ -112,6 +116,7 @@ def test_a_plain_simulator_runs_the_same_experiment(task):
     )
 
 
+@default_runs
 @pytest.mark.slow
 @pytest.mark.parametrize("task", ["lift", "pull", "pull_down"])
 def test_the_grasp_holds_by_contact(task):
@@ -122,6 +127,7 @@ def test_the_grasp_holds_by_contact(task):
     assert log["max_object_displacement_attempt"] <= 0.005
 
 
+@default_runs
 @pytest.mark.slow
 @pytest.mark.parametrize("task", TASKS)
 def test_incapable_task_expresses_incapability(task):
@@ -149,6 +155,7 @@ def test_incapable_task_expresses_incapability(task):
         assert ratio == pytest.approx(2.0, rel=0.15)
 
 
+@default_runs
 @pytest.mark.slow
 @pytest.mark.parametrize("task", TASKS)
 def test_body_points_move_along_the_desired_motion(task):
@@ -177,6 +184,7 @@ def test_body_points_move_along_the_desired_motion(task):
     assert max(np.linalg.norm(m) for m in moves) >= 0.05
 
 
+@default_runs
 @pytest.mark.slow
 @pytest.mark.parametrize("task", TASKS)
 def test_capable_task_succeeds_without_detection(task):
@@ -334,6 +342,7 @@ def test_another_robot_on_every_task(robot, task):
     _ExpressesAndSucceeds(robot, task)
 
 
+@default_runs
 def test_a_run_cut_short_says_so():
     """A reaction that reaches max_duration before it is done is marked
     unfinished (the command line warns), a complete one finished."""

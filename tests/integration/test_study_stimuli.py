@@ -10,12 +10,13 @@ import json
 import av
 import numpy as np
 import pytest
+from reaction_runs import DEFAULT_RUNS
 from study_browser import LaunchOrSkip
 
+import incapability.diagrams.studies.materials as materials
 from incapability.diagrams.outputs.video import RenderRunVideo
 from incapability.diagrams.studies.analysis import AnalyzeResponses
 from incapability.diagrams.studies.fill import FillQuestionnaire
-from incapability.diagrams.studies.materials import MakeStudyMaterials
 from incapability.diagrams.studies.participant import (
     MARKER_RGB,
     MarkerPixels,
@@ -61,15 +62,26 @@ def AidPixels(frames) -> dict:
     return out
 
 
+# The expressive runs are the five tasks' default runs, which
+# test_reaction.py reads too.
+pytestmark = pytest.mark.xdist_group(DEFAULT_RUNS)
+
+
 @pytest.fixture(scope="module")
-def stimuli(tmp_path_factory):
+def stimuli(tmp_path_factory, reaction_runs):
     """`study make`'s default stimuli of the five tasks, and the same runs
-    rendered with the aids on (from the logs: the same motion)."""
+    rendered with the aids on (from the logs: the same motion).
+
+    `study make` simulates through the session's reaction runs: its code
+    runs whole, and a run the session already has (the expressive default
+    runs of test_reaction.py) is not simulated again."""
     out = tmp_path_factory.mktemp("study")
     tasks = BuiltinTaskNames()
-    MakeStudyMaterials(
-        tasks=tasks, conditions=CONDITIONS, out=out, fps=FPS, size=SIZE
-    )
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(materials, "RunReaction", reaction_runs.Run)
+        materials.MakeStudyMaterials(
+            tasks=tasks, conditions=CONDITIONS, out=out, fps=FPS, size=SIZE
+        )
     videos = {}
     for task in tasks:
         scenario = LoadScenario(task)
