@@ -20,9 +20,11 @@ demo: $(VENV)/.installed
 	@echo "grasps the cup, cannot lift it, and lifts its elbow three times."
 
 # Two workers (pytest-xdist); tests of one xdist_group share a worker and
-# its session fixtures (tests/conftest.py).
+# its session fixtures (tests/conftest.py). PYTEST_FLAGS adds options
+# (`make test PYTEST_FLAGS=--durations=20`).
+PYTEST_FLAGS ?=
 test: $(VENV)/.installed
-	$(BIN)/python -m pytest -q -n 2 --dist loadgroup
+	$(BIN)/python -m pytest -q -n 2 --dist loadgroup $(PYTEST_FLAGS)
 
 lint: $(VENV)/.installed
 	$(BIN)/ruff check systems models diagrams tests benchmarks
