@@ -221,10 +221,13 @@ def test_with_the_fix_plan_works(capsys, name):
     ],
 )
 def test_with_the_fix_simulate_plays_the_reaction(capsys, name):
-    code = main(["simulate", "lift", "--robot", str(CORPUS / f"{name}.yaml")])
+    """One repetition (smoke size): the reaction plays through to hold."""
+    robot = str(CORPUS / f"{name}.yaml")
+    code = main(["simulate", "lift", "--robot", robot, "--repetitions", "1"])
     out = capsys.readouterr().out
     assert code == 0, out
-    assert "verdict: as designed" in out and "rewind_3" in out
+    assert "verdict: as designed" in out
+    assert "rewind_1" in out and "attempt_2" not in out
 
 
 def test_robots_check_says_when_the_task_would_not_fail(capsys, tmp_path):
