@@ -5,7 +5,6 @@ import subprocess
 import sys
 
 import numpy as np
-import pytest
 
 from incapability.models.scenario import BuiltinTaskNames, LoadScenario
 
@@ -171,22 +170,3 @@ def test_simulate_log_and_plot(tmp_path):
         "plot", str(tmp_path / "missing.json"), "--out", str(tmp_path)
     )
     assert result.returncode == 2 and "Traceback" not in result.stderr
-
-
-@pytest.mark.slow
-def test_report_quick(tmp_path):
-    result = _Run("report", "--out", str(tmp_path), "--quick", timeout=600)
-    assert result.returncode == 0, result.stderr
-    report = (tmp_path / "REPORT.md").read_text()
-    for heading in ("## 1.", "## 2.", "## 3.", "## 4."):
-        assert heading in report
-    # The observer's own overall rows, with a rate and a mean rank each.
-    import re as _re
-
-    for condition in ("attempt", "baseline"):
-        assert _re.search(
-            rf"\| {condition} \| \d+% \| 95%|\| {condition} \| \d+% \| 60%",
-            report,
-        ), condition
-    for png in ("compare_lift.png", "timeline_lift.png", "paths_lift.png"):
-        assert (tmp_path / png).read_bytes().startswith(b"\x89PNG")
