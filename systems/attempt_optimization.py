@@ -66,6 +66,7 @@ from pydrake.solvers import (
 )
 
 from incapability.models import InputError
+from incapability.systems.collision_pairs import FilterPairs, SelectPairs
 from incapability.systems.kinematics import IkProblem, SolveIk
 from incapability.systems.similarity import DISTANCES, Distance
 
@@ -114,6 +115,11 @@ class AttemptOptions:
     orientation_tolerance: float | None = 0.1
     # Minimum signed distance between unfiltered geometries, m.
     min_distance: float = 0.005
+    # Constrain only the geometry pairs that can come within the collision
+    # constraint's influence distance over the attempt's joint bounds
+    # (_PairSpreads, systems/collision_pairs.py); False: every pair. The
+    # pairs left out contribute nothing to the constraint either way.
+    restrict_collision_pairs: bool = True
     # How far the base may turn from ξ_0, rad.
     max_base_yaw: float = 0.35
     # How far the base may travel from ξ_0 along x and along y, m.
@@ -485,9 +491,12 @@ class _Context:
     problem: AttemptProblem
     options: AttemptOptions
     plant: object
-    # Scratch context of the planning diagram (for the geometry queries).
+    # Scratch context of the planning diagram for the knot constraints
+    # (its collision filters exclude the pairs that cannot touch).
     diagram_context: object
     plant_context: object
+    # Scratch context for IK (every unfiltered pair).
+    ik_context: object
     kinematics: _Kinematics
     free: np.ndarray
     lower: np.ndarray
@@ -502,18 +511,83 @@ def _MakeContext(problem, options) -> _Context:
     free = ps.robot.FreeMask(base=problem.base_free)
     diagram_context = ps.diagram.CreateDefaultContext()
     solver = _Solver(options.solver)
-    return _Context(
+    ctx = _Context(
         problem=problem,
         options=options,
         plant=plant,
         diagram_context=diagram_context,
         plant_context=plant.GetMyMutableContextFromRoot(diagram_context),
+        ik_context=ps.diagram.CreateDefaultContext(),
         kinematics=_Kinematics(ps.robot, options.fixed_base_fk),
         free=free,
         lower=plant.GetPositionLowerLimits(),
         upper=plant.GetPositionUpperLimits(),
         solver=(solver, _SolverOptions(solver, options)),
     )
+    if options.restrict_collision_pairs:
+        q_ref, spreads = _PairSpreads(ctx)
+        selection = SelectPairs(
+            plant=plant,
+            plant_context=ctx.plant_context,
+            q_ref=q_ref,
+            spreads=spreads,
+            influence_distance=options.min_distance + _INFLUENCE_OFFSET,
+        )
+        FilterPairs(
+            ps.scene_graph,
+            ps.scene_graph.GetMyMutableContextFromRoot(diagram_context),
+            selection.dropped,
+        )
+        log.debug(
+            "collision pairs: %d kept, %d cannot touch",
+            len(selection.kept),
+            len(selection.dropped),
+        )
+    return ctx
+
+
+# The collision constraint's influence distance is min_distance plus this.
+_INFLUENCE_OFFSET = 0.05
+
+
+def _PairSpreads(ctx: _Context):
+    """(q_ref, spreads): every configuration the attempt's knots can take
+    lies within spreads[i] of q_ref[i] in position i, where q_ref is the
+    reference as _Candidates clips it. ξ_0 is an IK solution from q_ref
+    or a supplied configuration with the arm moved (the other joints
+    stay), and the knots stay within _Bounds of ξ_0: a free joint within
+    its limits (a continuous one anywhere: inf), the base within
+    max_base_travel and max_base_yaw of ξ_0's; the others at ξ_0."""
+    problem, o = ctx.problem, ctx.options
+    robot = problem.planning_scene.robot
+    q_ref = robot.FollowMimics(
+        np.clip(np.asarray(problem.q_reference, float), ctx.lower, ctx.upper)
+    )
+    supplied = [
+        robot.FollowMimics(
+            np.clip(np.asarray(q, dtype=float), ctx.lower, ctx.upper)
+        )
+        for q in problem.initial_configurations
+    ]
+    # Where the joints that IK does not move can be at ξ_0.
+    spreads = np.zeros(len(q_ref))
+    for q in supplied:
+        spreads = np.maximum(spreads, np.abs(q - q_ref))
+    arm = ctx.free.copy()
+    base = list(ctx.kinematics.base_indices)
+    arm[base] = False
+    spreads[arm] = np.maximum(
+        ctx.upper[arm] - q_ref[arm], q_ref[arm] - ctx.lower[arm]
+    )
+    if len(base) == 3 and ctx.free[base[2]]:
+        reach = (o.max_base_travel, o.max_base_travel, o.max_base_yaw)
+        for i, r in zip(base, reach):
+            spreads[i] += r
+    elif any(ctx.free[i] for i in base):
+        for i in base:
+            if ctx.free[i]:
+                spreads[i] = np.inf
+    return q_ref, spreads
 
 
 def _ToolDrift(ctx: _Context, q, x_f) -> float:
@@ -542,7 +616,7 @@ def _Candidates(ctx: _Context):
     def Ik(q_nominal, seed, R_WT):
         return SolveIk(
             problem.planning_scene,
-            ctx.diagram_context,
+            ctx.ik_context,
             IkProblem(
                 p_WT=x_f,
                 q_nominal=q_nominal,
@@ -599,7 +673,7 @@ def _GoalConfiguration(ctx: _Context, xi_0):
     """q_d = argmin ||q − ξ_0||² s.t. φ_ee(q) = x_d (paper Eq. 2)."""
     return SolveIk(
         ctx.problem.planning_scene,
-        ctx.diagram_context,
+        ctx.ik_context,
         IkProblem(
             p_WT=np.asarray(ctx.problem.x_d, dtype=float),
             q_nominal=xi_0,
@@ -767,7 +841,7 @@ def _AddKnotConstraints(ctx: _Context, prog, q, label, R_WT0=None):
     ).evaluator().set_description(f"tool at x_f, {label}")
     prog.AddConstraint(
         MinimumDistanceLowerBoundConstraint(
-            plant, o.min_distance, ctx.plant_context, None, 0.05
+            plant, o.min_distance, ctx.plant_context, None, _INFLUENCE_OFFSET
         ),
         q,
     ).evaluator().set_description(f"collision-free, {label}")
