@@ -115,11 +115,15 @@ class AttemptOptions:
     orientation_tolerance: float | None = 0.1
     # Minimum signed distance between unfiltered geometries, m.
     min_distance: float = 0.005
-    # Constrain only the geometry pairs that can come within the collision
-    # constraint's influence distance over the attempt's joint bounds
-    # (_PairSpreads, systems/collision_pairs.py); False: every pair. The
-    # pairs left out contribute nothing to the constraint either way.
-    restrict_collision_pairs: bool = True
+    # Filter, for the knot constraints, the geometry pairs that cannot come
+    # within the collision constraint's influence distance over the
+    # attempt's joint bounds (_PairSpreads, systems/collision_pairs.py).
+    # The pairs left out contribute nothing to the constraint either way,
+    # so the plan is the same; off by default: Drake's broadphase already
+    # skips pairs beyond the influence distance, and the selection (one
+    # distance query per candidate pair) cost more than it saved
+    # (README, "Speed").
+    restrict_collision_pairs: bool = False
     # How far the base may turn from ξ_0, rad.
     max_base_yaw: float = 0.35
     # How far the base may travel from ξ_0 along x and along y, m.

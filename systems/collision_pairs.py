@@ -93,17 +93,14 @@ def GeometryRadius(inspector, geometry_id) -> float:
     return np.inf
 
 
-def _Chain(plant, body):
-    """The joints from the world down to ``body``, root first."""
+def _Chain(plant, body, joint_of):
+    """The joints from the world down to ``body``, root first; None for a
+    body with no joint to its parent (Drake's implicit floating joint).
+    ``joint_of`` maps a child body's index to its joint."""
     chain = []
-    joint_of = {
-        plant.get_joint(j).child_body().index(): plant.get_joint(j)
-        for j in plant.GetJointIndices()
-    }
     while body.index() != plant.world_body().index():
         joint = joint_of.get(body.index())
         if joint is None:
-            # A free body without a joint: Drake's implicit floating joint.
             return None
         chain.append(joint)
         body = joint.parent_body()
@@ -184,19 +181,22 @@ def SelectPairs(
     query = plant.get_geometry_query_input_port().Eval(plant_context)
     inspector = query.inspector()
     spreads = np.asarray(spreads, dtype=float)
-    moves, bodies = {}, {}
+    moves = {}
+    joint_of = {
+        plant.get_joint(j).child_body().index(): plant.get_joint(j)
+        for j in plant.GetJointIndices()
+    }
 
     def Moves(g):
         if g not in moves:
             body = plant.GetBodyFromFrameId(inspector.GetFrameId(g))
-            chain = _Chain(plant, body)
+            chain = _Chain(plant, body, joint_of)
             if chain is None:
                 moves[g] = None
             else:
                 moves[g] = _Moves(
                     chain, GeometryRadius(inspector, g), spreads
                 )
-            bodies[g] = body
         return moves[g]
 
     kept, dropped, margins = [], [], {}
