@@ -585,7 +585,7 @@ def _PairSpreads(ctx: _Context):
     )
     if len(base) == 3 and ctx.free[base[2]]:
         reach = (o.max_base_travel, o.max_base_travel, o.max_base_yaw)
-        for i, r in zip(base, reach):
+        for i, r in zip(base, reach, strict=True):
             spreads[i] += r
     elif any(ctx.free[i] for i in base):
         for i in base:

@@ -113,7 +113,10 @@ def _Travel(joint) -> float:
         return 0.0
     if isinstance(joint, PrismaticJoint):
         return float(
-            max(abs(joint.position_lower_limit()), abs(joint.position_upper_limit()))
+            max(
+                abs(joint.position_lower_limit()),
+                abs(joint.position_upper_limit()),
+            )
         )
     return np.inf
 
@@ -194,9 +197,7 @@ def SelectPairs(
             if chain is None:
                 moves[g] = None
             else:
-                moves[g] = _Moves(
-                    chain, GeometryRadius(inspector, g), spreads
-                )
+                moves[g] = _Moves(chain, GeometryRadius(inspector, g), spreads)
         return moves[g]
 
     kept, dropped, margins = [], [], {}

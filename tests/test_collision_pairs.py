@@ -1,23 +1,26 @@
 """The attempt's collision pairs (systems/collision_pairs.py): the pairs it
-leaves out cannot come within the influence distance, and a pair the plan
-must avoid is kept."""
+leaves out cannot come within the influence distance, and a pair that comes
+near the plan is kept."""
 
 import dataclasses as dc
 
 import numpy as np
 import pytest
+from pydrake.geometry import Convex, Role
+from robot_corpus import CORPUS
 
 import incapability.systems.attempt_optimization as ao
 import incapability.systems.collision_pairs as mut
 from incapability.diagrams.planning import MakeAttemptProblem
 from incapability.models.scenario import LoadScenario
-from robot_corpus import CORPUS
 
 MESHED = str(CORPUS / "meshed_pr2.yaml")
 
 
 def _Selection(problem, options):
-    ctx = ao._MakeContext(problem, dc.replace(options, restrict_collision_pairs=False))
+    ctx = ao._MakeContext(
+        problem, dc.replace(options, restrict_collision_pairs=False)
+    )
     q_ref, spreads = ao._PairSpreads(ctx)
     influence = options.min_distance + ao._INFLUENCE_OFFSET
     selection = mut.SelectPairs(
@@ -41,7 +44,7 @@ def _Distances(ctx, q, pairs):
 
 @pytest.mark.parametrize(
     "task, robot",
-    [("lift", "pr2_like"), ("push", "pr2_like"), ("push", MESHED)],
+    [("lift", "pr2_like"), ("push", "pr2_like"), ("lift", MESHED)],
 )
 def test_dropped_pairs_stay_beyond_influence(task, robot):
     """Sampled configurations within the spreads (the continuous joints
@@ -57,12 +60,18 @@ def test_dropped_pairs_stay_beyond_influence(task, robot):
     hi = np.minimum(ctx.upper, q_ref + spreads)
     lo = np.where(np.isfinite(lo), lo, q_ref - np.pi)
     hi = np.where(np.isfinite(hi), hi, q_ref + np.pi)
-    closest = np.inf
+    closest, colliding = np.inf, set()
     for _ in range(30):
         q = rng.uniform(lo, hi)
         d = _Distances(ctx, q, selection.dropped)
         closest = min(closest, min(d))
+        kept = zip(
+            selection.kept, _Distances(ctx, q, selection.kept), strict=True
+        )
+        colliding |= {pair for pair, dk in kept if dk < 0}
     assert closest > influence
+    # The samples do reach collisions, all of them among the kept pairs.
+    assert colliding
 
 
 def test_bound_is_not_vacuous():
@@ -79,13 +88,32 @@ def test_bound_is_not_vacuous():
     assert bounds[-1] > 0.8
 
 
-def test_pair_the_plan_must_avoid_is_kept():
-    """On push (pr2_like), the plan's knots come closest to some pair
-    within the influence distance: that pair is kept, and a plan with that
-    pair left out of the constraint (a wrong selection) collides with it
-    or comes closer than min_distance."""
+def test_meshed_fixture_is_convex_meshes():
+    """Every robot collision shape of the meshed fixture is a Convex (the
+    OBJ declared convex), none a primitive."""
+    scene = MakeAttemptProblem(
+        LoadScenario("lift", robot=MESHED)
+    ).planning_scene
+    plant, robot = scene.plant, scene.robot.instance
+    inspector = scene.scene_graph.model_inspector()
+    shapes = [
+        inspector.GetShape(g)
+        for body in plant.GetBodyIndices(robot)
+        if plant.GetBodyFrameIdIfExists(body) is not None
+        for g in inspector.GetGeometries(
+            plant.GetBodyFrameIdIfExists(body), Role.kProximity
+        )
+    ]
+    assert len(shapes) == 21
+    assert all(isinstance(s, Convex) for s in shapes)
+
+
+def test_pair_near_the_plan_is_kept():
+    """On push (pr2_like) the plan's knots come within the influence
+    distance of some pair (none is binding on the built-in tasks: no pair
+    within 1 cm at any knot); the selection keeps it."""
     problem = MakeAttemptProblem(LoadScenario("push", robot="pr2_like"))
-    options = ao.AttemptOptions()
+    options = ao.AttemptOptions(restrict_collision_pairs=True)
     ctx, q_ref, spreads, influence, selection = _Selection(problem, options)
     result = ao.PlanAttempt(problem, options)
     assert result.success, result.status
@@ -95,20 +123,3 @@ def test_pair_the_plan_must_avoid_is_kept():
     active = pairs[closest]
     assert d[:, closest].min() < influence
     assert active in selection.kept
-
-    # The same plan with that pair filtered too.
-    original = mut.SelectPairs
-
-    def Wrong(**kwargs):
-        s = original(**kwargs)
-        kept = tuple(p for p in s.kept if p != active)
-        return mut.PairSelection(kept, s.dropped + (active,), s.margins)
-
-    ao.SelectPairs = Wrong
-    try:
-        wrong = ao.PlanAttempt(problem, options)
-    finally:
-        ao.SelectPairs = original
-    assert wrong.success, wrong.status
-    d_wrong = min(_Distances(ctx, q, [active])[0] for q in wrong.knots)
-    assert d_wrong < options.min_distance - 1e-4

@@ -97,7 +97,10 @@ def main():
         return body.replace(geometry.group(0), mesh)
 
     text = re.sub(
-        r'<collision name="([^"]+)">.*?</collision>', Collision, text, flags=re.S
+        r'<collision name="([^"]+)">.*?</collision>',
+        Collision,
+        text,
+        flags=re.S,
     )
     text = text.replace(
         '<model name="pr2_like">', '<model name="meshed_pr2">', 1
