@@ -36,6 +36,10 @@ from incapability.models.scenario import BuiltinTaskNames, LoadScenario
 
 # Targets of the whole call, ms (issue 23 item 2, issue 19 item 5).
 TARGET_MS = {"primitives": 100.0, "meshes": 300.0}
+# The PR2-like with every collision shape a convex OBJ (test corpus).
+MESHED_FIXTURE = (
+    Path(__file__).resolve().parents[1] / "tests" / "robots" / "meshed_pr2.yaml"
+)
 
 
 def ModuleAt(revision: str):
@@ -131,8 +135,9 @@ def main():
     parser.add_argument(
         "--robot",
         nargs="+",
-        default=BuiltinRobotNames(),
-        help="robots (built-in names or YAML files); default: every built-in",
+        default=[*BuiltinRobotNames(), str(MESHED_FIXTURE)],
+        help="robots (built-in names or YAML files); default: every "
+        "built-in and the meshed PR2-like of the test corpus",
     )
     parser.add_argument(
         "--against",
