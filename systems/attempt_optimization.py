@@ -499,7 +499,7 @@ class _Context:
     # (its collision filters exclude the pairs that cannot touch).
     diagram_context: object
     plant_context: object
-    # Scratch context for IK (every unfiltered pair).
+    # Scratch context for IK (every pair the model does not filter).
     ik_context: object
     kinematics: _Kinematics
     free: np.ndarray
@@ -521,7 +521,12 @@ def _MakeContext(problem, options) -> _Context:
         plant=plant,
         diagram_context=diagram_context,
         plant_context=plant.GetMyMutableContextFromRoot(diagram_context),
-        ik_context=ps.diagram.CreateDefaultContext(),
+        # IK's own only when the knots' context gets filters.
+        ik_context=(
+            ps.diagram.CreateDefaultContext()
+            if options.restrict_collision_pairs
+            else diagram_context
+        ),
         kinematics=_Kinematics(ps.robot, options.fixed_base_fk),
         free=free,
         lower=plant.GetPositionLowerLimits(),
