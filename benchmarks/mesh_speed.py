@@ -36,6 +36,8 @@ def main():
     if args.restrict:
         header += ["meshed_pr2 restricted", "ratio restricted / all pairs"]
     header += ["objective pr2_like", "objective meshed_pr2"]
+    if args.restrict:
+        header += ["objective restricted"]
     print("| " + " | ".join(header) + " |")
     print("|" + "---|" * len(header))
     plain = ao.AttemptOptions()
@@ -79,6 +81,8 @@ def main():
             f"{objective['pr2_like']:.4f}",
             f"{objective['meshed_pr2']:.4f}",
         ]
+        if args.restrict:
+            cells += [f"{objective['restricted']:.4f}"]
         print("| " + " | ".join(cells) + " |", flush=True)
 
 
