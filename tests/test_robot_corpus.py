@@ -18,6 +18,7 @@ FIXTURES = sorted(p.stem for p in CORPUS.glob("*.yaml"))
 
 def test_the_corpus_is_there():
     assert FIXTURES == [
+        "meshed_pr2",
         "mimic_fingers",
         "no_collision_link",
         "opposite_signs",
