@@ -117,3 +117,39 @@ def test_bad_input_exits_2(argv, words, tmp_path, capsys):
     assert code == 2
     err = capsys.readouterr().err
     assert all(w in err for w in words), err
+
+
+# What each family's grasp was in the PR2-like's gripper values before the
+# families wrote it in the object's terms: (open, command) per finger, m.
+PR2_GRIPPER = {
+    "cup_lift": lambda p: (0.045, round(p["radius"] - 0.002, 4)),
+    "table_box": lambda p: (0.0, 0.0),
+    "drawer_pull": lambda p: (0.04, 0.007),
+    "lever_down": lambda p: (0.04, 0.009),
+    "crate_push": lambda p: (0.0, 0.0),
+    "window_up": lambda p: (0.04, 0.007),
+    "panel_slide": lambda p: (0.04, 0.007),
+}
+
+
+def test_grasps_are_in_the_objects_terms(bench):
+    """A generated task says what it grasps (width and squeeze), not a
+    robot's gripper values: the PR2-like gets the values it had, and
+    mobile_ur its own, with no per-robot gripper entries."""
+    folder, manifest = bench
+    for task in manifest.tasks[:N]:
+        text = (folder / task.task).read_text()
+        assert "grasp:" in text, task.task_id
+        assert "gripper_open" not in text, task.task_id
+        assert "gripper_command" not in text, task.task_id
+        pr2 = LoadScenario(str(folder / task.task), robot="pr2_like")
+        expected = PR2_GRIPPER[task.family](task.params)
+        if task.family == "table_box" and task.direction == "back":
+            expected = (0.04, 0.007)
+        assert (pr2.gripper_open, pr2.gripper_command) == pytest.approx(
+            expected, abs=1e-9
+        ), task.task_id
+        ur = LoadScenario(str(folder / task.task), robot="mobile_ur")
+        assert (ur.gripper_open, ur.gripper_command) == pytest.approx(
+            expected, abs=1e-9
+        ), task.task_id

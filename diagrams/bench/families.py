@@ -8,10 +8,13 @@ scene around x_f. Whether x_f is reachable is decided afterwards by IK
 (generate.py), never assumed.
 
 The scenes follow the built-in ones (models/scenes/*.sdf): a pushed object
-is touched 2 cm in front of its face by the closed fingertips (gripper
-command 0, like ``push``); a grasped handle is a rigid-hydroelastic bar of
-radius 11 mm that the pads squeeze 4 mm (command 7 mm, like the tutorial's
-drawer); a lifted cup is squeezed 2 mm under its lip (like ``lift``).
+is touched 2 cm in front of its face by the closed fingertips (no grasp,
+like ``push``); a grasped handle is a rigid-hydroelastic bar of radius
+11 mm that each finger squeezes with 400 N (like the tutorial's drawer); a
+lifted cup is squeezed with 200 N per finger under its lip (like ``lift``).
+Grasps are in the object's terms (``grasp: {width, force, open_width}``,
+models/scenario.py's Grasp), so that every robot's description maps them
+to its own gripper (models/grasp.py).
 Incapable variants are a locked joint (a latch stronger than the robot) or,
 for the free cup, a mass beyond the arm's effort limits.
 """
@@ -43,10 +46,13 @@ HALF_PI = math.pi / 2
 # How far in front of a pushed face the tool point is (the closed
 # fingertips reach 2 cm beyond it; models/tasks.yaml `push`).
 PUSH_STANDOFF = 0.02
-# Handle bars: radius, and the pads' squeeze (gripper command).
+# Handle bars: radius, m.
 BAR_RADIUS = 0.011
-BAR_OPEN = 0.04
-BAR_COMMAND = 0.007
+# The grasp of a handle bar: its diameter, each finger's squeeze (N) and
+# the fingers' opening on arrival, clear of the bar (m).
+BAR_GRASP = {"width": 2 * BAR_RADIUS, "force": 400.0, "open_width": 0.08}
+# The open hand pushes: no grasp.
+NO_GRASP = {"width": 0.0}
 
 # Each kind of hand pose starts from the start pose of the built-in task
 # that uses it (models/tasks.yaml, per_robot), for every robot listed
@@ -253,9 +259,8 @@ def CupLift(rng, p_WS) -> TaskDraft:
             "displacement": [0.0, 0.0, rise],
             "base_free": False,
             "approach_offset": [-0.08, 0.0, 0.0],
-            "gripper_open": 0.045,
-            # 2 mm inside the cup: the finger PD squeezes it.
-            "gripper_command": round(radius - 0.002, 4),
+            # The gripper opens fully on arrival; 200 N per finger.
+            "grasp": {"width": round(2 * radius, 4), "force": 200.0},
             "per_robot": StartOverrides("side_grasp"),
         },
         sdf=sdf,
@@ -278,8 +283,7 @@ def _PushScenario(body, u, x_f, distance, what, base_free=True) -> dict:
         "displacement": _R(distance * np.asarray(u)),
         "base_free": base_free,
         "approach_offset": _R(-0.12 * np.asarray(u)),
-        "gripper_open": 0.0,
-        "gripper_command": 0.0,
+        "grasp": dict(NO_GRASP),
         "per_robot": StartOverrides(_PushKind(u)),
     }
 
@@ -358,8 +362,7 @@ def TableBox(rng, p_WS) -> TaskDraft:
             "displacement": [-distance, 0.0, 0.0],
             "base_free": True,
             "approach_offset": [-0.08, 0.0, 0.0],
-            "gripper_open": BAR_OPEN,
-            "gripper_command": BAR_COMMAND,
+            "grasp": dict(BAR_GRASP),
             "per_robot": StartOverrides("top_grasp"),
         }
     else:
@@ -430,8 +433,7 @@ def DrawerPull(rng, p_WS) -> TaskDraft:
             "displacement": [-distance, 0.0, 0.0],
             "base_free": True,
             "approach_offset": [-0.08, 0.0, 0.0],
-            "gripper_open": BAR_OPEN,
-            "gripper_command": BAR_COMMAND,
+            "grasp": dict(BAR_GRASP),
             "per_robot": StartOverrides("top_grasp"),
         },
         sdf=sdf,
@@ -519,9 +521,8 @@ def LeverDown(rng, p_WS) -> TaskDraft:
             "rpy_d": [round(HALF_PI + theta, 4), 0.0, 0.0],
             "base_free": False,
             "approach_offset": [-0.12, 0.0, 0.0],
-            "gripper_open": BAR_OPEN,
-            # 2 mm inside the bar.
-            "gripper_command": 0.009,
+            # A lighter squeeze than a pulled handle's (like pull_down).
+            "grasp": {**BAR_GRASP, "force": 200.0},
             "per_robot": StartOverrides("top_grasp"),
         },
         sdf=sdf,
@@ -652,8 +653,7 @@ def WindowUp(rng, p_WS) -> TaskDraft:
             "displacement": [0.0, 0.0, rise],
             "base_free": False,
             "approach_offset": [-0.08, 0.0, 0.0],
-            "gripper_open": BAR_OPEN,
-            "gripper_command": BAR_COMMAND,
+            "grasp": dict(BAR_GRASP),
             "per_robot": StartOverrides("top_grasp"),
         },
         sdf=sdf,
@@ -692,8 +692,7 @@ def PanelSlide(rng, p_WS) -> TaskDraft:
             "displacement": _R(distance * np.asarray(u)),
             "base_free": True,
             "approach_offset": [-0.08, 0.0, 0.0],
-            "gripper_open": BAR_OPEN,
-            "gripper_command": BAR_COMMAND,
+            "grasp": dict(BAR_GRASP),
             "per_robot": StartOverrides("side_grasp"),
         },
         sdf=sdf,
