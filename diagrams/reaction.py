@@ -91,6 +91,10 @@ class ReactionOptions:
     random_seed: int = 0
     # How far beyond x_f the attempt keeps pressing toward x_d, m.
     press_distance: float = 0.015
+    # The same for an open-hand push (no grasp), m: the open hand rests on
+    # its fingertips, and a deeper press rocks and slides them on the face
+    # (AttemptPressDistance).
+    push_press_distance: float = 0.005
     # When the object's lock gives way by itself, s (None: never).
     give_way_time: float | None = None
     # How long to simulate after the reaction (or the task) is done, s.
@@ -362,11 +366,33 @@ def _AddPlanner(
             options=dc.replace(
                 options.attempt, random_seed=options.random_seed
             ),
-            press_distance=options.press_distance,
+            press_distance=AttemptPressDistance(scenario, options),
             R_WT=RollPitchYaw(scenario.rpy_f).ToRotationMatrix(),
             **planner_kwargs,
         ),
     )
+
+
+def AttemptPressDistance(scenario: Scenario, options: ReactionOptions) -> float:
+    """How far beyond x_f the attempt's tool point is commanded toward x_d,
+    m: ``options.press_distance`` when the hand holds the object, the
+    smaller ``options.push_press_distance`` for an open-hand push (no
+    grasp: the gripper's command is its arrival value, as in
+    diagrams/scene.py's GiveGraspContactProperties).
+
+    Why a push presses less: the press is a position inside a rigid face,
+    held by the joints' PD, so the face pushes back with f and every joint
+    yields by K⁻¹ Jᵀ f. A grasp holds the hand in place against that; an
+    open hand is held only by friction at its fingertips, 2 cm in front
+    of the tool point, so the yield turns the hand about them and creeps
+    them along the face. On the built-in push (PR2-like) the 15 mm press
+    gave 25-30 N at the face and the hand yawed by up to 7° (wrist flex 0.15
+    rad off its command): 7.5 mm of drift, 2.6 mm of it the fingertips'
+    slide. Pressing 5 mm keeps 9-14 N on the face, enough to feel a
+    give-way, and the drift is 3.2 mm (README, "Open-hand pushes")."""
+    if scenario.gripper_command == scenario.gripper_open:
+        return min(options.press_distance, options.push_press_distance)
+    return options.press_distance
 
 
 def _Connect(builder, plant, handles, controller, sequencer, detector, planner):
@@ -453,6 +479,7 @@ OPTION_BOUNDS = {
     "*": (0.0, 1e6),
     "random_seed": (0, 2**31 - 1),
     "press_distance": (0.0, 0.2),
+    "push_press_distance": (0.0, 0.2),
     "give_way_time": (0.0, 1e4),
     "settle_time": (0.0, 60.0),
     "max_duration": (0.1, 3600.0),
