@@ -1,19 +1,21 @@
 """Does an open-hand push keep the hand at x_f? Drift against the press.
 
 Per push task (built-in names or scenario YAML paths, e.g. a bench
-folder's tasks/table_box_0008.yaml) and per attempt press (m beyond x_f;
-``push_press_distance``): the incapable reaction's drift (the tool point's
-largest distance from the measured x_f during the attempts and rewinds),
+folder's tasks/table_box_0008.yaml), per attempt press (m beyond x_f;
+``push_press_distance``) and per allowed turn of the hand (rad;
+``push_orientation_tolerance``): the incapable reaction's drift (the tool
+point's largest distance from the measured x_f during the attempts and rewinds),
 the fingertips' part of it (the point 2 cm ahead of the tool point, from
 where it was when the attempts began), the hand's largest turn from its
 orientation at the first attempt, and the wall time.
 
     python benchmarks/push_drift.py --tasks push push_sideways \\
-        --press 0.015 0.005
+        --press 0.015 0.005 --turn 0.1 0.01
 """
 
 import argparse
 import dataclasses as dc
+import itertools
 import time
 
 import numpy as np
@@ -27,8 +29,12 @@ from incapability.models.scenario import LoadScenario
 TIP = np.array([0.02, 0.0, 0.0])
 
 
-def Measure(scenario, press: float) -> dict:
-    options = dc.replace(ReactionOptions(), push_press_distance=press)
+def Measure(scenario, press: float, turn: float) -> dict:
+    options = dc.replace(
+        ReactionOptions(),
+        push_press_distance=press,
+        push_orientation_tolerance=turn,
+    )
     diagram = MakeReactionDiagram(scenario, options=options)
     start = time.perf_counter()
     run = SimulateReaction(diagram)
@@ -65,16 +71,17 @@ def main():
     )
     args = parser.parse_args()
     print(
-        "| task | press mm | drift mm | fingertips moved mm | hand turned deg "
-        "| fallback | wall s |"
+        "| task | press mm | turn rad | drift mm | fingertips moved mm "
+        "| hand turned deg | fallback | wall s |"
     )
-    print("|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|")
     for task in args.tasks:
         scenario = LoadScenario(task)
-        for press in args.press:
-            m = Measure(scenario, press)
+        for press, turn in itertools.product(args.press, args.turn):
+            m = Measure(scenario, press, turn)
             print(
-                f"| {task} | {1000 * press:.0f} | {1000 * m['drift']:.1f} | "
+                f"| {task} | {1000 * press:.0f} | {turn:g} | "
+                f"{1000 * m['drift']:.1f} | "
                 f"{1000 * m['tip']:.1f} | {np.degrees(m['turn']):.1f} | "
                 f"{'yes' if m['fallback'] else 'no'} | {m['wall']:.0f} |",
                 flush=True,

@@ -95,6 +95,10 @@ class ReactionOptions:
     # its fingertips, and a deeper press rocks and slides them on the face
     # (AttemptPressDistance).
     push_press_distance: float = 0.005
+    # How far an open-hand push's attempt may turn the hand, rad (over
+    # attempt.orientation_tolerance): the turn is about the tool point, 2 cm
+    # behind the fingertips, so it moves them on the face.
+    push_orientation_tolerance: float = 0.01
     # When the object's lock gives way by itself, s (None: never).
     give_way_time: float | None = None
     # How long to simulate after the reaction (or the task) is done, s.
@@ -363,9 +367,7 @@ def _AddPlanner(
             planning_scene=planning_scene,
             x_d=scenario.x_d,
             base_free=scenario.base_free,
-            options=dc.replace(
-                options.attempt, random_seed=options.random_seed
-            ),
+            options=AttemptOptionsFor(scenario, options),
             press_distance=AttemptPressDistance(scenario, options),
             R_WT=RollPitchYaw(scenario.rpy_f).ToRotationMatrix(),
             **planner_kwargs,
@@ -393,6 +395,30 @@ def AttemptPressDistance(scenario: Scenario, options: ReactionOptions) -> float:
     if scenario.gripper_command == scenario.gripper_open:
         return min(options.press_distance, options.push_press_distance)
     return options.press_distance
+
+
+def AttemptOptionsFor(
+    scenario: Scenario, options: ReactionOptions
+) -> AttemptOptions:
+    """The attempt optimization's options in the reaction: the run's seed,
+    and for an open-hand push (see AttemptPressDistance) the hand's turn
+    held within ``options.push_orientation_tolerance``. The attempt turns
+    the hand about the tool point; a grasp turns with it, but an open hand
+    touches the face 2 cm ahead of it, so a turn of θ moves the fingertips
+    (or, pinned by friction, the tool point) by about 2 cm · θ. On the
+    built-in push the 0.1 rad allowed commanded turns of up to 6.5°, and
+    the drift was 3.2 mm; held within 0.01 rad, 1.3 mm."""
+    attempt = dc.replace(options.attempt, random_seed=options.random_seed)
+    if scenario.gripper_command != scenario.gripper_open:
+        return attempt
+    tolerance = attempt.orientation_tolerance
+    tight = options.push_orientation_tolerance
+    return dc.replace(
+        attempt,
+        orientation_tolerance=tight
+        if tolerance is None
+        else min(tolerance, tight),
+    )
 
 
 def _Connect(builder, plant, handles, controller, sequencer, detector, planner):
@@ -480,6 +506,7 @@ OPTION_BOUNDS = {
     "random_seed": (0, 2**31 - 1),
     "press_distance": (0.0, 0.2),
     "push_press_distance": (0.0, 0.2),
+    "push_orientation_tolerance": (0.0, 3.2),
     "give_way_time": (0.0, 1e4),
     "settle_time": (0.0, 60.0),
     "max_duration": (0.1, 3600.0),

@@ -1,6 +1,6 @@
-"""An open-hand push presses less than a grasp, so that the fingertips do
-not rock and slide on the face (diagrams/reaction.py,
-AttemptPressDistance)."""
+"""An open-hand push presses less than a grasp and hardly turns the hand,
+so that the fingertips do not rock and slide on the face
+(diagrams/reaction.py, AttemptPressDistance and AttemptOptionsFor)."""
 
 import dataclasses as dc
 
@@ -26,10 +26,21 @@ def test_a_grasp_presses_the_full_distance(task):
     assert mut.AttemptPressDistance(LoadScenario(task), options) == 0.015
 
 
+@pytest.mark.parametrize(
+    "task, tolerance",
+    [("push", 0.01), ("push_sideways", 0.01), ("lift", 0.1), ("pull", 0.1)],
+)
+def test_only_a_push_holds_the_hand_turn_tighter(task, tolerance):
+    options = mut.ReactionOptions(random_seed=7)
+    attempt = mut.AttemptOptionsFor(LoadScenario(task), options)
+    assert attempt.orientation_tolerance == tolerance
+    assert attempt.random_seed == 7
+
+
 @pytest.mark.slow
 def test_the_built_in_push_keeps_the_hand_at_x_f():
     """Issue 20's target for pushes: drift ≤ 5 mm during the attempts
-    (7.5 mm with the grasp's 15 mm press)."""
+    (7.5 mm with a grasp's 15 mm press and 0.1 rad turn; 1.3 mm measured)."""
     run = RunReaction(LoadScenario("push"))
     assert [p.name for p in run.phases][-2:] == ["rewind_3", "hold"]
     assert run.max_ee_drift_attempt() <= 0.005
