@@ -391,7 +391,7 @@ def AttemptPressDistance(scenario: Scenario, options: ReactionOptions) -> float:
     gave 25-30 N at the face and the hand yawed by up to 7° (wrist flex 0.15
     rad off its command): 7.5 mm of drift, 2.6 mm of it the fingertips'
     slide. Pressing 5 mm keeps 9-14 N on the face, enough to feel a
-    give-way, and the drift is 3.2 mm (README, "Open-hand pushes")."""
+    give-way, and the drift is 3.2 mm (README, "What a push needs")."""
     if scenario.gripper_command == scenario.gripper_open:
         return min(options.press_distance, options.push_press_distance)
     return options.press_distance
