@@ -48,13 +48,24 @@ def Run(args) -> int:
     from incapability.diagrams.outputs.io import WriteJson
     from incapability.diagrams.outputs.plan_json import AttemptToJson
     from incapability.diagrams.planning import MakeAttemptProblem
+    from incapability.diagrams.reaction import (
+        AttemptOptionsFor,
+        ReactionOptions,
+    )
     from incapability.models.scenario import LoadScenario
     from incapability.systems.attempt_optimization import PlanAttempt
 
     scenario = LoadScenario(
         args.task, robot=args.robot, scene_offset=args.scene_offset
     )
-    options = AttemptOptionsFrom(args)
+    # The reaction's rule for its attempts (an open-hand push turns its
+    # hand less: diagrams/reaction.py), so that plan shows what simulate
+    # plays.
+    attempt = AttemptOptionsFrom(args)
+    options = AttemptOptionsFor(
+        scenario,
+        ReactionOptions(attempt=attempt, random_seed=attempt.random_seed),
+    )
     problem = MakeAttemptProblem(scenario)
     result = PlanAttempt(problem, options)
     if args.json:
