@@ -69,10 +69,11 @@ def main(argv=None) -> int:
         )
         t1 = time.perf_counter()
         (attempt,) = [
-            p for p in recording.logs[0]["phases"] if p["name"] == "attempt_1"
+            p for p in recording.runs[0].phases if p.name == "attempt_1"
         ]
         start, end = (
-            float(recording.timeline.Play(attempt[k])) for k in ("start", "end")
+            float(recording.timeline.Play(t))
+            for t in (attempt.start, attempt.end)
         )
         png = Path(args.images) / f"{name}_recording.png"
         png.parent.mkdir(parents=True, exist_ok=True)

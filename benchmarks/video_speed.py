@@ -8,7 +8,7 @@ missing ones are made with ``incapability simulate``), then the page.
 """
 
 import argparse
-import json
+import dataclasses as dc
 import subprocess
 import sys
 import tempfile
@@ -17,11 +17,13 @@ from pathlib import Path
 
 import numpy as np
 
+from incapability.diagrams.outputs.reaction_log import LoadReactionRun
 from incapability.diagrams.outputs.video import (
     FrameCount,
     RenderRunVideo,
     SceneRenderer,
 )
+from incapability.diagrams.reaction_run import ReactionRun
 from incapability.diagrams.studies.questionnaire import WriteStudy
 from incapability.models.scenario import BuiltinTaskNames, LoadScenario
 
@@ -31,7 +33,7 @@ CONDITIONS = {
 }
 
 
-def _Log(logs: Path, task: str, condition: str) -> dict | None:
+def _Log(logs: Path, task: str, condition: str) -> ReactionRun | None:
     path = logs / f"{task}_{condition}.json"
     if not path.exists():
         command = [
@@ -49,18 +51,20 @@ def _Log(logs: Path, task: str, condition: str) -> dict | None:
                 f"{done.stderr.strip().splitlines()[-1:]}"
             )
             return None
-    return json.loads(path.read_text())
+    return LoadReactionRun(path)
 
 
-def _Cut(log: dict, seconds: float) -> dict:
-    """The first ``seconds`` of a log (every per-sample key)."""
-    t = np.asarray(log["times"])
-    keep = t <= t[0] + seconds
-    cut = dict(log, times=list(t[keep]))
-    for key in ("positions", "object_poses"):
-        if log.get(key):
-            cut[key] = np.asarray(log[key])[keep].tolist()
-    return cut
+def _Cut(run: ReactionRun, seconds: float) -> ReactionRun:
+    """The first ``seconds`` of a run (the samples a video reads)."""
+    keep = run.times <= run.times[0] + seconds
+    return dc.replace(
+        run,
+        times=run.times[keep],
+        positions=run.positions[keep],
+        object_poses=(
+            None if run.object_poses is None else run.object_poses[keep]
+        ),
+    )
 
 
 def main():
@@ -83,7 +87,7 @@ def main():
         for _ in range(args.repeats):
             start = time.perf_counter()
             RenderRunVideo(
-                log=clip,
+                run=clip,
                 scenario=scenario,
                 out=Path(tmp) / "a.mp4",
                 renderer=renderer,
@@ -112,7 +116,7 @@ def main():
                 continue
             start = time.perf_counter()
             RenderRunVideo(
-                log=run,
+                run=run,
                 scenario=scenario,
                 out=out / "videos" / f"{task}_{condition}.mp4",
                 size=tuple(args.study_size),
@@ -120,7 +124,7 @@ def main():
             )
             wall = time.perf_counter() - start
             total += wall
-            duration = run["times"][-1] - run["times"][0]
+            duration = run.times[-1] - run.times[0]
             print(
                 f"| {task} | {condition} | {duration:.1f} | "
                 f"{FrameCount(duration, 30.0)} | {wall:.1f} |"

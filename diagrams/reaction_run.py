@@ -24,6 +24,7 @@ from incapability.diagrams.reaction import (
     ReactionDiagram,
 )
 from incapability.models import InputError
+from incapability.models.robot import RobotConfig
 from incapability.systems.reaction_planning import AttemptPlan
 from incapability.systems.task_sequencing import PhaseRecord
 
@@ -35,32 +36,52 @@ class SimulationFailed(InputError):
     link, a solver failure); the message names the time and the cause."""
 
 
+# The phases of the reaction proper: the attempts and the rewinds.
+REACTING = ("attempt", "rewind")
+
+
+def FiniteOrNone(x) -> float | None:
+    """``x`` as a float, or None if it is None or not finite (a log
+    writes an unset time, NaN in a port, as null)."""
+    return None if x is None or not np.isfinite(x) else float(x)
+
+
 @dc.dataclass
 class ReactionRun:
     """What one run of the reaction diagram did (world frame, SI units).
-    Samples are at the loggers' period."""
+    Samples are at the loggers' period. Every output (the simulate log,
+    plots, recordings, videos, the report, study materials, bench jobs)
+    reads a run through this record; ``LoadReactionRun``
+    (diagrams/outputs/reaction_log.py) reads one back from its JSON log,
+    without the fields a log does not keep (``plant_states``)."""
 
     task: str
     # "incapable" or "capable".
     variant: str
     # None, or the baseline played ("repeated-failure").
     baseline: str | None
-    # The robot's description, for readers of the run (RobotModel.LogFields).
-    robot: dict
+    # The robot's resolved description (its model, frames, packages).
+    robot: RobotConfig
+    # What a log records of the robot so that a reader can rebuild it
+    # (RobotModel.LogFields; a log of schema 1 has none: the PR2-like).
+    robot_fields: dict
     # Sample times, s.
     times: np.ndarray
-    # The whole plant's state per sample, (N, nq + nv).
-    plant_states: np.ndarray
+    # The whole plant's state per sample, (N, nq + nv); None for a run read
+    # from its log (a log keeps the robot's positions and object's poses).
+    plant_states: np.ndarray | None
     # The robot's positions and commanded positions per sample, (N, nq_r).
     positions: np.ndarray
     commanded_positions: np.ndarray
     # The end-effector, and the object point that started at x_f, (N, 3).
     ee_positions: np.ndarray
     object_positions: np.ndarray
-    # The object body's pose per sample, [qw qx qy qz x y z], (N, 7).
-    object_poses: np.ndarray
-    # The end-effector in the object's frame, (N, 3): its change is slip.
-    ee_in_object: np.ndarray
+    # The object body's pose per sample, [qw qx qy qz x y z], (N, 7); None
+    # for a log of schema 1.
+    object_poses: np.ndarray | None
+    # The end-effector in the object's frame, (N, 3): its change is slip;
+    # None for a log of schema 1.
+    ee_in_object: np.ndarray | None
     # The detector's diagnostics (DIAGNOSTICS) and stuck flag per sample.
     diagnostic_names: list[str]
     diagnostics: np.ndarray
@@ -89,13 +110,38 @@ class ReactionRun:
     # it did not; systems/stuck_detection.py, ExplainDetection).
     detection_reason: str = ""
 
+    def Windows(self, kinds=REACTING) -> list[tuple[float, float]]:
+        """(start, end) of the phases whose name starts with one of
+        ``kinds`` (a string or a tuple), adjacent ones merged, in order."""
+        windows = []
+        for p in self.phases:
+            if not p.name.startswith(kinds):
+                continue
+            if windows and abs(windows[-1][1] - p.start) < 1e-9:
+                windows[-1] = (windows[-1][0], p.end)
+            else:
+                windows.append((p.start, p.end))
+        return windows
+
+    def InWindows(self, kinds=REACTING) -> np.ndarray:
+        """Mask of the samples inside the phases of ``kinds`` (Windows)."""
+        mask = np.zeros(len(self.times), dtype=bool)
+        for start, end in self.Windows(kinds):
+            mask |= (self.times >= start) & (self.times <= end)
+        return mask
+
     def reacting(self) -> np.ndarray:
         """Mask of the samples during attempt and rewind phases."""
-        mask = np.zeros(len(self.times), dtype=bool)
-        for p in self.phases:
-            if p.name.startswith(("attempt", "rewind")):
-                mask |= (self.times >= p.start) & (self.times <= p.end)
-        return mask
+        return self.InWindows(REACTING)
+
+    def PositionsAt(self, t: float) -> np.ndarray:
+        """The robot's positions at the sample nearest to time ``t``."""
+        return self.positions[int(np.argmin(np.abs(self.times - t)))]
+
+    def FailurePoint(self) -> np.ndarray:
+        """The x_f an output shows: the measured one (where the detector
+        found the hand stuck), or the scenario's if it never was."""
+        return self.x_f_scenario if self.x_f is None else self.x_f
 
     def max_ee_drift_attempt(self) -> float | None:
         """Largest distance of the end-effector from the measured x_f during
@@ -111,7 +157,11 @@ class ReactionRun:
         """Largest motion of the end-effector in the object's frame during
         the attempts and rewinds, from where it was when they began, m."""
         mask = self.reacting()
-        if not mask.any() or self.baseline is not None:
+        if (
+            self.ee_in_object is None
+            or not mask.any()
+            or self.baseline is not None
+        ):
             return None
         inside = self.ee_in_object[mask]
         return float(np.max(np.linalg.norm(inside - inside[0], axis=1)))
@@ -215,10 +265,6 @@ def RunReaction(scenario, **kwargs) -> ReactionRun:
     return SimulateReaction(diagram, **run_kwargs)
 
 
-def _OrNone(x) -> float | None:
-    return None if x is None or not np.isfinite(x) else float(x)
-
-
 def MakeReactionRun(
     diagram: ReactionDiagram, context, *, wall_time: float = 0.0
 ) -> ReactionRun:
@@ -270,7 +316,8 @@ def MakeReactionRun(
         task=scenario.name,
         variant="capable" if diagram.capable else "incapable",
         baseline=diagram.options.sequencer.baseline,
-        robot=diagram.planning_scene.robot.LogFields(),
+        robot=diagram.planning_scene.robot.config,
+        robot_fields=diagram.planning_scene.robot.LogFields(),
         times=np.asarray(times),
         plant_states=data,
         positions=np.array(positions),
@@ -284,9 +331,9 @@ def MakeReactionRun(
         stuck=stuck.data()[0] > 0.5,
         phases=phases,
         plans=plans,
-        detection_time=_OrNone(memory.detection_time),
+        detection_time=FiniteOrNone(memory.detection_time),
         detection_reason=memory.reason,
-        release_time=_OrNone(memory.release_time),
+        release_time=FiniteOrNone(memory.release_time),
         x_f=None if memory.x_f is None else np.asarray(memory.x_f),
         x_f_scenario=np.asarray(scenario.x_f, dtype=float),
         x_d=np.asarray(scenario.x_d, dtype=float),
@@ -383,35 +430,16 @@ class RunVerdict:
 def JudgeRun(
     run: ReactionRun, config: VerdictConfig | None = None
 ) -> RunVerdict:
-    """JudgeLog of the run's record (the same fields its JSON log has)."""
-    return JudgeLog(
-        {
-            "task": run.task,
-            "variant": run.variant,
-            "ee_positions": run.ee_positions,
-            "x_f": run.x_f,
-            "x_f_scenario": run.x_f_scenario,
-            "x_d": run.x_d,
-            "detection_time": run.detection_time,
-            "finished": run.finished,
-            "sim_time": run.sim_time,
-            "max_object_displacement": run.max_object_displacement(),
-        },
-        config,
-    )
-
-
-def JudgeLog(log: dict, config: VerdictConfig | None = None) -> RunVerdict:
-    """Whether the run of ``log`` (a simulate log, README "The simulate
-    log", or JudgeRun's fields) did what its variant was built to do, and
-    if not, what went wrong (Outcome), each with its number. Problems are
-    listed in the order of Outcome: a hand that never reached x_f explains
-    a far x_f, which explains no reaction, and so on."""
+    """Whether ``run`` (simulated, or read back with LoadReactionRun) did
+    what its variant was built to do, and if not, what went wrong
+    (Outcome), each with its number. Problems are listed in the order of
+    Outcome: a hand that never reached x_f explains a far x_f, which
+    explains no reaction, and so on."""
     config = config or VerdictConfig()
-    ee = np.asarray(log["ee_positions"], dtype=float).reshape(-1, 3)
-    x_f_scenario = np.asarray(log["x_f_scenario"], dtype=float)
-    x_d = np.asarray(log["x_d"], dtype=float)
-    x_f = None if log["x_f"] is None else np.asarray(log["x_f"], dtype=float)
+    ee = np.asarray(run.ee_positions, dtype=float).reshape(-1, 3)
+    x_f_scenario = np.asarray(run.x_f_scenario, dtype=float)
+    x_d = np.asarray(run.x_d, dtype=float)
+    x_f = None if run.x_f is None else np.asarray(run.x_f, dtype=float)
     closest = float(np.min(np.linalg.norm(ee - x_f_scenario, axis=1)))
     x_f_error = (
         None if x_f is None else float(np.linalg.norm(x_f - x_f_scenario))
@@ -425,26 +453,26 @@ def JudgeLog(log: dict, config: VerdictConfig | None = None) -> RunVerdict:
             f"{1000 * config.reach_tolerance:.0f} mm); can the arm hold "
             "itself there? (incapability tasks --strength)"
         )
-    incapable = log["variant"] == "incapable"
+    incapable = run.variant == "incapable"
     if x_f_error is not None and x_f_error > config.x_f_tolerance:
         found[Outcome.X_F_FAR] = (
             f"stuck detected at {np.round(x_f, 3).tolist()}, "
             f"{1000 * x_f_error:.0f} mm from the scenario's x_f "
             f"{np.round(x_f_scenario, 3).tolist()}"
         )
-    if incapable and log["detection_time"] is None:
+    if incapable and run.detection_time is None:
         found[Outcome.NOT_STUCK] = (
             "never detected as stuck (the object moved at most "
-            f"{1000 * log['max_object_displacement']:.0f} mm)"
+            f"{1000 * run.max_object_displacement():.0f} mm)"
         )
     if not incapable and final > config.goal_tolerance:
         found[Outcome.AWAY_FROM_X_D] = (
             f"the capable run ended {1000 * final:.0f} mm from x_d "
             f"(tolerance {1000 * config.goal_tolerance:.0f} mm)"
         )
-    if not log.get("finished", True):
+    if not run.finished:
         found[Outcome.CUT_SHORT] = (
-            f"cut short at {log['sim_time']:.1f} s of simulated time "
+            f"cut short at {run.sim_time:.1f} s of simulated time "
             "before the reaction (or the task) was done"
         )
     problems = [o for o in Outcome if o in found]
@@ -457,7 +485,5 @@ def JudgeLog(log: dict, config: VerdictConfig | None = None) -> RunVerdict:
         messages=[found[o] for o in problems],
     )
     if problems:
-        _log.warning(
-            "%s (%s): %s", log["task"], log["variant"], verdict.Describe()
-        )
+        _log.warning("%s (%s): %s", run.task, run.variant, verdict.Describe())
     return verdict

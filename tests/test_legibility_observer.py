@@ -117,18 +117,23 @@ def test_the_report_reads_a_log_as_the_planned_path():
     attempt = PlanAttempt(problem)
     robot = problem.planning_scene.robot
     knots = attempt.knots
-    log = dict(
-        robot="pr2_like",
-        times=list(np.arange(len(knots), dtype=float)),
-        positions=knots.tolist(),
-        phases=[{"name": "attempt_1", "start": 0.0, "end": len(knots) - 1}],
-        x_f=list(problem.x_f),
-        x_d=list(problem.x_d),
-    )
+    from synthetic_run import SyntheticRun
+
+    def Run(phase):
+        return SyntheticRun(
+            task="push",
+            times=np.arange(len(knots), dtype=float),
+            positions=knots,
+            phases=[(phase, 0.0, len(knots) - 1.0)],
+            x_f=problem.x_f,
+            x_d=problem.x_d,
+        )
+
     reach = float(np.linalg.norm(problem.x_d - problem.x_f))
     expected = mut.Legibility(
         mut.SeenPath(robot.PointPaths(knots)), CANDIDATES["push"], reach=reach
     ).probabilities[0]
-    assert ObservedLegibility(log, "push") == pytest.approx(expected)
-    log["phases"] = [{"name": "hold", "start": 0.0, "end": 1.0}]
-    assert ObservedLegibility(log, "push") is None
+    assert ObservedLegibility(Run("attempt_1"), "push") == pytest.approx(
+        expected
+    )
+    assert ObservedLegibility(Run("hold"), "push") is None

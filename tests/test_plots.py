@@ -1,4 +1,4 @@
-"""Figures of a simulate log."""
+"""Figures of a run, simulated or read back from its log."""
 
 import itertools
 import json
@@ -10,6 +10,7 @@ import pytest
 import incapability.diagrams.outputs.plots as mut
 from incapability.diagrams.outputs.reaction_log import (
     LoadLog,
+    LoadReactionRun,
     ReactionRunToJson,
 )
 from incapability.diagrams.outputs.vocabulary import Rgb, ShortPhaseText
@@ -18,9 +19,13 @@ from incapability.models.scenario import LoadScenario
 
 
 @pytest.fixture(scope="module")
-def log():
-    scenario = LoadScenario("pull_down")
-    return ReactionRunToJson(RunReaction(scenario))
+def run():
+    return RunReaction(LoadScenario("pull_down"))
+
+
+@pytest.fixture(scope="module")
+def log(run):
+    return ReactionRunToJson(run)
 
 
 def _Image(png: bytes, path):
@@ -29,25 +34,23 @@ def _Image(png: bytes, path):
     return matplotlib.image.imread(str(path))[..., :3]
 
 
-def test_timeline(log, tmp_path):
-    image = _Image(mut.TimelinePng(log), tmp_path / "timeline.png")
+def test_timeline(run, tmp_path):
+    image = _Image(mut.TimelinePng(run), tmp_path / "timeline.png")
     assert image.shape[0] > 400 and image.std() > 0.05
     # Not blank: many distinct colours (shaded phases, curves, text).
     assert len(np.unique(image.reshape(-1, 3), axis=0)) > 20
 
 
-def test_timeline_labels_do_not_overprint_and_are_explained(log):
+def test_timeline_labels_do_not_overprint_and_are_explained(run):
     import matplotlib.pyplot as plt
 
-    fig = mut.TimelineFigure(log)
+    fig = mut.TimelineFigure(run)
     try:
         fig.canvas.draw()
         renderer = fig.canvas.get_renderer()
-        names = {
-            ShortPhaseText(p["name"], baseline=False) for p in log["phases"]
-        }
+        names = {ShortPhaseText(p.name, baseline=False) for p in run.phases}
         labels = [t for t in fig.axes[0].texts if t.get_text() in names]
-        assert len(labels) == len(log["phases"])
+        assert len(labels) == len(run.phases)
         boxes = [t.get_window_extent(renderer) for t in labels]
         for a, b in itertools.combinations(boxes, 2):
             assert not a.overlaps(b)
@@ -57,8 +60,8 @@ def test_timeline_labels_do_not_overprint_and_are_explained(log):
         plt.close(fig)
 
 
-def test_body_paths(log, tmp_path):
-    image = _Image(mut.BodyPathsPng(log), tmp_path / "paths.png")
+def test_body_paths(run, tmp_path):
+    image = _Image(mut.BodyPathsPng(run), tmp_path / "paths.png")
     assert image.std() > 0.05
     # The elbow's path is in the recordings' magenta, not x_f's colour.
     elbow = np.linalg.norm(image - Rgb("elbow"), axis=-1) < 0.1
@@ -82,8 +85,9 @@ def test_load_log_reads_both_versions(log, tmp_path):
     # robot description and is of the PR2-like robot.
     v1 = {k: v for k, v in log.items() if not k.startswith("robot")}
     v1["schema_version"] = 1
-    loaded = LoadLog(_Write(tmp_path / "v1.json", v1))
-    assert mut.BodyPaths(loaded, loaded["positions"][:2])["elbow"].shape == (
+    loaded = LoadReactionRun(_Write(tmp_path / "v1.json", v1))
+    assert loaded.robot.name == "pr2_like"
+    assert mut.BodyPaths(loaded, loaded.positions[:2])["elbow"].shape == (
         2,
         3,
     )

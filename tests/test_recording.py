@@ -257,10 +257,9 @@ def side_by_side(tmp_path_factory):
 
 def _Phase(recording, name, run=0):
     """(start, end) of the phase ``name`` in playback time."""
-    log = recording.logs[run]
-    (phase,) = [p for p in log["phases"] if p["name"] == name]
+    (phase,) = [p for p in recording.runs[run].phases if p.name == name]
     return tuple(
-        float(recording.timeline.Play(phase[k])) for k in ("start", "end")
+        float(recording.timeline.Play(t)) for t in (phase.start, phase.end)
     )
 
 
@@ -285,12 +284,12 @@ def BluePixels(image):
 
 def test_recording_is_self_contained_and_small(recording):
     _, html, dut = recording
-    log = dut.logs[0]
+    run = dut.runs[0]
     text = html.read_text()
     assert not re.search(r"<script[^>]+src=", text)
     size_mb = html.stat().st_size / 1e6
     # 20 MB for a 20 s scenario, at most.
-    assert size_mb < 20 * log["sim_time"] / 20.0
+    assert size_mb < 20 * run.sim_time / 20.0
 
 
 def test_every_aid_is_seen_at_its_time(recording, tmp_path):
@@ -342,11 +341,9 @@ def test_side_by_side_panes_see_each_robot_alike_and_large(
         page.Seek(0.5 * sum(attempt))
         assert page.Caption(0) == "attempt 1 of 1"
         t = dut.timeline.Run(0.5 * sum(attempt))
-        (phase,) = [
-            p for p in dut.logs[1]["phases"] if p["start"] <= t < p["end"]
-        ]
+        (phase,) = [p for p in dut.runs[1].phases if p.start <= t < p.end]
         assert page.Caption(1) == vocabulary.PhaseText(
-            phase["name"], scenario, repetitions=1, baseline=True
+            phase.name, scenario, repetitions=1, baseline=True
         )
         during = page.Frame(tmp_path / "side_by_side.png")
     h, w = image.shape[:2]
@@ -439,28 +436,28 @@ def _Inside(windows, t, tolerance=0.0):
 
 def _PlayWindows(dut, run, kinds):
     return [
-        _Phase(dut, p["name"], run)
-        for p in dut.logs[run]["phases"]
-        if p["name"].startswith(kinds)
+        _Phase(dut, p.name, run)
+        for p in dut.runs[run].phases
+        if p.name.startswith(kinds)
     ]
 
 
 def _Expected(dut, run, scenario, t):
     """The caption of the phase that run ``run`` is in at playback time t
     (the robot shows run time Timeline.Run(t))."""
-    log = dut.logs[run]
+    log = dut.runs[run]
     r = float(dut.timeline.Run(t))
-    phases = log["phases"]
+    phases = log.phases
     current = phases[-1]
     for p in phases:
-        if p["start"] <= r < p["end"]:
+        if p.start <= r < p.end:
             current = p
             break
     return vocabulary.PhaseText(
-        current["name"],
+        current.name,
         scenario,
-        repetitions=sum(p["name"].startswith("attempt") for p in phases),
-        baseline=bool(log["baseline"]),
+        repetitions=sum(p.name.startswith("attempt") for p in phases),
+        baseline=bool(log.baseline),
     )
 
 

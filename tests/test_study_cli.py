@@ -10,6 +10,7 @@ import av
 import numpy as np
 import pytest
 
+from incapability.diagrams.outputs.reaction_log import LoadReactionRun
 from incapability.diagrams.studies.report import ObservedDisplacements
 
 
@@ -54,9 +55,7 @@ def test_study_make_writes_a_video_and_a_log_per_condition(tmp_path):
     # The two conditions are different runs: the attempt moves the body
     # along the push (+x), the baseline does not.
     expressive, baseline = (
-        ObservedDisplacements(
-            json.loads((out / "logs" / f"push_{c}.json").read_text())
-        )
+        ObservedDisplacements(LoadReactionRun(out / "logs" / f"push_{c}.json"))
         for c in ("expressive", "repeated-failure")
     )
     assert expressive[0, 0] > 0.05

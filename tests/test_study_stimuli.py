@@ -5,13 +5,12 @@ what the videos show are fooled the way a person can be: with the aids
 off the expressive attempt conveys the goal better than the repeated
 failure, with the aids on both are at the ceiling."""
 
-import json
-
 import av
 import numpy as np
 import pytest
 from study_browser import LaunchOrSkip
 
+from incapability.diagrams.outputs.reaction_log import LoadReactionRun
 from incapability.diagrams.outputs.video import RenderRunVideo
 from incapability.diagrams.studies.analysis import AnalyzeResponses
 from incapability.diagrams.studies.fill import FillQuestionnaire
@@ -74,16 +73,16 @@ def stimuli(tmp_path_factory):
     for task in tasks:
         scenario = LoadScenario(task)
         for c in CONDITIONS:
-            log = json.loads((out / "logs" / f"{task}_{c}.json").read_text())
+            run = LoadReactionRun(out / "logs" / f"{task}_{c}.json")
             aided = RenderRunVideo(
-                log=log,
+                run=run,
                 scenario=scenario,
                 out=out / "aided" / f"{task}_{c}.mp4",
                 fps=FPS,
                 size=SIZE,
             )
             videos[task, c] = dict(
-                log=log,
+                run=run,
                 scenario=scenario,
                 plain=_Frames(out / "videos" / f"{task}_{c}.mp4"),
                 aided=_Frames(aided),
@@ -111,7 +110,7 @@ def _TopOne(videos, kind):
         evidence = {
             cc: VideoEvidence(
                 task=task,
-                log=videos[task, cc]["log"],
+                run=videos[task, cc]["run"],
                 scenario=v["scenario"],
                 frames=videos[task, cc][kind],
                 weight=options.marker_weight,
@@ -155,7 +154,7 @@ def test_end_to_end_in_chromium_on_the_default_stimuli(stimuli, tmp_path):
                 evidence = {
                     c: VideoEvidence(
                         task=task,
-                        log=videos[task, c]["log"],
+                        run=videos[task, c]["run"],
                         scenario=videos[task, c]["scenario"],
                         frames=videos[task, c]["plain"],
                         weight=options.marker_weight,

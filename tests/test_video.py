@@ -1,5 +1,6 @@
 import numpy as np
 import pytest
+from synthetic_run import SyntheticRun
 
 import incapability.diagrams.outputs.video as mut
 from incapability.models import InputError
@@ -21,27 +22,29 @@ def renderer(scenario):
     return mut.SceneRenderer(scenario=scenario)
 
 
-def _Log(renderer, *, joint_move, duration=2.0, object_lift=None):
-    """A short synthetic log: the robot moves from its default positions by
+def _Log(renderer, *, joint_move, duration=2.0, object_lift=None, phases=None):
+    """A short synthetic run: the robot moves from its default positions by
     ``joint_move`` (rad or m per position)."""
     t = np.linspace(0.0, duration, 41)
     q0 = renderer.default_robot_positions
     q = q0 + np.outer(t / duration, joint_move)
-    log = dict(
+    poses = None
+    if object_lift is not None:
+        z = 0.76 + object_lift * t / duration
+        poses = [[1, 0, 0, 0, 0.65, -0.2, zk] for zk in z]
+    return SyntheticRun(
         task="lift",
-        times=list(t),
-        positions=q.tolist(),
-        phases=[
-            dict(name="approach", start=0.0, end=duration / 2),
-            dict(name="attempt_1", start=duration / 2, end=duration),
+        times=t,
+        positions=q,
+        phases=phases
+        or [
+            ("approach", 0.0, duration / 2),
+            ("attempt_1", duration / 2, duration),
         ],
         x_f=[0.65, -0.2, 0.76],
         x_d=[0.65, -0.2, 0.96],
+        object_poses=poses,
     )
-    if object_lift is not None:
-        z = 0.76 + object_lift * t / duration
-        log["object_poses"] = [[1, 0, 0, 0, 0.65, -0.2, zk] for zk in z]
-    return log
 
 
 def _Decode(path):
@@ -60,7 +63,7 @@ def _ArmMove(renderer):
 def test_mp4_decodes_with_the_frames_asked(renderer, scenario, tmp_path):
     log = _Log(renderer, joint_move=_ArmMove(renderer))
     out = mut.RenderRunVideo(
-        log=log,
+        run=log,
         scenario=scenario,
         out=tmp_path / "a.mp4",
         fps=FPS,
@@ -84,7 +87,7 @@ def test_different_runs_differ_and_side_by_side(renderer, scenario, tmp_path):
     still = _Log(renderer, joint_move=np.zeros(renderer.num_robot_positions))
     moving = _Log(renderer, joint_move=_ArmMove(renderer))
     a = mut.RenderRunVideo(
-        log=still,
+        run=still,
         scenario=scenario,
         out=tmp_path / "still.mp4",
         fps=FPS,
@@ -94,7 +97,7 @@ def test_different_runs_differ_and_side_by_side(renderer, scenario, tmp_path):
         renderer=renderer,
     )
     b = mut.RenderRunVideo(
-        log=moving,
+        run=moving,
         scenario=scenario,
         out=tmp_path / "moving.mp4",
         fps=FPS,
@@ -108,8 +111,8 @@ def test_different_runs_differ_and_side_by_side(renderer, scenario, tmp_path):
     # Still robot: first and last frames equal up to compression.
     assert np.abs(fa[0].astype(int) - fa[-1].astype(int)).mean() < 1.0
     sbs = mut.RenderRunVideo(
-        log=moving,
-        baseline_log=_Log(
+        run=moving,
+        baseline_run=_Log(
             renderer, joint_move=0 * _ArmMove(renderer), duration=1.0
         ),
         scenario=scenario,
@@ -133,8 +136,8 @@ def test_object_poses_move_the_object(renderer, scenario):
     kw = dict(
         scenario=scenario, fps=2.0, size=SIZE, caption=False, renderer=renderer
     )
-    plain = list(mut.RunVideoFrames(log=log, markers=False, **kw))
-    moved = list(mut.RunVideoFrames(log=lifted, markers=False, **kw))
+    plain = list(mut.RunVideoFrames(run=log, markers=False, **kw))
+    moved = list(mut.RunVideoFrames(run=lifted, markers=False, **kw))
     assert np.array_equal(plain[0], moved[0])
     assert np.abs(plain[-1].astype(int) - moved[-1].astype(int)).max() > 40
 
@@ -160,7 +163,7 @@ def test_markers_are_ringed_and_stand_out_on_the_cup(renderer, scenario):
     each is a disc in a dark ring, unlike the pixels around it."""
     log = _Log(renderer, joint_move=np.zeros(renderer.num_robot_positions))
     size = (640, 360)
-    kw = dict(log=log, scenario=scenario, fps=1.0, size=size, renderer=renderer)
+    kw = dict(run=log, scenario=scenario, fps=1.0, size=size, renderer=renderer)
     bare = next(mut.RunVideoFrames(caption=False, markers=False, **kw))
     marked = next(mut.RunVideoFrames(caption=False, markers=True, **kw))
     eye, target = mut.CameraPose(scenario)
@@ -168,7 +171,7 @@ def test_markers_are_ringed_and_stand_out_on_the_cup(renderer, scenario):
     X_WC = mut.LookAt(eye, target)
     r = max(3, size[1] // 80)
     for key, Mask in (("x_f", _Yellow), ("x_d", _Lime)):
-        uv = mut.Project(info, X_WC, log[key])
+        uv = mut.Project(info, X_WC, getattr(log, key))
         disc = _Near(marked, uv, r)
         ring = _Near(marked, uv, r + 2) & ~_Near(marked, uv, r + 0.5)
         assert (Mask(marked) & disc).sum() >= 0.6 * disc.sum(), key
@@ -222,15 +225,12 @@ def test_table_and_cup_are_lit_and_distinct(renderer, scenario):
 def _PhasesLog(renderer):
     """A still robot through the phases of a reaction, 1 s each."""
     names = ["approach", "task", "plan", "attempt_1", "rewind_1", "hold"]
-    log = _Log(
+    return _Log(
         renderer,
         joint_move=np.zeros(renderer.num_robot_positions),
         duration=float(len(names)),
+        phases=[(n, float(k), k + 1.0) for k, n in enumerate(names)],
     )
-    log["phases"] = [
-        dict(name=n, start=float(k), end=k + 1.0) for k, n in enumerate(names)
-    ]
-    return log
 
 
 def test_decoded_frames_have_their_phase_caption_and_the_legend(
@@ -241,7 +241,7 @@ def test_decoded_frames_have_their_phase_caption_and_the_legend(
     log = _PhasesLog(renderer)
     size = (640, 360)
     path = mut.RenderRunVideo(
-        log=log,
+        run=log,
         scenario=scenario,
         out=tmp_path / "phases.mp4",
         fps=4.0,
@@ -249,7 +249,7 @@ def test_decoded_frames_have_their_phase_caption_and_the_legend(
         renderer=renderer,
     )
     _, frames = _Decode(path)
-    captions = vocabulary.PhaseCaptions(log["phases"], scenario, baseline=False)
+    captions = vocabulary.PhaseCaptions(log.phases, scenario, baseline=False)
     title = [vocabulary.Title(scenario), vocabulary.Subtitle(scenario)]
     legend = vocabulary.Legend(ghost=False, body_arrows=False)
     blank = np.zeros((size[1], size[0], 3), np.uint8)
@@ -294,7 +294,7 @@ def test_decoded_frames_have_their_phase_caption_and_the_legend(
 
 def test_no_caption_means_no_title(renderer, scenario):
     log = _Log(renderer, joint_move=np.zeros(renderer.num_robot_positions))
-    kw = dict(log=log, scenario=scenario, fps=1.0, size=SIZE, renderer=renderer)
+    kw = dict(run=log, scenario=scenario, fps=1.0, size=SIZE, renderer=renderer)
     bare = next(mut.RunVideoFrames(caption=False, markers=False, **kw))
     titled = next(
         mut.RunVideoFrames(caption=False, markers=False, title=True, **kw)
@@ -328,11 +328,11 @@ def test_bad_sizes(renderer, scenario, tmp_path):
     log = _Log(renderer, joint_move=np.zeros(renderer.num_robot_positions))
     with pytest.raises(InputError, match="even"):
         mut.RenderRunVideo(
-            log=log, scenario=scenario, out=tmp_path / "x.mp4", size=(321, 180)
+            run=log, scenario=scenario, out=tmp_path / "x.mp4", size=(321, 180)
         )
     with pytest.raises(InputError, match=".mp4 or .gif"):
         mut.RenderRunVideo(
-            log=log,
+            run=log,
             scenario=scenario,
             out=tmp_path / "x.avi",
             size=SIZE,
@@ -345,7 +345,7 @@ def test_mp4_plays_in_chromium(renderer, scenario, tmp_path):
 
     log = _Log(renderer, joint_move=_ArmMove(renderer), duration=1.0)
     mut.RenderRunVideo(
-        log=log,
+        run=log,
         scenario=scenario,
         out=tmp_path / "v.mp4",
         fps=FPS,

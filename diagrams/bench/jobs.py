@@ -110,7 +110,7 @@ def RunReactionJob(job: dict) -> dict:
     """``incapability simulate`` of the task's variant, measured."""
     from incapability.diagrams.outputs.reaction_log import ReactionRunToJson
     from incapability.diagrams.reaction import ReactionOptions
-    from incapability.diagrams.reaction_run import RunReaction
+    from incapability.diagrams.reaction_run import FiniteOrNone, RunReaction
     from incapability.diagrams.studies.report import ObservedDisplacements
 
     scenario = JobScenario(job)
@@ -118,51 +118,45 @@ def RunReactionJob(job: dict) -> dict:
     options = dc.replace(
         ReactionOptions(), max_duration=job.get("max_duration", 40.0)
     )
-    log = ReactionRunToJson(
-        RunReaction(scenario, capable=capable, options=options)
-    )
+    run = RunReaction(scenario, capable=capable, options=options)
     row = EmptyRow(job)
-    detected = log["detection_time"] is not None
-    task_start = next(
-        (p["start"] for p in log["phases"] if p["name"] == "task"), None
-    )
+    detected = run.detection_time is not None
+    task_start = next((p.start for p in run.phases if p.name == "task"), None)
     approach_error = None
     if task_start is not None:
-        i = int(np.argmin(np.abs(np.asarray(log["times"]) - task_start)))
+        i = int(np.argmin(np.abs(run.times - task_start)))
         approach_error = float(
-            np.linalg.norm(
-                np.asarray(log["ee_positions"][i]) - np.asarray(scenario.x_f)
-            )
+            np.linalg.norm(run.ee_positions[i] - np.asarray(scenario.x_f))
         )
     span = float(np.linalg.norm(scenario.displacement))
-    moved = log["max_object_displacement"]
+    moved = run.max_object_displacement()
     row.update(
         detected=detected,
         latency_s=(
-            log["detection_time"] - task_start
+            run.detection_time - task_start
             if detected and task_start is not None
             else None
         ),
         approach_error_m=approach_error,
         object_moved_m=moved,
-        final_error_m=log["final_ee_error"],
-        sim_time_s=log["sim_time"],
+        final_error_m=run.final_ee_error(),
+        sim_time_s=run.sim_time,
     )
     if capable:
         row["physics_ok"] = bool(
             not detected
             and moved >= CAPABLE_MIN_FRACTION * span
-            and log["final_ee_error"] <= CAPABLE_TOLERANCE
+            and run.final_ee_error() <= CAPABLE_TOLERANCE
         )
     else:
         row.update(
-            hand_drift_m=log["max_ee_drift_attempt"],
-            slip_m=log["max_slip_attempt"],
+            hand_drift_m=FiniteOrNone(run.max_ee_drift_attempt()),
+            slip_m=FiniteOrNone(run.max_slip_attempt()),
             physics_ok=bool(moved < INCAPABLE_MAX_FRACTION * span),
         )
-        if any(p["name"].startswith("attempt") for p in log["phases"]):
+        if run.Windows("attempt"):
             inference = InferGoal(
-                list(ObservedDisplacements(log)),
+                list(ObservedDisplacements(run)),
                 ObserverCandidates(
                     job["builtin"] or "",
                     scenario.attempt,
@@ -173,7 +167,8 @@ def RunReactionJob(job: dict) -> dict:
                 observer_top1=bool(inference.ranks[0] == 1),
                 observer_p=float(inference.probabilities[0]),
             )
-    return {"row": row, "log": log}
+    # The log is the run's file format, written by the worker.
+    return {"row": row, "log": ReactionRunToJson(run)}
 
 
 def RunJob(job: dict) -> dict:

@@ -1,4 +1,4 @@
-"""``incapability plot``: figures of a simulate log."""
+"""``incapability plot``: figures of a simulate log's run."""
 
 from pathlib import Path
 
@@ -14,15 +14,15 @@ def Run(args) -> int:
         WrittenTogether,
     )
     from incapability.diagrams.outputs.plots import BodyPathsPng, TimelinePng
-    from incapability.diagrams.outputs.reaction_log import LoadLog
+    from incapability.diagrams.outputs.reaction_log import LoadReactionRun
     from incapability.models import InputError
 
-    log = LoadLog(args.log)
+    run = LoadReactionRun(args.log)
     out = Path(args.out)
     try:
         pngs = (
-            ("timeline.png", TimelinePng(log)),
-            ("body_paths.png", BodyPathsPng(log)),
+            ("timeline.png", TimelinePng(run)),
+            ("body_paths.png", BodyPathsPng(run)),
         )
     except InputError as e:
         raise InputError(f"{args.log}: {e}") from None

@@ -94,12 +94,9 @@ def Run(args) -> int:
     with args.command_run.Polling() as should_stop:
         if args.record or args.meshcat:
             meshcat, recording = _Record(args, scenario, options, should_stop)
-            logs = recording.logs
+            runs = recording.runs
             html = recording.Html(meshcat) if args.record else None
         else:
-            from incapability.diagrams.outputs.reaction_log import (
-                ReactionRunToJson,
-            )
             from incapability.diagrams.reaction_run import RunReaction
 
             run = RunReaction(
@@ -108,10 +105,10 @@ def Run(args) -> int:
                 options=options,
                 should_stop=should_stop,
             )
-            logs, html = [ReactionRunToJson(run)], None
-        _PrintRun(scenario, logs[0])
-        verdict = _Judge(logs[0])
-        if not logs[0].get("finished", True):
+            runs, html = [run], None
+        _PrintRun(scenario, runs[0])
+        verdict = _Judge(runs[0])
+        if not runs[0].finished:
             print(
                 "  warning: cut short at the time limit "
                 f"({options.max_duration:g} s of simulated time) before the "
@@ -120,21 +117,20 @@ def Run(args) -> int:
             )
         if args.compare_baseline:
             print("beside it, the baseline:")
-            _PrintRun(scenario, logs[1], indent="  ")
-            _Judge(logs[1], indent="  ")
-        _Write(args, logs[0], html)
+            _PrintRun(scenario, runs[1], indent="  ")
+            _Judge(runs[1], indent="  ")
+        _Write(args, runs[0], verdict, html)
     if args.meshcat:
         _ServeUntilInterrupted(meshcat, args.command_run)
     # The verdict's exit status (README, "What simulate reports").
     return verdict.exit_code
 
 
-def _Judge(log, indent=""):
-    """Prints the run's verdict and adds it to its log."""
-    from incapability.diagrams.reaction_run import JudgeLog
+def _Judge(run, indent=""):
+    """Prints the run's verdict; returns it."""
+    from incapability.diagrams.reaction_run import JudgeRun
 
-    verdict = JudgeLog(log)
-    log["verdict"] = verdict.ToJson()
+    verdict = JudgeRun(run)
     print(f"{indent}  {verdict.Describe()}")
     return verdict
 
@@ -184,48 +180,60 @@ def _Record(args, scenario, options, should_stop):
     return meshcat, RecordReaction(scenario, runs, meshcat, aids=aids)
 
 
-def _PrintRun(scenario, log, indent=""):
-    """A run's phases, detection, plans and motion. A baseline plays no
-    plan (it only moves to the plan's ξ_0) and makes no attempt: it has no
-    plan or drift line."""
-    phases = ", ".join(p["name"] for p in log["phases"])
-    detected = log["detection_time"]
+def _PrintRun(scenario, run, indent=""):
+    """A run's phases, detection, measured x_f, plans and motion. A
+    baseline plays no plan (it only moves to the plan's ξ_0) and makes no
+    attempt: it has no plan or drift line."""
+    import numpy as np
+
+    phases = ", ".join(p.name for p in run.phases)
+    detected = run.detection_time
     stuck = f"stuck at t = {detected:.3f} s" if detected else "not stuck"
     print(
-        f"{indent}{scenario.name} ({log['variant']}"
-        + (f", {log['baseline']} baseline" if log["baseline"] else "")
-        + f"): simulated {log['sim_time']:.2f} s; {stuck}; "
+        f"{indent}{scenario.name} ({run.variant}"
+        + (f", {run.baseline} baseline" if run.baseline else "")
+        + f"): simulated {run.sim_time:.2f} s; {stuck}; "
         f"phases: {phases}"
     )
-    if not log["baseline"]:
-        for plan in log["plans"]:
+    if run.x_f is not None:
+        print(
+            f"{indent}  measured x_f {np.round(run.x_f, 3).tolist()} "
+            f"({1000 * np.linalg.norm(run.x_f - run.x_f_scenario):.0f} mm "
+            "from the scenario's)"
+        )
+    if not run.baseline:
+        for plan in run.plans:
             print(
-                f"{indent}  plan {plan['plan_id']} (repetition "
-                f"{plan['repetition']}): {plan['status']} in "
-                f"{plan['planning_time_s']:.3f} s"
+                f"{indent}  plan {plan.plan_id} (repetition "
+                f"{plan.repetition}): {plan.status} in "
+                f"{plan.planning_time_s:.3f} s"
             )
-    if log["max_ee_drift_attempt"] is not None and not log["baseline"]:
+    drift = run.max_ee_drift_attempt()
+    if drift is not None and not run.baseline:
         print(
             f"{indent}  end-effector drift during the attempts: "
-            f"{1000 * log['max_ee_drift_attempt']:.1f} mm"
+            f"{1000 * drift:.1f} mm"
         )
     print(
         f"{indent}  object moved at most "
-        f"{1000 * log['max_object_displacement']:.1f} mm"
+        f"{1000 * run.max_object_displacement():.1f} mm"
     )
 
 
-def _Write(args, log, html):
-    """The log and the recording appear together or not at all."""
+def _Write(args, run, verdict, html):
+    """The log (the run's JSON with its verdict) and the recording appear
+    together or not at all."""
     from incapability.diagrams.outputs.io import (
         WriteAtomically,
         WriteJson,
         WrittenTogether,
     )
+    from incapability.diagrams.outputs.reaction_log import ReactionRunToJson
 
     written = []
     with WrittenTogether():
         if args.log:
+            log = dict(ReactionRunToJson(run), verdict=verdict.ToJson())
             written.append(WriteJson(args.log, log))
         if args.record:
             written.append(WriteAtomically(args.record, html))

@@ -29,7 +29,6 @@ def Add(parser):
 
 
 def Run(args) -> int:
-    from incapability.diagrams.outputs.reaction_log import ReactionRunToJson
     from incapability.diagrams.outputs.video import RenderRunVideo
     from incapability.diagrams.reaction import ReactionOptions
     from incapability.diagrams.reaction_run import RunReaction
@@ -38,25 +37,23 @@ def Run(args) -> int:
     scenario = LoadScenario(args.task, robot=args.robot)
     size = Size(args.size)
 
-    def Log(**sequencer):
+    def Simulate(**sequencer):
         options = RunOptionsFrom(args, ReactionOptions(), **sequencer)
-        return ReactionRunToJson(
-            RunReaction(scenario, capable=args.capable, options=options)
-        )
+        return RunReaction(scenario, capable=args.capable, options=options)
 
-    log = Log()
-    baseline_log = (
-        Log(baseline="repeated-failure") if args.side_by_side else None
+    run = Simulate()
+    baseline_run = (
+        Simulate(baseline="repeated-failure") if args.side_by_side else None
     )
     path = RenderRunVideo(
-        log=log,
+        run=run,
         scenario=scenario,
         out=args.out,
         fps=args.fps,
         size=size,
         caption=not args.no_caption,
         markers=not args.no_markers,
-        baseline_log=baseline_log,
+        baseline_run=baseline_run,
     )
     print(f"wrote {path}")
     return 0

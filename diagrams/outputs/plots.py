@@ -1,6 +1,6 @@
-"""Figures of a simulate log: the timeline and the body points' paths."""
+"""Figures of a run (a ReactionRun, simulated or read from its log): the
+timeline and the body points' paths."""
 
-import functools
 import io
 
 import matplotlib
@@ -16,8 +16,9 @@ from incapability.diagrams.outputs.vocabulary import (  # noqa: E402
     ShortPhaseLegend,
     ShortPhaseText,
 )
+from incapability.diagrams.reaction_run import ReactionRun  # noqa: E402
 from incapability.models import InputError  # noqa: E402
-from incapability.models.robot import LoadRobotConfig  # noqa: E402
+from incapability.models.robot import RobotConfig  # noqa: E402
 from incapability.systems.robot_model import MakeRobotOnlyModel  # noqa: E402
 
 # A phase narrower than this share of the time axis gets its label on a
@@ -38,7 +39,7 @@ def PhaseLabelRows(phases, span: float) -> list[int]:
     a row."""
     rows, last = [], {}
     for p in phases:
-        x = 0.5 * (p["start"] + p["end"])
+        x = 0.5 * (p.start + p.end)
         row = 0
         while row < 2 and x - last.get(row, -np.inf) < _NARROW * span:
             row += 1
@@ -48,38 +49,39 @@ def PhaseLabelRows(phases, span: float) -> list[int]:
 
 
 def _ShadePhases(ax, phases, label=False, baseline=False):
-    span = max(p["end"] for p in phases) - min(p["start"] for p in phases)
+    span = max(p.end for p in phases) - min(p.start for p in phases)
     rows = PhaseLabelRows(phases, span)
     for p, row in zip(phases, rows, strict=True):
-        kind = p["name"].split("_")[0]
-        ax.axvspan(p["start"], p["end"], color=PHASE_SHADES.get(kind, "w"))
+        kind = p.name.split("_")[0]
+        ax.axvspan(p.start, p.end, color=PHASE_SHADES.get(kind, "w"))
         if label:
             ax.text(
-                0.5 * (p["start"] + p["end"]),
+                0.5 * (p.start + p.end),
                 1.03 + 0.17 * row,
-                ShortPhaseText(p["name"], baseline=baseline),
+                ShortPhaseText(p.name, baseline=baseline),
                 transform=ax.get_xaxis_transform(),
                 ha="center",
                 fontsize=7,
             )
 
 
-def TimelinePng(log: dict) -> bytes:
+def TimelinePng(run: ReactionRun) -> bytes:
     """Contact force, object displacement, tracking lead and the stuck flag
     over time, with the phases shaded and labelled (the labels explained
     under the plots)."""
-    return _Png(TimelineFigure(log))
+    return _Png(TimelineFigure(run))
 
 
-def TimelineFigure(log: dict):
+def TimelineFigure(run: ReactionRun):
     """The figure of ``TimelinePng`` (the caller closes it)."""
-    t = np.asarray(log["times"])
-    names = log["detector"]["names"]
-    values = np.asarray(log["detector"]["values"])
-    column = {name: values[:, i] for i, name in enumerate(names)}
-    objects = np.asarray(log["object_positions"])
+    t = run.times
+    column = {
+        name: run.diagnostics[:, i]
+        for i, name in enumerate(run.diagnostic_names)
+    }
+    objects = run.object_positions
     displacement = np.linalg.norm(objects - objects[0], axis=1)
-    stuck = np.asarray(log["detector"]["stuck"], dtype=float)
+    stuck = np.asarray(run.stuck, dtype=float)
     rows = [
         ("contact force (N)", column["contact_force"]),
         ("object moved (mm)", 1000 * displacement),
@@ -90,22 +92,22 @@ def TimelineFigure(log: dict):
     for i, (ax, (label, y)) in enumerate(zip(axes, rows, strict=True)):
         _ShadePhases(
             ax,
-            log["phases"],
+            run.phases,
             label=i == 0,
-            baseline=bool(log.get("baseline")),
+            baseline=bool(run.baseline),
         )
         ax.plot(t, y, "k-", lw=1.2)
         ax.set_ylabel(label, fontsize=8)
         ax.grid(alpha=0.3)
     axes[-1].set_xlabel("simulated time (s)")
     axes[-1].set_yticks([0, 1])
-    baseline = f", baseline {log['baseline']}" if log.get("baseline") else ""
-    fig.suptitle(f"{log['task']} ({log['variant']}{baseline})")
+    baseline = f", baseline {run.baseline}" if run.baseline else ""
+    fig.suptitle(f"{run.task} ({run.variant}{baseline})")
     # What the phase labels mean, under the plots.
     fig.text(
         0.5,
         0.005,
-        ShortPhaseLegend(baseline=bool(log.get("baseline"))),
+        ShortPhaseLegend(baseline=bool(run.baseline)),
         ha="center",
         va="bottom",
         fontsize=7,
@@ -115,40 +117,46 @@ def TimelineFigure(log: dict):
     return fig
 
 
-@functools.lru_cache(maxsize=4)
-def _RobotOnlyModel(robot: str):
-    return MakeRobotOnlyModel(LoadRobotConfig(robot))
+# Robot-only models of the robots last asked for, by their model file.
+_MODELS: dict = {}
 
 
-def BodyPaths(log: dict, positions):
-    """World positions of the log's robot's body points and end-effector
-    over robot configurations (a log of schema 1 is of the PR2-like)."""
-    robot = log.get("robot_file") or log.get("robot") or "pr2_like"
-    model = _RobotOnlyModel(robot)
+def RobotOnlyModel(robot: RobotConfig):
+    """The robot of ``robot`` alone in a plant (MakeRobotOnlyModel), kept
+    for the next call with the same description."""
+    key = (robot.name, robot.source_file, robot.model)
+    if key not in _MODELS:
+        if len(_MODELS) >= 4:
+            _MODELS.pop(next(iter(_MODELS)))
+        _MODELS[key] = MakeRobotOnlyModel(robot)
+    return _MODELS[key]
+
+
+def BodyPaths(run: ReactionRun, positions):
+    """World positions of the run's robot's body points and end-effector
+    over robot configurations."""
+    model = RobotOnlyModel(run.robot)
     positions = np.asarray(positions, dtype=float).reshape(len(positions), -1)
     if positions.shape[1] != model.plant.num_positions():
         raise InputError(
-            f"the log's positions have {positions.shape[1]} columns; its "
-            f"robot {robot!r} has {model.plant.num_positions()} positions"
+            f"the run's positions have {positions.shape[1]} columns; its "
+            f"robot {run.robot.name!r} has {model.plant.num_positions()} "
+            "positions"
         )
     return model.PointPaths(positions)
 
 
-def BodyPathsPng(log: dict) -> bytes:
+def BodyPathsPng(run: ReactionRun) -> bytes:
     """The paths of base, shoulder, elbow and end-effector during the
-    attempt and rewind phases, in the view that shows x_d − x_f, with x_f
-    and x_d marked."""
-    t = np.asarray(log["times"])
-    mask = np.zeros(len(t), dtype=bool)
-    for p in log["phases"]:
-        if p["name"].startswith(("attempt", "rewind")):
-            mask |= (t >= p["start"]) & (t <= p["end"])
+    attempt and rewind phases, in the view that shows x_d − x_f, with the
+    measured x_f and x_d marked."""
+    mask = run.reacting()
     fig, ax = plt.subplots(figsize=(7, 6))
-    x_f = np.asarray(log["x_f"] or log["x_f_scenario"])
-    x_d = np.asarray(log["x_d"])
+    x_f = run.FailurePoint()
+    x_d = run.x_d
     i, j = ViewAxes(x_d - x_f)
     if mask.any():
-        paths = BodyPaths(log, np.asarray(log["positions"])[mask])
+        paths = BodyPaths(run, run.positions[mask])
         for b, p in paths.items():
             colour = Rgb(b) if b in ("base", "shoulder", "elbow", "ee") else "k"
             ax.plot(p[:, i], p[:, j], "-", color=colour, lw=2, label=b)
@@ -184,6 +192,6 @@ def BodyPathsPng(log: dict) -> bytes:
     ax.set_ylabel("xyz"[j] + " (m)")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
-    ax.set_title(f"{log['task']}: body points during attempts and rewinds")
+    ax.set_title(f"{run.task}: body points during attempts and rewinds")
     fig.tight_layout()
     return _Png(fig)

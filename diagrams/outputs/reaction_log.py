@@ -1,9 +1,11 @@
 """The JSON log of a reaction run (``incapability simulate --log``).
 
-Schema version 2 (README, "The simulate log"): written from a ReactionRun.
-Version 1 logs (written before the run became one Diagram) are still read
-by ``LoadLog``; they lack the robot's description (they are of the
-PR2-like), the object's poses and the slip.
+Schema version 2 (README, "The simulate log"): written from a ReactionRun
+(``ReactionRunToJson``) and read back into one (``LoadReactionRun``): JSON
+is only the file format, every reader takes the run. Version 1 logs
+(written before the run became one Diagram) are still read; they lack the
+robot's description (they are of the PR2-like), the object's poses and the
+slip.
 """
 
 import json
@@ -11,9 +13,14 @@ import math
 from pathlib import Path
 
 import numpy as np
+from pydrake.common.eigen_geometry import Quaternion
+from pydrake.math import RotationMatrix
 
-from incapability.diagrams.reaction_run import ReactionRun
+from incapability.diagrams.reaction_run import FiniteOrNone, ReactionRun
 from incapability.models import InputError
+from incapability.models.robot import LoadRobotConfig
+from incapability.systems.reaction_planning import AttemptPlan
+from incapability.systems.task_sequencing import PhaseRecord
 
 LOG_SCHEMA_VERSION = 2
 READABLE_VERSIONS = (1, 2)
@@ -23,10 +30,6 @@ def _List(a) -> list:
     return np.asarray(a, dtype=float).tolist()
 
 
-def _OrNone(x):
-    return None if x is None or not math.isfinite(x) else float(x)
-
-
 def ReactionRunToJson(run: ReactionRun) -> dict:
     """The documented JSON of a run (schema version 2)."""
     return {
@@ -34,7 +37,7 @@ def ReactionRunToJson(run: ReactionRun) -> dict:
         "task": run.task,
         "variant": run.variant,
         "baseline": run.baseline,
-        **run.robot,
+        **run.robot_fields,
         "times": _List(run.times),
         "positions": _List(run.positions),
         "commanded_positions": _List(run.commanded_positions),
@@ -46,9 +49,9 @@ def ReactionRunToJson(run: ReactionRun) -> dict:
             "values": _List(run.diagnostics),
             "stuck": [bool(v) for v in run.stuck],
         },
-        "detection_time": _OrNone(run.detection_time),
+        "detection_time": FiniteOrNone(run.detection_time),
         "detection_reason": run.detection_reason,
-        "release_time": _OrNone(run.release_time),
+        "release_time": FiniteOrNone(run.release_time),
         "x_f": None if run.x_f is None else _List(run.x_f),
         "x_f_scenario": _List(run.x_f_scenario),
         "x_d": _List(run.x_d),
@@ -69,9 +72,9 @@ def ReactionRunToJson(run: ReactionRun) -> dict:
         "phases": [
             {"name": p.name, "start": p.start, "end": p.end} for p in run.phases
         ],
-        "lock_release_time": _OrNone(run.lock_release_time),
-        "max_ee_drift_attempt": _OrNone(run.max_ee_drift_attempt()),
-        "max_slip_attempt": _OrNone(run.max_slip_attempt()),
+        "lock_release_time": FiniteOrNone(run.lock_release_time),
+        "max_ee_drift_attempt": FiniteOrNone(run.max_ee_drift_attempt()),
+        "max_slip_attempt": FiniteOrNone(run.max_slip_attempt()),
         "max_object_displacement": run.max_object_displacement(),
         "max_object_displacement_attempt": run.max_object_displacement(
             attempts_only=True
@@ -211,7 +214,8 @@ def ValidateLog(log, where: str) -> dict:
 
 
 def LoadLog(path) -> dict:
-    """Reads and checks a simulate log of version 1 or 2."""
+    """Reads and checks the JSON of a simulate log of version 1 or 2
+    (``LoadReactionRun`` makes the run of it)."""
     try:
         text = Path(path).read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as e:
@@ -221,3 +225,111 @@ def LoadLog(path) -> dict:
     except (json.JSONDecodeError, RecursionError) as e:
         raise InputError(f"{path}: not JSON ({e})") from None
     return ValidateLog(log, str(path))
+
+
+def LoadReactionRun(path) -> ReactionRun:
+    """The run a simulate log (version 1 or 2) records; InputError naming
+    the file and the key if it is not one."""
+    return ReactionRunFromJson(LoadLog(path), where=str(path))
+
+
+# The robot description's keys of a version-2 log (RobotModel.LogFields).
+_ROBOT_KEYS = (
+    "robot",
+    "robot_file",
+    "model_file",
+    "package_xmls",
+    "position_names",
+    "ee_frame",
+    "body_frames",
+)
+
+
+def _Array(v, width=None) -> np.ndarray:
+    a = np.asarray(v, dtype=float)
+    return a.reshape(-1, width) if width else a
+
+
+def _EeInObject(ee: np.ndarray, poses: np.ndarray) -> np.ndarray:
+    """p_BE = R_WB⁻¹ (p_WE − p_WB) per sample, from the object body's
+    logged pose [qw qx qy qz x y z] (as MakeReactionRun computes it)."""
+    inside = []
+    for p_WE, pose in zip(ee, poses, strict=True):
+        wxyz = pose[:4] / np.linalg.norm(pose[:4])
+        R_WB = RotationMatrix(Quaternion(wxyz))
+        inside.append(R_WB.inverse() @ (p_WE - pose[4:]))
+    return np.array(inside).reshape(-1, 3)
+
+
+def ReactionRunFromJson(log: dict, *, where: str = "log") -> ReactionRun:
+    """The ReactionRun of a checked simulate log (``ValidateLog``): the
+    robot resolved from its ``robot_file`` (or name; a version-1 log is of
+    the PR2-like), the slip recomputed from the object's poses. A log does
+    not keep the whole plant's state: ``plant_states`` is None."""
+    log = ValidateLog(log, where)
+    name = log.get("robot_file") or log.get("robot") or "pr2_like"
+    try:
+        robot = LoadRobotConfig(name)
+    except InputError as e:
+        raise InputError(f"{where}: its robot: {e}") from None
+    robot_fields = {k: log[k] for k in _ROBOT_KEYS if k in log}
+    if "robot" not in robot_fields:
+        robot_fields = {"robot": robot.name, "robot_file": robot.source_file}
+    ee = _Array(log["ee_positions"], 3)
+    poses = _Array(log["object_poses"], 7) if log.get("object_poses") else None
+    n = len(log["times"])
+    if poses is not None and len(poses) != n:
+        raise InputError(f"{where}: key 'object_poses' does not match 'times'")
+    detector = log["detector"]
+    return ReactionRun(
+        task=log["task"],
+        variant=log["variant"],
+        baseline=log["baseline"],
+        robot=robot,
+        robot_fields=robot_fields,
+        times=_Array(log["times"]),
+        plant_states=None,
+        positions=_Array(log["positions"]).reshape(n, -1),
+        commanded_positions=_Array(
+            log.get("commanded_positions", log["positions"])
+        ).reshape(n, -1),
+        ee_positions=ee,
+        object_positions=_Array(log["object_positions"], 3),
+        object_poses=poses,
+        ee_in_object=None if poses is None else _EeInObject(ee, poses),
+        diagnostic_names=list(detector["names"]),
+        diagnostics=_Array(detector["values"]).reshape(
+            n, len(detector["names"])
+        ),
+        stuck=np.array(detector["stuck"], dtype=bool),
+        phases=[
+            PhaseRecord(p["name"], float(p["start"]), float(p["end"]))
+            for p in log["phases"]
+        ],
+        plans=[
+            AttemptPlan(
+                plan_id=p.get("plan_id", 0),
+                repetition=p.get("repetition", 0),
+                success=bool(p.get("success", False)),
+                fallback=bool(p.get("fallback", False)),
+                status=p.get("status", ""),
+                xi_0_source=p.get("xi_0_source", ""),
+                planning_time_s=float(p.get("planning_time_s", 0.0)),
+                knots=_Array(p["knots"])
+                if p.get("knots")
+                else np.zeros((0, 0)),
+            )
+            for p in log["plans"]
+        ],
+        detection_time=FiniteOrNone(log.get("detection_time")),
+        detection_reason=log.get("detection_reason", ""),
+        release_time=FiniteOrNone(log.get("release_time")),
+        x_f=None if log["x_f"] is None else _Array(log["x_f"]),
+        x_f_scenario=_Array(log["x_f_scenario"]),
+        x_d=_Array(log["x_d"]),
+        lock_release_time=FiniteOrNone(log.get("lock_release_time")),
+        sim_time=float(log.get("sim_time", log["times"][-1])),
+        wall_time=float(log.get("wall_time_s", 0.0)),
+        finished=bool(log.get("finished", True)),
+        scene_changes=list(log.get("scene_changes", [])),
+    )

@@ -16,7 +16,8 @@ one Timeline, the shorter holding its last frame.
 
 Visual aids, each switchable (words and colours from ``vocabulary``):
 
-- ``goal``: a marker at x_f (yellow), one at x_d (lime), each ringed
+- ``goal``: a marker at the measured x_f (yellow; the scenario's if the
+  run was never stuck), one at x_d (lime), each ringed
   dark, and the arrow x_f → x_d (what the robot wanted to do), drawn over
   the scene;
 - ``body_arrows``: during the attempts, arrows from where the base,
@@ -72,7 +73,6 @@ from incapability.diagrams.outputs.overlay import (
     View,
 )
 from incapability.diagrams.outputs.plots import BodyPaths
-from incapability.diagrams.outputs.reaction_log import ReactionRunToJson
 from incapability.diagrams.outputs.timeline import MakeTimeline, Timeline
 from incapability.diagrams.outputs.vocabulary import (
     COLOURS,
@@ -85,7 +85,6 @@ from incapability.diagrams.outputs.vocabulary import (
 from incapability.diagrams.reaction_run import ReactionRun
 from incapability.diagrams.scene import AddRobotAndScene, FinalizeTaskPlant
 from incapability.models import InputError
-from incapability.models.robot import LoadRobotConfig
 from incapability.models.scenario import Scenario
 from incapability.systems.robot_model import AddRobot
 
@@ -288,6 +287,12 @@ class _Replay:
         ``run_times`` (positions interpolated between samples, clamped to
         the run: a run that has ended holds its last frame)."""
         nq = self.plant.num_positions()
+        if run.plant_states is None:
+            raise InputError(
+                f"run of {run.task!r}: read from its log, it has no plant "
+                "states to replay (a recording is made of a run just "
+                "simulated)"
+            )
         if run.plant_states.shape[1] < nq:
             raise InputError(
                 f"run of {run.task!r}: {run.plant_states.shape[1]} state "
@@ -311,25 +316,11 @@ class _Replay:
             )
 
 
-def _Windows(log, kinds) -> list[tuple[float, float]]:
-    """(start, end) of the phases of ``kinds``, adjacent ones merged."""
-    windows = []
-    for p in log["phases"]:
-        if not p["name"].startswith(kinds):
-            continue
-        if windows and abs(windows[-1][1] - p["start"]) < 1e-9:
-            windows[-1] = (windows[-1][0], p["end"])
-        else:
-            windows.append((p["start"], p["end"]))
-    return windows
-
-
-def ReactionWindow(log) -> tuple[float, float] | None:
+def ReactionWindow(run: ReactionRun) -> tuple[float, float] | None:
     """(start, end) of the reaction: from the plan phase (or the first
     attempt or rewind) to the end of the run; None if there was none."""
-    phases = log["phases"]
-    reacting = _Windows(log, ("plan", "attempt", "rewind"))
-    return (reacting[0][0], phases[-1]["end"]) if reacting else None
+    reacting = run.Windows(("plan", "attempt", "rewind"))
+    return (reacting[0][0], run.phases[-1].end) if reacting else None
 
 
 def _Visible(meshcat, path, windows, end):
@@ -350,45 +341,45 @@ def _PlayWindows(timeline: Timeline, windows) -> list[tuple[float, float]]:
     ]
 
 
-def AttemptBodyPoints(log) -> dict | None:
+def AttemptBodyPoints(run: ReactionRun) -> dict | None:
     """{body point: (p at ξ_0, p at ξ_T)} of the first successful plan of
     an expressive run (world frame of the run, m); None for a baseline or
     a run without a plan."""
-    plans = [p for p in log["plans"] if p["success"]]
-    if log.get("baseline") or not plans:
+    plans = [p for p in run.plans if p.success]
+    if run.baseline or not plans:
         return None
-    knots = np.array(plans[0]["knots"])
+    knots = np.asarray(plans[0].knots)
     return {
-        b: p for b, p in BodyPaths(log, knots[[0, -1]]).items() if b != "ee"
+        b: p for b, p in BodyPaths(run, knots[[0, -1]]).items() if b != "ee"
     }
 
 
 def DrawAttemptAids(
-    meshcat, log: dict, aids: "VisualAids", *, prefix, offset, timeline
+    meshcat, run: ReactionRun, aids: "VisualAids", *, prefix, offset, timeline
 ):
     """Arrows of the body points' motion during the attempts and a ghost at
-    ξ_0 during the attempts and rewinds, from a reaction log, keyed on
+    ξ_0 during the attempts and rewinds, from a finished run, keyed on
     ``timeline`` (needs recording on)."""
-    reaction = ReactionWindow(log)
-    if reaction is None or not log["plans"]:
+    reaction = ReactionWindow(run)
+    if reaction is None or not run.plans:
         return
     end = timeline.duration
     if aids.ghost:
-        ghost = _Ghost(meshcat, f"{prefix}_ghost", _LogRobot(log))
-        plans = [p for p in log["plans"] if p["success"]]
+        ghost = _Ghost(meshcat, f"{prefix}_ghost", run.robot)
+        plans = [p for p in run.plans if p.success]
         xi_0 = (
-            np.array(plans[0]["knots"][0])
+            np.asarray(plans[0].knots[0])
             if plans
-            else _Nearest(log, reaction[0])
+            else run.PositionsAt(reaction[0])
         )
         ghost.Publish(xi_0, [0.0, end])
         path = f"/drake/{prefix}_ghost"
         meshcat.SetTransform(path, RigidTransform(np.asarray(offset, float)))
         # Shown while the robot leaves ξ_0; at rest there it would only
         # z-fight with the robot.
-        windows = _Windows(log, ("attempt", "rewind"))
+        windows = run.Windows(("attempt", "rewind"))
         _Visible(meshcat, path, _PlayWindows(timeline, windows), end)
-    points = AttemptBodyPoints(log) if aids.body_arrows else None
+    points = AttemptBodyPoints(run) if aids.body_arrows else None
     if points:
         root = f"/aids/{prefix}/body_arrows"
         for b, (p0, pT) in points.items():
@@ -403,23 +394,12 @@ def DrawAttemptAids(
                 p0 + v * max(1.0, MIN_ARROW / n),
                 _Rgba(b if b in COLOURS else "elbow"),
             )
-        windows = _Windows(log, "attempt")
+        windows = run.Windows("attempt")
         _Visible(meshcat, root, _PlayWindows(timeline, windows), end)
 
 
-def _LogRobot(log):
-    return LoadRobotConfig(
-        log.get("robot_file") or log.get("robot") or "pr2_like"
-    )
-
-
-def _Nearest(log, t):
-    times = np.asarray(log["times"])
-    return np.asarray(log["positions"])[int(np.argmin(np.abs(times - t)))]
-
-
 def TrackCaptions(
-    log: dict, scenario: Scenario, timeline: Timeline
+    run: ReactionRun, scenario: Scenario, timeline: Timeline
 ) -> list[Caption]:
     """The run's phase captions in playback time; the last stays up until
     the recording loops (through the held end)."""
@@ -428,7 +408,7 @@ def TrackCaptions(
             float(timeline.Play(c.start)), float(timeline.Play(c.end)), c.text
         )
         for c in PhaseCaptions(
-            log["phases"], scenario, baseline=bool(log.get("baseline"))
+            run.phases, scenario, baseline=bool(run.baseline)
         )
     ]
     if captions:
@@ -438,7 +418,7 @@ def TrackCaptions(
 
 def RecordingOverlay(
     scenario: Scenario,
-    logs: list[dict],
+    runs: list[ReactionRun],
     prefixes: list[str],
     offsets: list[np.ndarray],
     aids: "VisualAids",
@@ -448,17 +428,17 @@ def RecordingOverlay(
 ) -> Overlay:
     """The title, legend, captions, panes and scene styles of a
     recording."""
-    side_by_side = len(logs) > 1
+    side_by_side = len(runs) > 1
     styles = [NodeStyle(path="/aids", on_top=True)]
     if aids.goal:
         for prefix in prefixes:
             styles += GoalStyles(f"/aids/{prefix}/goal")
     tracks, views = [], []
-    for log, prefix, offset in zip(logs, prefixes, offsets, strict=True):
+    for run, prefix, offset in zip(runs, prefixes, offsets, strict=True):
         tracks.append(
             Track(
                 label=LABELS[prefix] if side_by_side else "",
-                captions=TrackCaptions(log, scenario, timeline),
+                captions=TrackCaptions(run, scenario, timeline),
             )
         )
         if side_by_side:
@@ -477,7 +457,7 @@ def RecordingOverlay(
                     ],
                 )
             )
-        reaction = ReactionWindow(log)
+        reaction = ReactionWindow(run)
         if reaction is not None and aids.ghost:
             # Meshcat's "color" property set in Python does not survive into
             # a static HTML: the overlay tints the ghost.
@@ -527,8 +507,8 @@ class Recording:
     overlay: Overlay
     # Run time ↔ playback time, for every run of the recording.
     timeline: Timeline
-    # The runs' logs (ReactionRunToJson), in the order given.
-    logs: list[dict]
+    # The runs recorded, in the order given.
+    runs: list[ReactionRun]
     # The camera (world frame, m); None: Meshcat's default.
     eye: np.ndarray | None = None
     target: np.ndarray | None = None
@@ -564,43 +544,15 @@ def RecordReaction(
         offsets.append(
             BASELINE_SPACING * RightOf(ViewDirection(scenario, view))
         )
-    logs = [ReactionRunToJson(run) for run in runs]
     timeline = MakeTimeline(
         [[(p.name, p.start, p.end) for p in run.phases] for run in runs],
         fps=RECORDING_FPS,
     )
-    frames = int(round(timeline.duration * RECORDING_FPS))
-    play_times = np.arange(frames + 1) / RECORDING_FPS
-    run_times = timeline.Run(play_times)
-    meshcat.Delete()
-    meshcat.StartRecording(
-        RECORDING_FPS, set_visualizations_while_recording=False
-    )
-    for run, log, prefix, offset in zip(
-        runs, logs, prefixes, offsets, strict=True
-    ):
-        _Replay(meshcat, scenario, prefix).Publish(run, run_times, play_times)
-        meshcat.SetTransform(f"/drake/{prefix}", RigidTransform(offset))
-        # Aids are drawn in the world frame under /aids/prefix, which is
-        # offset like the robot.
-        meshcat.SetTransform(f"/aids/{prefix}", RigidTransform(offset))
-        if aids.goal:
-            DrawGoal(
-                meshcat, f"/aids/{prefix}/goal", scenario.x_f, scenario.x_d
-            )
-        DrawAttemptAids(
-            meshcat, log, aids, prefix=prefix, offset=offset, timeline=timeline
-        )
-    meshcat.StopRecording()
-    animation = meshcat.get_mutable_recording()
-    animation.set_autoplay(True)
-    animation.set_loop_mode(animation.LoopMode.kLoopRepeat)
-    animation.set_repetitions(1_000_000)
-    meshcat.PublishRecording()
+    _PublishRuns(meshcat, scenario, runs, prefixes, offsets, aids, timeline)
     recording = Recording(
         overlay=RecordingOverlay(
             scenario,
-            logs,
+            runs,
             prefixes,
             offsets,
             aids,
@@ -608,12 +560,12 @@ def RecordReaction(
             capable=runs[0].variant == "capable",
         ),
         timeline=timeline,
-        logs=logs,
+        runs=runs,
     )
     if aids.camera:
         # Framed on the first robot (each pane of a comparison sees its
         # robot as the first pane sees the first).
-        body = AttemptBodyPoints(logs[0])
+        body = AttemptBodyPoints(runs[0])
         points = np.vstack(list(body.values())) if body else ()
         recording.eye, recording.target = FramedCameraPose(
             scenario,
@@ -623,3 +575,35 @@ def RecordReaction(
         )
         meshcat.SetCameraPose(recording.eye, recording.target)
     return recording
+
+
+def _PublishRuns(meshcat, scenario, runs, prefixes, offsets, aids, timeline):
+    """Records the runs (each under its prefix, at its offset) and their
+    aids into ``meshcat`` on ``timeline``, and publishes the recording
+    (autoplay, loop)."""
+    frames = int(round(timeline.duration * RECORDING_FPS))
+    play_times = np.arange(frames + 1) / RECORDING_FPS
+    run_times = timeline.Run(play_times)
+    meshcat.Delete()
+    meshcat.StartRecording(
+        RECORDING_FPS, set_visualizations_while_recording=False
+    )
+    for run, prefix, offset in zip(runs, prefixes, offsets, strict=True):
+        _Replay(meshcat, scenario, prefix).Publish(run, run_times, play_times)
+        meshcat.SetTransform(f"/drake/{prefix}", RigidTransform(offset))
+        # Aids are drawn in the world frame under /aids/prefix, which is
+        # offset like the robot.
+        meshcat.SetTransform(f"/aids/{prefix}", RigidTransform(offset))
+        if aids.goal:
+            DrawGoal(
+                meshcat, f"/aids/{prefix}/goal", run.FailurePoint(), run.x_d
+            )
+        DrawAttemptAids(
+            meshcat, run, aids, prefix=prefix, offset=offset, timeline=timeline
+        )
+    meshcat.StopRecording()
+    animation = meshcat.get_mutable_recording()
+    animation.set_autoplay(True)
+    animation.set_loop_mode(animation.LoopMode.kLoopRepeat)
+    animation.set_repetitions(1_000_000)
+    meshcat.PublishRecording()

@@ -1,13 +1,14 @@
 """Videos of recorded runs, rendered with Drake's VTK renderer.
 
 The study shows participants videos (Sec. 7: "in video form"). A video is
-made from a simulate log (``incapability simulate … --log``), not from a
-new simulation: the log's sampled robot positions are interpolated
+made from a finished run (a ReactionRun, simulated or read back from its
+log with ``LoadReactionRun``), not from a new simulation: the run's
+sampled robot positions are interpolated
 linearly to the frame times ``t_k = t_0 + k / fps``, k = 0 … ⌊T·fps⌋, so a
-run of T seconds has ⌊T·fps⌋ + 1 frames. The task object follows the log's
+run of T seconds has ⌊T·fps⌋ + 1 frames. The task object follows the run's
 ``object_poses`` ([qw, qx, qy, qz, x, y, z] of its body in the world per
-sample, normalized-lerp between samples) when the log has them, and stays
-at its scene pose otherwise.
+sample, normalized-lerp between samples) when it has them (a log of
+schema 1 has not), and stays at its scene pose otherwise.
 
 The camera is the task's default view (``camera.CameraPose``: from the
 side for motions along x or z, from behind and to the right for y), lit
@@ -17,9 +18,10 @@ frame, each optional, in the words and colours of recordings
 (``vocabulary``): a title line (the task, what the robot tries, why it
 cannot; by default shown with the captions, so a study stimulus without
 captions has none), the phase's caption ("stuck: …", "backs off 2 of
-3"), markers at x_f (yellow) and x_d (lime) in dark rings, projected with
+3"), markers at the measured x_f (yellow; the scenario's if the run was
+never stuck) and x_d (lime) in dark rings, projected with
 the camera's intrinsics (drawn on top, never occluded), and a legend of
-the markers. With ``baseline_log`` the two runs play side by side
+the markers. With ``baseline_run`` the two runs play side by side
 ("expressive attempt" | "repeated failure"), the shorter holding its
 last frame.
 
@@ -58,6 +60,7 @@ from incapability.diagrams.outputs.vocabulary import (
     Subtitle,
     Title,
 )
+from incapability.diagrams.reaction_run import ReactionRun
 from incapability.diagrams.scene import AddRobotAndScene, FinalizeTaskPlant
 from incapability.models import InputError
 from incapability.models.scenario import Scenario
@@ -82,7 +85,7 @@ LIGHTS = (
 
 @dc.dataclass
 class RunFrames:
-    """A log resampled at the frame times."""
+    """A run resampled at the frame times."""
 
     times: np.ndarray
     # (F, n) robot positions.
@@ -98,11 +101,8 @@ def FrameCount(duration: float, fps: float) -> int:
     return int(np.floor(duration * fps + 1e-9)) + 1
 
 
-def _Check(log: dict, where: str = "log"):
-    for key in ("times", "positions", "phases"):
-        if key not in log:
-            raise InputError(f"{where}: no field {key!r}")
-    t, q = np.asarray(log["times"], float), np.asarray(log["positions"], float)
+def _Check(run: ReactionRun, where: str = "run"):
+    t, q = np.asarray(run.times, float), np.asarray(run.positions, float)
     if t.ndim != 1 or len(t) < 2 or q.ndim != 2 or len(q) != len(t):
         raise InputError(
             f"{where}: 'times' and 'positions' must be samples of equal "
@@ -112,18 +112,18 @@ def _Check(log: dict, where: str = "log"):
         raise InputError(f"{where}: 'times' must not decrease")
 
 
-def ResampleRun(log: dict, *, times: np.ndarray) -> RunFrames:
-    """The log at ``times`` (clamped to the run): linear interpolation of
+def ResampleRun(run: ReactionRun, *, times: np.ndarray) -> RunFrames:
+    """The run at ``times`` (clamped to the run): linear interpolation of
     positions, normalized lerp of object orientations."""
-    _Check(log)
-    t = np.asarray(log["times"], float)
-    q = np.asarray(log["positions"], float)
+    _Check(run)
+    t = np.asarray(run.times, float)
+    q = np.asarray(run.positions, float)
     positions = np.column_stack(
         [np.interp(times, t, q[:, j]) for j in range(q.shape[1])]
     )
     poses = None
-    if log.get("object_poses"):
-        raw = np.asarray(log["object_poses"], float)
+    if run.object_poses is not None and len(run.object_poses):
+        raw = np.array(run.object_poses, dtype=float)
         # Keep consecutive quaternions in one hemisphere before blending.
         for k in range(1, len(raw)):
             if raw[k, :4] @ raw[k - 1, :4] < 0:
@@ -135,9 +135,9 @@ def ResampleRun(log: dict, *, times: np.ndarray) -> RunFrames:
     phases = []
     for time in times:
         name = ""
-        for p in log["phases"]:
-            if p["start"] <= time + 1e-9:
-                name = p["name"]
+        for p in run.phases:
+            if p.start <= time + 1e-9:
+                name = p.name
         phases.append(name)
     return RunFrames(np.asarray(times), positions, poses, phases)
 
@@ -243,7 +243,7 @@ class SceneRenderer:
         q = np.asarray(q, float)
         if q.size != self.num_robot_positions:
             raise InputError(
-                f"log: {q.size} robot positions per sample; the robot has "
+                f"run: {q.size} robot positions per sample; the robot has "
                 f"{self.num_robot_positions}"
             )
         self._plant.SetPositions(self._plant_context, self._default_positions)
@@ -377,96 +377,102 @@ def _CaptionAt(captions, t: float) -> str:
     return text
 
 
+def _Markers(run: ReactionRun, info: CameraInfo, X_WC) -> list:
+    """The pixels and colours of the run's measured x_f and its x_d, those
+    in front of the camera."""
+    marks = []
+    for key, p in (("x_f", run.FailurePoint()), ("x_d", run.x_d)):
+        uv = Project(info, X_WC, p)
+        if uv is not None:
+            marks.append((uv, Rgb255(key)))
+    return marks
+
+
+def _PaneTexts(captions, labels, widths, t) -> list:
+    """(left, width, text) of each pane's caption at run time ``t``."""
+    texts, left = [], 0
+    for k, width in enumerate(widths):
+        text = "" if captions is None else _CaptionAt(captions[k], t)
+        text = f"{labels[k]}: {text}" if labels[k] and captions else text
+        texts.append((left, width, text))
+        left += width
+    return texts
+
+
 def RunVideoFrames(
     *,
-    log: dict,
+    run: ReactionRun,
     scenario: Scenario,
     fps: float = 30.0,
     size=(1280, 720),
     caption: bool = True,
     markers: bool = True,
     title: bool | None = None,
-    baseline_log: dict | None = None,
+    baseline_run: ReactionRun | None = None,
     renderer: SceneRenderer | None = None,
 ):
     """Yields the frames of the video, (h, w, 3) uint8 (module doc).
     ``title`` None: a title line exactly when there are captions."""
     w, h = int(size[0]), int(size[1])
     title = caption if title is None else title
-    logs = [log] if baseline_log is None else [log, baseline_log]
+    runs = [run] if baseline_run is None else [run, baseline_run]
     labels = (
         [""]
-        if baseline_log is None
+        if baseline_run is None
         else [LABELS["attempt"], LABELS["baseline"]]
     )
-    for k, run in enumerate(logs):
-        _Check(run, where=f"log {k + 1}")
+    for k, r in enumerate(runs):
+        _Check(r, where=f"run {k + 1}")
     renderer = renderer or SceneRenderer(scenario=scenario)
-    widths = [w] if len(logs) == 1 else [w // 2, w - w // 2]
-    eye, target = CameraPose(scenario, wide=len(logs) > 1)
-    X_WC = LookAt(eye, target)
-    t0 = min(float(r["times"][0]) for r in logs)
-    t1 = max(float(r["times"][-1]) for r in logs)
+    widths = [w] if len(runs) == 1 else [w // 2, w - w // 2]
+    X_WC = LookAt(*CameraPose(scenario, wide=len(runs) > 1))
+    t0 = min(float(r.times[0]) for r in runs)
+    t1 = max(float(r.times[-1]) for r in runs)
     times = t0 + np.arange(FrameCount(t1 - t0, fps)) / fps
-    runs = [ResampleRun(r, times=times) for r in logs]
-    captions = [
-        PhaseCaptions(r["phases"], scenario, baseline=bool(r.get("baseline")))
-        for r in logs
-    ]
-    capable = logs[0].get("variant") == "capable"
+    frames = [ResampleRun(r, times=times) for r in runs]
+    captions = (
+        [
+            PhaseCaptions(r.phases, scenario, baseline=bool(r.baseline))
+            for r in runs
+        ]
+        if caption
+        else None
+    )
     title_lines = (
-        [Title(scenario), Subtitle(scenario, capable=capable)]
+        [Title(scenario), Subtitle(scenario, capable=run.variant == "capable")]
         if title
         else None
     )
     legend = (
         Legend(goal=True, ghost=False, body_arrows=False) if markers else None
     )
-    goals = []
-    for run, width in zip(logs, widths, strict=True):
-        info = CameraInfo(width, h, FOV_Y)
-        marks = []
-        if markers:
-            for key in ("x_f", "x_d"):
-                p = run.get(key) or (
-                    run.get("x_f_scenario") if key == "x_f" else None
-                )
-                uv = Project(info, X_WC, p) if p is not None else None
-                if uv is not None:
-                    marks.append((uv, Rgb255(key)))
-        goals.append(marks)
+    marks = [
+        _Markers(r, CameraInfo(width, h, FOV_Y), X_WC) if markers else []
+        for r, width in zip(runs, widths, strict=True)
+    ]
     for i, t in enumerate(times):
         panes = []
-        for run, width, marks in zip(runs, widths, goals, strict=True):
+        for f, width, m in zip(frames, widths, marks, strict=True):
             image = renderer.Render(
-                q=run.positions[i],
+                q=f.positions[i],
                 object_pose=None
-                if run.object_poses is None
-                else run.object_poses[i],
+                if f.object_poses is None
+                else f.object_poses[i],
                 size=(width, h),
                 X_WC=X_WC,
             )
-            if marks:
-                image = Annotate(image, caption=None, markers=marks)
+            if m:
+                image = Annotate(image, caption=None, markers=m)
             panes.append(image)
         frame = np.concatenate(panes, axis=1) if len(panes) > 1 else panes[0]
         if caption or title_lines or legend:
-            texts = []
-            left = 0
-            for k, width in enumerate(widths):
-                text = ""
-                if caption:
-                    text = _CaptionAt(captions[k], t)
-                    text = f"{labels[k]}: {text}" if labels[k] else text
-                texts.append((left, width, text))
-                left += width
             frame = Annotate(
                 frame,
                 caption=None,
                 markers=[],
                 title=title_lines,
                 legend=legend,
-                panes=texts,
+                panes=_PaneTexts(captions, labels, widths, t),
             )
         yield frame
 
@@ -517,7 +523,7 @@ def EncodeVideo(frames, *, out, fps: float, size) -> Path:
 
 def RenderRunVideo(
     *,
-    log: dict,
+    run: ReactionRun,
     scenario: Scenario,
     out,
     fps: float = 30.0,
@@ -525,10 +531,10 @@ def RenderRunVideo(
     caption: bool = True,
     markers: bool = True,
     title: bool | None = None,
-    baseline_log: dict | None = None,
+    baseline_run: ReactionRun | None = None,
     renderer: SceneRenderer | None = None,
 ) -> Path:
-    """Renders the run ``log`` (and ``baseline_log`` beside it) into
+    """Renders ``run`` (and ``baseline_run`` beside it) into
     ``out`` (.mp4 or .gif); see the module doc. ``title`` None: a title
     line exactly when there are captions (a study stimulus without
     captions has none). ``renderer`` reuses a SceneRenderer of the same
@@ -539,14 +545,14 @@ def RenderRunVideo(
     if not (np.isfinite(fps) and fps > 0):
         raise InputError(f"video fps {fps}: expected a positive number")
     frames = RunVideoFrames(
-        log=log,
+        run=run,
         scenario=scenario,
         fps=fps,
         size=(w, h),
         caption=caption,
         markers=markers,
         title=title,
-        baseline_log=baseline_log,
+        baseline_run=baseline_run,
         renderer=renderer,
     )
     return EncodeVideo(frames, out=out, fps=fps, size=(w, h))

@@ -4,11 +4,11 @@ and its log, then the questionnaire page that shows them.
 A condition is the robot's behaviour after the failure: ``expressive`` (the
 paper's optimized attempt) or ``repeated-failure`` (its baseline, Sec. 7).
 Each video is rendered from the run it shows (``RenderRunVideo`` of the
-run's log), so a video is exactly that run. As the paper's participants
-saw "the robot's motion and nothing else", a study video shows the robot
-and the scene only: no x_f/x_d markers and no phase captions, unless
-``aids`` (``study make --aids``, for a pilot) turns them on; the manifest
-records which (``Study.aids``).
+run, whose log is kept beside it), so a video is exactly that run. As the
+paper's participants saw "the robot's motion and nothing else", a study
+video shows the robot and the scene only: no x_f/x_d markers and no phase
+captions, unless ``aids`` (``study make --aids``, for a pilot) turns them
+on; the manifest records which (``Study.aids``).
 """
 
 import dataclasses as dc
@@ -73,12 +73,11 @@ def MakeStudyMaterials(
                     ),
                 ),
             )
-            log = ReactionRunToJson(run)
             name = f"{scenario.name}_{condition}"
-            WriteJson(out / "logs" / f"{name}.json", log)
+            WriteJson(out / "logs" / f"{name}.json", ReactionRunToJson(run))
             progress(f"{scenario.name}, {condition}: rendering")
             RenderRunVideo(
-                log=log,
+                run=run,
                 scenario=scenario,
                 out=out / "videos" / f"{name}.mp4",
                 fps=fps,

@@ -189,9 +189,10 @@ def MarkerScores(*, task, markers, project, x_f, weight) -> np.ndarray:
     )
 
 
-def VideoEvidence(*, task, log, scenario, frames, weight) -> dict:
+def VideoEvidence(*, task, run, scenario, frames, weight) -> dict:
     """What a participant takes from one video: the body displacements of
-    its run (``report.ObservedDisplacements`` of the log) and, if the
+    its run (``report.ObservedDisplacements``; a ReactionRun, simulated or
+    read with ``LoadReactionRun``) and, if the
     frames show markers, their weighted scores (module doc)."""
     from pydrake.systems.sensors import CameraInfo
 
@@ -206,7 +207,7 @@ def VideoEvidence(*, task, log, scenario, frames, weight) -> dict:
         h, w = frames[0].shape[:2]
         info = CameraInfo(w, h, FOV_Y)
         X_WC = LookAt(*CameraPose(scenario))
-        x_f = log.get("x_f") or log.get("x_f_scenario")
+        x_f = run.FailurePoint()
         scores = MarkerScores(
             task=task,
             markers=markers,
@@ -215,7 +216,7 @@ def VideoEvidence(*, task, log, scenario, frames, weight) -> dict:
             weight=weight,
         )
     return dict(
-        displacements=ObservedDisplacements(log),
+        displacements=ObservedDisplacements(run),
         marker_scores=scores,
     )
 

@@ -19,12 +19,11 @@ from incapability.diagrams.outputs.plots import (
     BodyPathsPng,
     TimelinePng,
 )
-from incapability.diagrams.outputs.reaction_log import ReactionRunToJson
 from incapability.diagrams.planning import MakeAttemptProblem
 from incapability.diagrams.reaction import (
     ReactionOptions,
 )
-from incapability.diagrams.reaction_run import RunReaction
+from incapability.diagrams.reaction_run import ReactionRun, RunReaction
 from incapability.diagrams.studies.analysis import PAPER
 from incapability.diagrams.studies.comparison import (
     SECTION_4,
@@ -48,48 +47,47 @@ from incapability.systems.task_sequencing import SequencerOptions
 # The paper's main study (Sec. 7), for comparison.
 
 
-def ObservedDisplacements(log: dict, prefix: str = "attempt") -> np.ndarray:
+def ObservedDisplacements(
+    run: ReactionRun, prefix: str = "attempt"
+) -> np.ndarray:
     """Mean displacement of each body point (base, shoulder, elbow, ee)
     from the start to the end of the phases named ``prefix``_k, (4, 3)."""
-    t = np.asarray(log["times"])
-    q = np.asarray(log["positions"])
     moves = []
-    for p in log["phases"]:
-        if not p["name"].startswith(prefix):
-            continue
-        ends = [q[int(np.argmin(np.abs(t - p[k])))] for k in ("start", "end")]
-        paths = BodyPaths(log, ends)
+    for start, end in _Phases(run, prefix):
+        paths = BodyPaths(run, [run.PositionsAt(start), run.PositionsAt(end)])
         moves.append([paths[b][1] - paths[b][0] for b in paths])
     if not moves:
         return np.zeros((4, 3))
     return np.mean(moves, axis=0)
 
 
-def ObservedLegibility(log: dict, task: str, prefix: str = "attempt"):
+def _Phases(run: ReactionRun, prefix: str) -> list[tuple[float, float]]:
+    """(start, end) of each phase named ``prefix``… (not merged: each
+    attempt is seen on its own)."""
+    return [(p.start, p.end) for p in run.phases if p.name.startswith(prefix)]
+
+
+def ObservedLegibility(run: ReactionRun, task: str, prefix: str = "attempt"):
     """The legibility observer's P(correct goal) (Dragan and Srinivasa's
     legibility of the seen path, legibility_observer.Legibility), averaged
     over the phases named ``prefix``_k; None if there are none."""
-    t = np.asarray(log["times"])
-    q = np.asarray(log["positions"])
-    x_f = np.asarray(log["x_f"] or log["x_f_scenario"], dtype=float)
-    reach = float(np.linalg.norm(np.asarray(log["x_d"]) - x_f))
+    t = run.times
+    reach = float(np.linalg.norm(run.x_d - run.FailurePoint()))
     scores = []
-    for p in log["phases"]:
-        if not p["name"].startswith(prefix):
-            continue
-        inside = (t >= p["start"]) & (t <= p["end"])
+    for start, end in _Phases(run, prefix):
+        inside = (t >= start) & (t <= end)
         if inside.sum() < 2:
             continue
-        path = SeenPath(BodyPaths(log, q[inside]))
+        path = SeenPath(BodyPaths(run, run.positions[inside]))
         inference = Legibility(path, CANDIDATES[task], reach=reach)
         scores.append(float(inference.probabilities[0]))
     return float(np.mean(scores)) if scores else None
 
 
-def Recognition(task: str, log: dict) -> dict:
+def Recognition(task: str, run: ReactionRun) -> dict:
     candidates = CANDIDATES[task]
-    inference = InferGoal(ObservedDisplacements(log), candidates)
-    legible = ObservedLegibility(log, task)
+    inference = InferGoal(ObservedDisplacements(run), candidates)
+    legible = ObservedLegibility(run, task)
     return dict(
         p_legible=np.nan if legible is None else legible,
         task=task,
@@ -107,8 +105,8 @@ def _Table(head, rows) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _Durations(log):
-    return {p["name"]: p["end"] - p["start"] for p in log["phases"]}
+def _Durations(run: ReactionRun) -> dict[str, float]:
+    return {p.name: p.end - p.start for p in run.phases}
 
 
 def _ReportTasks(quick: bool) -> list[str]:
@@ -239,7 +237,7 @@ def MakeReport(
     # 2. Goal recognition: attempt against the repeated-failure baseline.
     md.append("\n## 2. Goal recognition (paper Sec. 7), by the observer\n\n")
     recognition = {"attempt": [], "baseline": []}
-    logs = {}
+    runs, walls = {}, {}
     for task in tasks:
         scenario = LoadScenario(task, robot=robot)
         for condition, baseline in (
@@ -247,10 +245,10 @@ def MakeReport(
             ("baseline", "repeated-failure"),
         ):
             wall = time.perf_counter()
-            log = ReactionRunToJson(RunReaction(scenario, baseline=baseline))
-            log["wall_s"] = time.perf_counter() - wall
-            logs[task, condition] = log
-            recognition[condition].append(Recognition(task, log))
+            run = RunReaction(scenario, baseline=baseline)
+            walls[task, condition] = time.perf_counter() - wall
+            runs[task, condition] = run
+            recognition[condition].append(Recognition(task, run))
             step(f"2. goal recognition: {task}, {condition}")
     rows = []
     for task_index, task in enumerate(tasks):
@@ -329,10 +327,10 @@ def MakeReport(
     )
     first = tasks[0]
     WriteAtomically(
-        out / f"timeline_{first}.png", TimelinePng(logs[first, "attempt"])
+        out / f"timeline_{first}.png", TimelinePng(runs[first, "attempt"])
     )
     WriteAtomically(
-        out / f"paths_{first}.png", BodyPathsPng(logs[first, "attempt"])
+        out / f"paths_{first}.png", BodyPathsPng(runs[first, "attempt"])
     )
     md.append(
         f"\n![timeline](timeline_{first}.png)\n\n![paths](paths_{first}.png)\n"
@@ -350,9 +348,9 @@ def MakeReport(
                 attempt_speed=attempt, rewind_speed=rewind, repetitions=n
             )
         )
-        log = ReactionRunToJson(RunReaction(scenario, options=options))
-        d = _Durations(log)
-        r = Recognition("push", log)
+        run = RunReaction(scenario, options=options)
+        d = _Durations(run)
+        r = Recognition("push", run)
         reaction = sum(
             v for k, v in d.items() if k.startswith(("attempt", "rewind"))
         )
@@ -364,7 +362,7 @@ def MakeReport(
                 f"{d['rewind_1']:.2f}",
                 f"{reaction:.1f}",
                 f"{r['p_correct']:.2f}",
-                f"{1000 * log['max_ee_drift_attempt']:.1f}",
+                f"{1000 * run.max_ee_drift_attempt():.1f}",
             ]
         )
         step(f"3. timing: {attempt}/{rewind}, N = {n}")
@@ -398,16 +396,14 @@ def MakeReport(
             t0 = time.perf_counter()
             PlanAttempt(problems[task])
             times.append(time.perf_counter() - t0)
-        log = logs[task, "attempt"]
-        plan = (
-            log["plans"][0]["planning_time_s"] if log["plans"] else float("nan")
-        )
+        run = runs[task, "attempt"]
+        plan = run.plans[0].planning_time_s if run.plans else float("nan")
         rows.append(
             [
                 task,
                 f"{1000 * np.median(times):.0f}",
                 f"{1000 * plan:.0f}",
-                f"{log['sim_time'] / log['wall_s']:.2f}",
+                f"{run.sim_time / walls[task, 'attempt']:.2f}",
             ]
         )
         step(f"4. speed: {task}")
