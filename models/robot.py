@@ -16,6 +16,8 @@ import dataclasses as dc
 import math
 from pathlib import Path
 
+import numpy as np
+
 from incapability.models import InputError
 from incapability.models.grasp import WidthTableProblem
 from incapability.models.yaml_input import LoadTyped, LoadYamlText
@@ -399,3 +401,15 @@ def LoadRobotConfig(robot: str) -> RobotConfig:
         k: _Resolve(v, folder) for k, v in config.packages.items()
     }
     return config
+
+
+def FollowMimics(q, mimics) -> np.ndarray:
+    """A copy of ``q`` with each mimic joint where its driver puts it:
+    q[follower] = ratio · q[driver] + offset, for each (follower, driver,
+    ratio, offset) of ``mimics`` (position indices; the coupler
+    constraints Drake makes of a model's ``<mimic>``). The one home of the
+    coupling: RobotModel.FollowMimics and NominalTask's gripper use it."""
+    q = np.array(q, dtype=float)
+    for follower, driver, ratio, offset in mimics:
+        q[follower] = ratio * q[driver] + offset
+    return q

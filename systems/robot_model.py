@@ -26,7 +26,12 @@ from pydrake.multibody.tree import (
 
 from incapability.models import PackageXml
 from incapability.models.grasp import GripperJointPositions
-from incapability.models.robot import FrameSpec, RobotConfig, RobotConfigError
+from incapability.models.robot import (
+    FollowMimics,
+    FrameSpec,
+    RobotConfig,
+    RobotConfigError,
+)
 
 log = logging.getLogger(__name__)
 
@@ -545,11 +550,12 @@ class RobotModel:
         return self.FollowMimics(q)
 
     def FollowMimics(self, q: np.ndarray) -> np.ndarray:
-        """q (plant order) with each mimic joint where its driver puts it."""
-        q = np.array(q, dtype=float)
-        for c in self.couplers:
-            q[c.follower] = c.ratio * q[c.driver] + c.offset
-        return q
+        """q (plant order) with each mimic joint where its driver puts it
+        (models.robot.FollowMimics of the couplers)."""
+        return FollowMimics(
+            q,
+            [(c.follower, c.driver, c.ratio, c.offset) for c in self.couplers],
+        )
 
     def Unwrap(self, q: np.ndarray, q_reference: np.ndarray) -> np.ndarray:
         """q with each continuous joint moved by a multiple of 2π to lie

@@ -15,6 +15,7 @@ import numpy as np
 from pydrake.trajectories import PiecewisePolynomial
 
 from incapability.models import InputError
+from incapability.models.robot import FollowMimics
 from incapability.systems.reaction_planning import AttemptPlan
 from incapability.systems.timing import Hold, SpeedSettings, TimeScaledPath
 
@@ -74,9 +75,7 @@ class NominalTask:
         signs = np.asarray(self.finger_signs or [1.0] * n, dtype=float)
         offsets = np.asarray(self.finger_offsets or [0.0] * n, dtype=float)
         q[self.fingers] = offsets + signs * value
-        for follower, driver, ratio, offset in self.mimics:
-            q[follower] = ratio * q[driver] + offset
-        return q
+        return FollowMimics(q, self.mimics)
 
     def Closed(self, q) -> np.ndarray:
         return self._Gripper(q, self.gripper_command)
