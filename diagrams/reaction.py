@@ -58,6 +58,7 @@ from incapability.systems.attempt_optimization import (
 from incapability.systems.expressive_attempt_planner import (
     ExpressiveAttemptPlanner,
 )
+from incapability.systems.object_point import ObjectPoint
 from incapability.systems.similarity import DISTANCES
 from incapability.systems.stuck_detection import DetectorConfig, SensorNoise
 from incapability.systems.stuck_object_detector import StuckObjectDetector
@@ -108,10 +109,13 @@ class ReactionParts:
     plant: object
     sequencer: TaskSequencer
     detector: StuckObjectDetector
+    # The object point that started at x_f (the detector's input, logged).
+    object_point: ObjectPoint
     planner: ExpressiveAttemptPlanner
     # The object's Lock, or None for a free object.
     lock: object | None
-    # The VectorLogSinks of "state", "command", "diagnostics" and "stuck".
+    # The VectorLogSinks of "state", "command", "diagnostics", "stuck" and
+    # "object_point".
     loggers: dict
     # The MeshcatVisualizer, or None without a Meshcat.
     visualizer: object | None
@@ -150,6 +154,8 @@ class ReactionDiagram(Diagram):
         - detector.stuck
         - detector.x_f
         - detector.diagnostics
+        - object_point.point
+        - object_point.velocity
         - planner.plan
         - lock.engaged
 
@@ -188,13 +194,16 @@ class ReactionDiagram(Diagram):
     def planner(self) -> ExpressiveAttemptPlanner:
         return self._parts.planner
 
+    def object_point(self) -> ObjectPoint:
+        return self._parts.object_point
+
     def lock(self):
         """The object's Lock, or None for a free object."""
         return self._parts.lock
 
     def logger(self, name: str):
-        """The VectorLogSink of ``state``, ``command``, ``diagnostics`` or
-        ``stuck``."""
+        """The VectorLogSink of ``state``, ``command``, ``diagnostics``,
+        ``stuck`` or ``object_point``."""
         return self._parts.loggers[name]
 
     def visualizer(self):
@@ -251,17 +260,28 @@ def MakeReactionDiagram(
     controller = AddRobotController(builder, plant, handles, nominal.q_s)
     sequencer = _AddSequencer(builder, plant, handles, nominal, options)
     detector = _AddDetector(builder, plant, handles, scenario, options)
+    object_point = _AddObjectPoint(builder, plant, handles, scenario, detector)
     planner = _AddPlanner(
         builder, planning_scene, scenario, options, plan_function
     )
     _Connect(builder, plant, handles, controller, sequencer, detector, planner)
     _ExportPorts(builder, plant, handles, sequencer, detector, planner)
+    builder.ExportOutput(
+        object_point.get_point_output_port(), "object_point.point"
+    )
+    builder.ExportOutput(
+        object_point.get_velocity_output_port(), "object_point.velocity"
+    )
     lock = task_plant.lock
     if lock is not None:
         builder.ExportInput(lock.get_release_input_port(), "lock.release")
         builder.ExportOutput(lock.get_engaged_output_port(), "lock.engaged")
     # What a run's record reads, and what a viewer sees.
     loggers = _AddLoggers(builder, plant, sequencer, detector, options)
+    loggers["object_point"] = LogVectorOutput(
+        object_point.get_point_output_port(), builder, options.log_period
+    )
+    loggers["object_point"].set_name("log_object_point")
     visualizer = None
     if meshcat is not None:
         visualizer = MeshcatVisualizer.AddToBuilder(
@@ -278,6 +298,7 @@ def MakeReactionDiagram(
             plant=plant,
             sequencer=sequencer,
             detector=detector,
+            object_point=object_point,
             planner=planner,
             lock=lock,
             loggers=loggers,
@@ -338,13 +359,42 @@ def _AddDetector(
             object_body=plant.GetBodyByName(
                 handles.object_body_name, handles.scene
             ),
-            p_WO0=scenario.x_f,
             x_f=scenario.x_f,
             x_d=scenario.x_d,
             config=options.detector,
             noise=dc.replace(options.noise, seed=options.random_seed),
         ),
     )
+
+
+def _AddObjectPoint(builder, plant, handles, scenario, detector) -> ObjectPoint:
+    """The object point that started at x_f, from the plant's body poses
+    and velocities, into the detector."""
+    object_point = builder.AddNamedSystem(
+        "object_point",
+        ObjectPoint(
+            plant=plant,
+            body=plant.GetBodyByName(handles.object_body_name, handles.scene),
+            p_WO0=scenario.x_f,
+        ),
+    )
+    builder.Connect(
+        plant.get_body_poses_output_port(),
+        object_point.get_body_poses_input_port(),
+    )
+    builder.Connect(
+        plant.get_body_spatial_velocities_output_port(),
+        object_point.get_body_spatial_velocities_input_port(),
+    )
+    builder.Connect(
+        object_point.get_point_output_port(),
+        detector.get_object_point_input_port(),
+    )
+    builder.Connect(
+        object_point.get_velocity_output_port(),
+        detector.get_object_velocity_input_port(),
+    )
+    return object_point
 
 
 def _AddPlanner(

@@ -278,20 +278,19 @@ def MakeReactionRun(
     commands = diagram.logger("command").FindLog(context)
     diagnostics = diagram.logger("diagnostics").FindLog(context)
     stuck = diagram.logger("stuck").FindLog(context)
+    # The object point that started at x_f, as the detector saw it.
+    object_points = diagram.logger("object_point").FindLog(context)
     times = states.sample_times()
     data = states.data().T
     scratch = plant.CreateDefaultContext()
     body = plant.GetBodyByName(handles.object_body_name, handles.scene)
-    plant.SetPositionsAndVelocities(scratch, data[0])
-    p_BG = body.EvalPoseInWorld(scratch).inverse() @ np.asarray(scenario.x_f)
-    positions, ee, obj, poses, inside = [], [], [], [], []
+    positions, ee, poses, inside = [], [], [], []
     for x in data:
         plant.SetPositionsAndVelocities(scratch, x)
         X_WB = body.EvalPoseInWorld(scratch)
         p_WE = robot_model.ee_frame.CalcPoseInWorld(scratch).translation()
         positions.append(plant.GetPositions(scratch, handles.robot))
         ee.append(p_WE)
-        obj.append(X_WB @ p_BG)
         poses.append(
             np.concatenate(
                 [X_WB.rotation().ToQuaternion().wxyz(), X_WB.translation()]
@@ -323,7 +322,7 @@ def MakeReactionRun(
         positions=np.array(positions),
         commanded_positions=commands.data().T[:, :n_q],
         ee_positions=np.array(ee),
-        object_positions=np.array(obj),
+        object_positions=object_points.data().T.copy(),
         object_poses=np.array(poses),
         ee_in_object=np.array(inside),
         diagnostic_names=list(detector.diagnostic_names()),

@@ -36,6 +36,8 @@ class StuckObjectDetector(LeafSystem):
         - contact_results
         - plant_state
         - commanded_state
+        - object_point
+        - object_velocity
         output_ports:
         - stuck
         - x_f
@@ -43,17 +45,19 @@ class StuckObjectDetector(LeafSystem):
         - diagnostics
 
     ``plant_state`` is the whole plant's state, ``commanded_state`` the
-    robot's desired [q; v]. ``stuck`` is 1 while the task is stuck (latched
-    until the object gives way); ``x_f`` the actual end-effector position at
-    the detection (NaN before); ``detection_time`` NaN until detected;
-    ``diagnostics`` holds DIAGNOSTICS. Point and hydroelastic contacts count.
+    robot's desired [q; v]; ``object_point`` and ``object_velocity`` the
+    tracked point of the object (an ObjectPoint's outputs: the point that
+    started at x_f), world frame. ``stuck`` is 1 while the task is stuck
+    (latched until the object gives way); ``x_f`` the actual end-effector
+    position at the detection (NaN before); ``detection_time`` NaN until
+    detected; ``diagnostics`` holds DIAGNOSTICS. Point and hydroelastic
+    contacts count.
 
     Args:
         robot_model: the robot's description bound to the simulated plant
             (its end-effector frame and gripper bodies are used).
-        object_body: the task object's body.
-        p_WO0: the object point to track, at the plant's default pose (e.g.
-            x_f), world frame.
+        object_body: the task object's body (its contacts with the
+            gripper count).
         x_f, x_d: the task's failure point and goal (for the direction).
         config: thresholds.
         noise: noise on what the detector measures (None: none).
@@ -64,7 +68,6 @@ class StuckObjectDetector(LeafSystem):
         *,
         robot_model,
         object_body,
-        p_WO0,
         x_f,
         x_d,
         config: DetectorConfig | None = None,
@@ -80,8 +83,6 @@ class StuckObjectDetector(LeafSystem):
         self._context = plant.CreateDefaultContext()
         self._tool = robot_model.ee_frame
         self._object = object_body
-        X_WB0 = object_body.EvalPoseInWorld(self._context)
-        self._p_BO = X_WB0.inverse() @ np.asarray(p_WO0, dtype=float)
         d = np.asarray(x_d, dtype=float) - np.asarray(x_f, dtype=float)
         self._direction = d / np.linalg.norm(d)
         self._x_d = np.asarray(x_d, dtype=float)
@@ -100,6 +101,12 @@ class StuckObjectDetector(LeafSystem):
         )
         self._commanded_state_port = self.DeclareVectorInputPort(
             name="commanded_state", size=n_robot
+        )
+        self._object_point_port = self.DeclareVectorInputPort(
+            name="object_point", size=3
+        )
+        self._object_velocity_port = self.DeclareVectorInputPort(
+            name="object_velocity", size=3
         )
         self._memory_index = self.DeclareAbstractState(
             model_value=Value(DetectorMemory())
@@ -138,6 +145,12 @@ class StuckObjectDetector(LeafSystem):
 
     def get_commanded_state_input_port(self):
         return self._commanded_state_port
+
+    def get_object_point_input_port(self):
+        return self._object_point_port
+
+    def get_object_velocity_input_port(self):
+        return self._object_velocity_port
 
     def get_stuck_output_port(self):
         return self._stuck_port
@@ -197,11 +210,8 @@ class StuckObjectDetector(LeafSystem):
         x = self._plant_state_port.Eval(context)
         plant.SetPositionsAndVelocities(ctx, x)
         p_WE = self._tool.CalcPoseInWorld(ctx).translation()
-        X_WB = self._object.EvalPoseInWorld(ctx)
-        p_WO = X_WB @ self._p_BO
-        V_WB = self._object.EvalSpatialVelocityInWorld(ctx)
-        p_BO_W = X_WB.rotation() @ self._p_BO
-        v_WO = V_WB.translational() + np.cross(V_WB.rotational(), p_BO_W)
+        p_WO = np.array(self._object_point_port.Eval(context))
+        v_WO = np.array(self._object_velocity_port.Eval(context))
         n_q = plant.num_positions(self._robot)
         q_cmd = self._commanded_state_port.Eval(context)[:n_q]
         plant.SetPositions(ctx, self._robot, q_cmd)

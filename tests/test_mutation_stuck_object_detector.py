@@ -5,6 +5,7 @@ import dataclasses as dc
 
 import numpy as np
 import pytest
+from object_point_inputs import FixObjectPoint
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
@@ -67,7 +68,6 @@ def _Dut(setup, contacts, x, **kwargs):
     dut = mut.StuckObjectDetector(
         robot_model=setup.task_plant.handles.robot_model,
         object_body=plant.GetBodyByName(s.task_object.body),
-        p_WO0=s.x_f,
         x_f=s.x_f,
         x_d=s.x_d,
         **kwargs,
@@ -75,6 +75,9 @@ def _Dut(setup, contacts, x, **kwargs):
     context = dut.CreateDefaultContext()
     dut.get_contact_results_input_port().FixValue(context, contacts)
     dut.get_plant_state_input_port().FixValue(context, x)
+    FixObjectPoint(
+        dut, context, plant, plant.GetBodyByName(s.task_object.body), s.x_f, x
+    )
     n = plant.num_multibody_states(setup.task_plant.handles.robot)
     dut.get_commanded_state_input_port().FixValue(context, np.zeros(n))
     return dut, context

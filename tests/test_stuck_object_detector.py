@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from object_point_inputs import FixObjectPoint
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
@@ -53,17 +54,22 @@ def _MakeDut(setup):
     return mut.StuckObjectDetector(
         robot_model=task_plant.handles.robot_model,
         object_body=plant.GetBodyByName("shelf"),
-        p_WO0=scenario.x_f,
         x_f=scenario.x_f,
         x_d=scenario.x_d,
     )
 
 
-def _Simulate(dut, contacts, x, commanded, duration):
+def _Simulate(setup, dut, contacts, x, commanded, duration):
+    scenario, _, task_plant, _ = setup
+    plant = task_plant.plant
     context = dut.CreateDefaultContext()
     dut.GetInputPort("contact_results").FixValue(context, contacts)
     dut.GetInputPort("plant_state").FixValue(context, x)
     dut.GetInputPort("commanded_state").FixValue(context, commanded)
+    # The object point that the diagram's ObjectPoint feeds it.
+    FixObjectPoint(
+        dut, context, plant, plant.GetBodyByName("shelf"), scenario.x_f, x
+    )
     simulator = Simulator(dut, context)
     simulator.AdvanceTo(duration)
     return context
@@ -87,7 +93,7 @@ def test_pushing_a_locked_shelf_is_stuck(setup):
     # (base_x is position 0) moved ahead.
     # The command is fixed (at rest), so the rest dwell applies.
     commanded = np.r_[nominal.q_f + np.r_[0.03, np.zeros(12)], np.zeros(13)]
-    context = _Simulate(dut, contacts, x, commanded, 0.8)
+    context = _Simulate(setup, dut, contacts, x, commanded, 0.8)
     assert dut.GetOutputPort("stuck").Eval(context)[0] == 1
     t = dut.GetOutputPort("detection_time").Eval(context)[0]
     assert t == pytest.approx(dut.config().rest_dwell_time, abs=1e-9)
@@ -106,9 +112,11 @@ def test_no_contact_or_no_lead_is_not_stuck(setup):
     contacts, x = _Inputs(setup, q_robot=nominal.q_pre, pressed=False)
     assert contacts.num_point_pair_contacts() == 0
     commanded = np.r_[nominal.q_f + np.r_[0.03, np.zeros(12)], np.zeros(13)]
-    context = _Simulate(dut, contacts, x, commanded, 0.5)
+    context = _Simulate(setup, dut, contacts, x, commanded, 0.5)
     assert dut.GetOutputPort("stuck").Eval(context)[0] == 0
     # In contact, but the command is where the hand is.
     contacts, x = _Inputs(setup, q_robot=nominal.q_f, pressed=True)
-    context = _Simulate(dut, contacts, x, np.r_[x[:13], np.zeros(13)], 0.5)
+    context = _Simulate(
+        setup, dut, contacts, x, np.r_[x[:13], np.zeros(13)], 0.5
+    )
     assert dut.GetOutputPort("stuck").Eval(context)[0] == 0
