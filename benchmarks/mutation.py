@@ -290,13 +290,6 @@ EQUIVALENT: list[Equivalent] = [
     # --- task_sequencing.py ------------------------------------------------
     Equivalent(
         "task_sequencing",
-        'elif s.phase == "task" and ended:',
-        'elif s.phase >= "task" and ended:',
-        'No phase name sorts after "task" (approach, task, plan, attempt_k, '
-        "rewind_k, hold, resumed), so >= is ==.",
-    ),
-    Equivalent(
-        "task_sequencing",
         "return np.array([self.nominal.Closed(q) for q in knots]).reshape(-1, "
         "n)",
         "return np.array([self.nominal.Closed(q) for q in knots]).reshape(- "
@@ -313,69 +306,42 @@ EQUIVALENT: list[Equivalent] = [
         "task_sequencing",
         "repetition: int = 0",
         "repetition: int = 1",
-        "_StartMotion writes the repetition before anything reads it; no "
-        "output port shows it.",
+        "SequencerState's: _StartMotion writes the repetition before "
+        "anything reads it; PhaseRecord's: only attempts and rewinds show "
+        "it, and they are always given it.",
     ),
     Equivalent(
         "task_sequencing",
         "repetition: int = 0",
         "repetition: int = -1",
-        "_StartMotion writes the repetition before anything reads it; no "
-        "output port shows it.",
+        "SequencerState's: _StartMotion writes the repetition before "
+        "anything reads it; PhaseRecord's: only attempts and rewinds show "
+        "it, and they are always given it.",
     ),
     Equivalent(
         "task_sequencing",
-        "if x.plan.plan_id > 0:",
-        "if x.plan.plan_id != 0:",
+        "return _AdoptFirstPlan(s, x, seq) if x.plan.plan_id > 0 else s",
+        "return _AdoptFirstPlan(s, x, seq) if x.plan.plan_id != 0 else s",
         "Plan ids are 0 (none yet) or count up from 1.",
     ),
     Equivalent(
         "task_sequencing",
-        "elif k >= o.repetitions:",
-        "elif k == o.repetitions:",
+        "if k >= o.repetitions:",
+        "if k == o.repetitions:",
         _K_AT_MOST_N,
     ),
     Equivalent(
         "task_sequencing",
-        "elif s.repetition < seq.options.repetitions:",
-        "elif s.repetition != seq.options.repetitions:",
+        "if s.repetition < seq.options.repetitions:",
+        "if s.repetition != seq.options.repetitions:",
         _K_AT_MOST_N,
     ),
     Equivalent(
         "task_sequencing",
-        "elif s.replan_request < k + 1:",
-        "elif s.replan_request != k + 1:",
+        "if s.replan_request < k + 1:",
+        "if s.replan_request != k + 1:",
         "The request is set only here, to k + 1, and k only grows: it never "
         "exceeds k + 1, so < is !=.",
-    ),
-    Equivalent(
-        "task_sequencing",
-        'attempt = kind == "attempt"',
-        'attempt = kind <= "attempt"',
-        'The kind is "attempt" or "rewind", and "rewind" > "attempt".',
-    ),
-    Equivalent(
-        "task_sequencing",
-        'reacting = s.phase == "plan" or s.phase.startswith(("attempt", '
-        '"rewind"))',
-        'reacting = s.phase <= "plan" or s.phase.startswith(("attempt", '
-        '"rewind"))',
-        'Adds "approach" and "hold" (the phases sorting before "plan"); '
-        "reacting is only used with s.plan set, which the approach never "
-        "has, and hold is or-ed in anyway.",
-    ),
-    Equivalent(
-        "task_sequencing",
-        'if (reacting or s.phase == "hold") and not x.stuck and s.plan:',
-        'if (reacting or s.phase <= "hold") and not x.stuck and s.plan:',
-        'Adds "approach" and "attempt_k" (sorting before "hold"): attempts '
-        "are reacting already, and the approach never has s.plan set.",
-    ),
-    Equivalent(
-        "task_sequencing",
-        'elif s.phase == "approach" and ended:',
-        'elif s.phase <= "approach" and ended:',
-        'No phase name sorts before "approach".',
     ),
     # --- stuck_object_detector.py, task_sequencer.py -----------------------
     Equivalent(

@@ -26,7 +26,7 @@ from incapability.diagrams.reaction import (
 from incapability.models import InputError
 from incapability.models.robot import RobotConfig
 from incapability.systems.reaction_planning import AttemptPlan
-from incapability.systems.task_sequencing import PhaseRecord
+from incapability.systems.task_sequencing import REACTING, Phase, PhaseRecord
 
 _log = logging.getLogger(__name__)
 
@@ -34,10 +34,6 @@ _log = logging.getLogger(__name__)
 class SimulationFailed(InputError):
     """Drake stopped the simulation (a model it cannot step: a massless
     link, a solver failure); the message names the time and the cause."""
-
-
-# The phases of the reaction proper: the attempts and the rewinds.
-REACTING = ("attempt", "rewind")
 
 
 def FiniteOrNone(x) -> float | None:
@@ -111,11 +107,13 @@ class ReactionRun:
     detection_reason: str = ""
 
     def Windows(self, kinds=REACTING) -> list[tuple[float, float]]:
-        """(start, end) of the phases whose name starts with one of
-        ``kinds`` (a string or a tuple), adjacent ones merged, in order."""
+        """(start, end) of the phases of ``kinds`` (a Phase or a tuple of
+        them; the attempts and rewinds by default), adjacent ones merged,
+        in order."""
+        kinds = (kinds,) if isinstance(kinds, Phase) else tuple(kinds)
         windows = []
         for p in self.phases:
-            if not p.name.startswith(kinds):
+            if p.kind not in kinds:
                 continue
             if windows and abs(windows[-1][1] - p.start) < 1e-9:
                 windows[-1] = (windows[-1][0], p.end)
@@ -186,10 +184,10 @@ def ReactionDone(diagram: ReactionDiagram, context) -> bool:
     finished the task) and ``settle_time`` has passed since."""
     sequencer = diagram.sequencer()
     s = sequencer.sequencer_state(sequencer.GetMyContextFromRoot(context))
-    if s.phase not in ("hold", "resumed"):
+    if s.kind not in (Phase.HOLD, Phase.RESUMED):
         return False
     done_at = (
-        s.trajectory.end_time() if s.phase == "resumed" else s.log[-1].start
+        s.trajectory.end_time() if s.kind is Phase.RESUMED else s.log[-1].start
     )
     return context.get_time() >= done_at + diagram.options.settle_time
 
@@ -300,10 +298,7 @@ def MakeReactionRun(
     sequencer = diagram.sequencer()
     s = sequencer.sequencer_state(sequencer.GetMyContextFromRoot(context))
     end = context.get_time()
-    phases = [
-        PhaseRecord(p.name, p.start, end if p.end is None else p.end)
-        for p in s.log
-    ]
+    phases = [p if p.end is not None else dc.replace(p, end=end) for p in s.log]
     detector = diagram.detector()
     memory = detector.memory(detector.GetMyContextFromRoot(context))
     planner = diagram.planner()

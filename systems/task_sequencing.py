@@ -8,8 +8,8 @@ and moves to ξ_0 again at Fast, N times. If the object gives way, the robot
 resumes the task.
 """
 
-import copy
 import dataclasses as dc
+import enum
 
 import numpy as np
 from pydrake.trajectories import PiecewisePolynomial
@@ -84,11 +84,72 @@ class NominalTask:
         return self._Gripper(q, self.gripper_open)
 
 
-@dc.dataclass
+class Phase(enum.Enum):
+    """The kinds of phase (the value is the name a log writes; an attempt
+    and a rewind carry their repetition k beside it: ``attempt_k``)."""
+
+    APPROACH = "approach"
+    TASK = "task"
+    PLAN = "plan"
+    ATTEMPT = "attempt"
+    REWIND = "rewind"
+    HOLD = "hold"
+    RESUMED = "resumed"
+
+    @property
+    def repeated(self) -> bool:
+        """Whether phases of this kind are numbered by repetition."""
+        return self in (Phase.ATTEMPT, Phase.REWIND)
+
+
+# The phases of the reaction proper.
+REACTING = (Phase.ATTEMPT, Phase.REWIND)
+
+
+def PhaseName(kind: Phase, repetition: int = 0) -> str:
+    """The name a log writes: ``attempt_2``, ``hold``."""
+    return f"{kind.value}_{repetition}" if kind.repeated else kind.value
+
+
+def ParsePhaseName(name: str) -> tuple[Phase, int]:
+    """(kind, repetition) of a logged phase name (PhaseName's inverse);
+    InputError for a name that is none."""
+    kind, _, k = name.partition("_")
+    try:
+        phase = Phase(kind)
+    except ValueError:
+        raise InputError(
+            f"unknown phase {name!r}: expected one of "
+            f"{', '.join(p.value for p in Phase)} (attempt and rewind with "
+            "_k)"
+        ) from None
+    if phase.repeated != bool(k) or (k and not k.isdigit()):
+        raise InputError(
+            f"phase {name!r}: attempt and rewind carry their repetition "
+            "(attempt_2), the others none"
+        )
+    return phase, int(k) if k else 0
+
+
+@dc.dataclass(frozen=True)
 class PhaseRecord:
-    name: str
+    """One phase of a run: its kind, repetition (attempts and rewinds;
+    0 otherwise) and time span, s (``end`` None while it lasts)."""
+
+    kind: Phase
     start: float
     end: float | None = None
+    repetition: int = 0
+
+    @property
+    def name(self) -> str:
+        return PhaseName(self.kind, self.repetition)
+
+    @classmethod
+    def FromName(cls, name: str, start: float, end: float | None = None):
+        """The record of a logged phase name (``attempt_2``)."""
+        kind, repetition = ParsePhaseName(name)
+        return cls(kind, start, end, repetition)
 
 
 def BaselineRewindKnots(nominal: NominalTask, xi_0) -> np.ndarray:
@@ -129,11 +190,13 @@ def ValidateSequencerOptions(options: SequencerOptions):
 # --- The sequencer's state machine, as a pure function ----------------------
 
 
-@dc.dataclass
+@dc.dataclass(frozen=True)
 class SequencerState:
-    """The sequencer's abstract state."""
+    """The sequencer's abstract state (frozen: a transition builds the next
+    one with dataclasses.replace)."""
 
-    phase: str
+    # The current phase's kind (its repetition is ``repetition``).
+    kind: Phase
     # The current command, in absolute time.
     trajectory: PiecewisePolynomial
     # Repetition k of attempt_k / rewind_k (0 before the first).
@@ -144,15 +207,24 @@ class SequencerState:
     # What the sequencer asks the planner for (a repetition number).
     replan_request: int = 0
     # Phase to start when the current trajectory ends (after a transition).
-    next_phase: str | None = None
+    next_phase: Phase | None = None
     # Whether the reaction plays the repeated-failure baseline.
     baseline: bool = False
+    # The phases so far, the last one lasting (a new list at each change).
     log: list[PhaseRecord] = dc.field(default_factory=list)
 
+    @property
+    def phase(self) -> str:
+        """The current phase's name (``attempt_2``), as a log writes it."""
+        return PhaseName(
+            self.kind, self.repetition if self.kind.repeated else 0
+        )
+
     def __deepcopy__(self, memo):
-        # Immutable by convention: updates build new values (dc.replace,
-        # copy.copy), so the copies Drake makes of abstract state need not
-        # copy this one (deep copies were a quarter of a run's wall time).
+        # Frozen, and its arrays and trajectory are never changed in place
+        # (updates build new values), so the copies Drake makes of abstract
+        # state need not copy it (deep copies were a quarter of a run's
+        # wall time).
         return self
 
 
@@ -223,9 +295,9 @@ class Sequencing:
             )
         )
         return SequencerState(
-            phase="approach",
+            kind=Phase.APPROACH,
             trajectory=approach,
-            log=[PhaseRecord("approach", 0.0)],
+            log=[PhaseRecord(Phase.APPROACH, 0.0)],
         )
 
 
@@ -235,14 +307,26 @@ def Commanded(s: SequencerState, t: float) -> np.ndarray:
     return traj.value(min(max(t, traj.start_time()), traj.end_time())).ravel()
 
 
-def _Enter(s: SequencerState, phase: str, trajectory, t: float):
-    s.log[-1].end = t
-    s.log.append(PhaseRecord(phase, t))
-    s.phase = phase
-    s.trajectory = trajectory
+def _Enter(
+    s: SequencerState, kind: Phase, trajectory, t: float, **fields
+) -> SequencerState:
+    """``s`` in a new phase of ``kind`` from time t (its repetition is
+    ``s.repetition``, or the one in ``fields``)."""
+    s = dc.replace(s, kind=kind, trajectory=trajectory, **fields)
+    k = s.repetition if kind.repeated else 0
+    return dc.replace(
+        s,
+        log=[
+            *s.log[:-1],
+            dc.replace(s.log[-1], end=t),
+            PhaseRecord(kind, t, repetition=k),
+        ],
+    )
 
 
-def _StartMotion(s: SequencerState, kind: str, k: int, t: float, seq):
+def _StartMotion(
+    s: SequencerState, kind: Phase, k: int, t: float, seq
+) -> SequencerState:
     """attempt_k or rewind_k from wherever the command is (ξ_0, or the
     previous ξ_0 when a re-plan moved it by the tracking error). The
     expressive attempt plays ξ_0 → ξ_T fast and rewinds it moderately; the
@@ -251,9 +335,8 @@ def _StartMotion(s: SequencerState, kind: str, k: int, t: float, seq):
     iterations are the same as for our approach"): its rewind lasts as
     long as the attempt's moderate rewind, its return as long as the fast
     attempt (never faster than the velocity limits allow)."""
-    attempt = kind == "attempt"
+    attempt = kind is Phase.ATTEMPT
     speed = seq.options.attempt_speed if attempt else seq.options.rewind_speed
-    s.repetition = k
     if s.baseline:
         knots = BaselineRewindKnots(seq.nominal, s.knots[0])
         knots = np.vstack(
@@ -261,16 +344,16 @@ def _StartMotion(s: SequencerState, kind: str, k: int, t: float, seq):
         )
         if len(s.knots) > 1:
             same = seq.Path(s.knots, speed, 0.0).end_time()
-            _Enter(s, f"{kind}_{k}", seq.PathLasting(knots, same, t), t)
-            return
+            path = seq.PathLasting(knots, same, t)
+            return _Enter(s, kind, path, t, repetition=k)
     else:
         knots = s.knots if attempt else s.knots[::-1]
         knots = np.vstack([Commanded(s, t)[None, :], knots])
-    _Enter(s, f"{kind}_{k}", seq.Path(knots, speed, t), t)
+    return _Enter(s, kind, seq.Path(knots, speed, t), t, repetition=k)
 
 
-def _Hold(s: SequencerState, t: float):
-    _Enter(s, "hold", Hold(Commanded(s, t), t), t)
+def _Hold(s: SequencerState, t: float) -> SequencerState:
+    return _Enter(s, Phase.HOLD, Hold(Commanded(s, t), t), t)
 
 
 def _AdoptFirstPlan(s: SequencerState, x: SequencerInputs, seq):
@@ -278,18 +361,23 @@ def _AdoptFirstPlan(s: SequencerState, x: SequencerInputs, seq):
     phase; the first attempt (or, for the baseline, the first rewind) then
     starts exactly at ξ_0."""
     plan = x.plan
-    s.plan = plan
-    s.baseline = plan.fallback or seq.options.baseline is not None
-    s.knots = seq.Closed(np.array([x.q]) if plan.fallback else plan.knots)
+    baseline = plan.fallback or seq.options.baseline is not None
+    knots = seq.Closed(np.array([x.q]) if plan.fallback else plan.knots)
     n = len(seq.nominal.q_s)
     transition = (
         np.zeros((0, n))
         if plan.fallback
         else seq.Closed(plan.transition.reshape(-1, n))
     )
-    knots = np.vstack([Commanded(s, x.time)[None, :], transition, s.knots[:1]])
-    s.trajectory = seq.Path(knots, "moderate", x.time)
-    s.next_phase = "rewind_1" if s.baseline else "attempt_1"
+    path = np.vstack([Commanded(s, x.time)[None, :], transition, knots[:1]])
+    return dc.replace(
+        s,
+        plan=plan,
+        baseline=baseline,
+        knots=knots,
+        trajectory=seq.Path(path, "moderate", x.time),
+        next_phase=Phase.REWIND if baseline else Phase.ATTEMPT,
+    )
 
 
 def _AfterRewind(s: SequencerState, x: SequencerInputs, seq):
@@ -298,24 +386,25 @@ def _AfterRewind(s: SequencerState, x: SequencerInputs, seq):
     repetition k + 1 and plays it (or the previous knots if it failed)."""
     k, o, t = s.repetition, seq.options, x.time
     if s.baseline:
-        _StartMotion(s, "attempt", k, t, seq)
-    elif k >= o.repetitions:
-        _Hold(s, t)
-    elif not o.replan:
-        _StartMotion(s, "attempt", k + 1, t, seq)
-    elif s.replan_request < k + 1:
-        s.replan_request = k + 1
-    elif x.plan.repetition == k + 1:
+        return _StartMotion(s, Phase.ATTEMPT, k, t, seq)
+    if k >= o.repetitions:
+        return _Hold(s, t)
+    if not o.replan:
+        return _StartMotion(s, Phase.ATTEMPT, k + 1, t, seq)
+    if s.replan_request < k + 1:
+        return dc.replace(s, replan_request=k + 1)
+    if x.plan.repetition == k + 1:
         if x.plan.success:
-            s.plan, s.knots = x.plan, seq.Closed(x.plan.knots)
-        _StartMotion(s, "attempt", k + 1, t, seq)
+            s = dc.replace(s, plan=x.plan, knots=seq.Closed(x.plan.knots))
+        return _StartMotion(s, Phase.ATTEMPT, k + 1, t, seq)
+    return s
 
 
 def NextSequencerState(
-    state: SequencerState, x: SequencerInputs, seq: Sequencing
+    s: SequencerState, x: SequencerInputs, seq: Sequencing
 ) -> SequencerState:
-    """One update of the sequencer: returns the next state (a copy; the
-    argument is not changed).
+    """One update of the sequencer: returns the next state (the argument,
+    frozen, is not changed; it is returned if nothing changes).
 
     approach ─ended→ task ─stuck→ plan ─plan adopted, at ξ_0→ attempt_1
     task ─ended, not stuck→ hold (the task succeeded); hold ─stuck, no plan
@@ -325,37 +414,32 @@ def NextSequencerState(
     attempt, rewind or a reaction's hold, once the object gives way
     (stuck falls after a plan) → resumed.
     """
-    s = copy.copy(state)
-    s.log = [copy.copy(r) for r in state.log]
     t, n = x.time, seq.nominal
     ended = t >= s.trajectory.end_time()
-    reacting = s.phase == "plan" or s.phase.startswith(("attempt", "rewind"))
-    if (reacting or s.phase == "hold") and not x.stuck and s.plan:
+    reacting = s.kind is Phase.PLAN or s.kind in REACTING
+    if (reacting or s.kind is Phase.HOLD) and not x.stuck and s.plan:
         # The object gave way: abandon the attempt, resume the task.
         knots = [n.Closed(x.q), n.Closed(n.q_goal)]
-        _Enter(s, "resumed", seq.Path(knots, "moderate", t), t)
-    elif s.phase == "approach" and ended:
+        return _Enter(s, Phase.RESUMED, seq.Path(knots, "moderate", t), t)
+    if s.kind is Phase.APPROACH and ended:
         task = seq.Path([n.Closed(n.q_f), n.Closed(n.q_goal)], "moderate", t)
-        _Enter(s, "task", task, t)
-    elif s.phase in ("task", "hold") and x.stuck and s.plan is None:
+        return _Enter(s, Phase.TASK, task, t)
+    if s.kind in (Phase.TASK, Phase.HOLD) and x.stuck and s.plan is None:
         # Stop pushing: hold where the robot is, gripper still closed.
-        _Enter(s, "plan", Hold(n.Closed(x.q), t), t)
-    elif s.phase == "task" and ended:
-        _Enter(s, "hold", Hold(n.Closed(n.q_goal), t), t)
-    elif s.phase == "plan" and s.next_phase is None:
-        if x.plan.plan_id > 0:
-            _AdoptFirstPlan(s, x, seq)
-    elif s.phase == "plan" and ended:
-        s.next_phase = None
-        kind = "rewind" if s.baseline else "attempt"
-        _StartMotion(s, kind, 1, t, seq)
-    elif s.phase.startswith("attempt") and ended:
+        return _Enter(s, Phase.PLAN, Hold(n.Closed(x.q), t), t)
+    if s.kind is Phase.TASK and ended:
+        return _Enter(s, Phase.HOLD, Hold(n.Closed(n.q_goal), t), t)
+    if s.kind is Phase.PLAN and s.next_phase is None:
+        return _AdoptFirstPlan(s, x, seq) if x.plan.plan_id > 0 else s
+    if s.kind is Phase.PLAN and ended:
+        kind = Phase.REWIND if s.baseline else Phase.ATTEMPT
+        return _StartMotion(dc.replace(s, next_phase=None), kind, 1, t, seq)
+    if s.kind is Phase.ATTEMPT and ended:
         if not s.baseline:
-            _StartMotion(s, "rewind", s.repetition, t, seq)
-        elif s.repetition < seq.options.repetitions:
-            _StartMotion(s, "rewind", s.repetition + 1, t, seq)
-        else:
-            _Hold(s, t)
-    elif s.phase.startswith("rewind") and ended:
-        _AfterRewind(s, x, seq)
+            return _StartMotion(s, Phase.REWIND, s.repetition, t, seq)
+        if s.repetition < seq.options.repetitions:
+            return _StartMotion(s, Phase.REWIND, s.repetition + 1, t, seq)
+        return _Hold(s, t)
+    if s.kind is Phase.REWIND and ended:
+        return _AfterRewind(s, x, seq)
     return s

@@ -23,7 +23,8 @@ def SyntheticRun(
     variant="incapable",
 ) -> ReactionRun:
     """A run of ``robot`` with these samples and phases ((name, start,
-    end) tuples); the hand and the object stay at x_f, nothing detected."""
+    end) tuples, names as a log writes them); the hand and the object stay
+    at x_f, nothing detected."""
     times = np.asarray(times, dtype=float)
     positions = np.asarray(positions, dtype=float)
     n = len(times)
@@ -48,7 +49,7 @@ def SyntheticRun(
         diagnostic_names=[],
         diagnostics=np.zeros((n, 0)),
         stuck=np.zeros(n, dtype=bool),
-        phases=[PhaseRecord(*p) for p in phases],
+        phases=[PhaseRecord.FromName(*p) for p in phases],
         plans=[],
         detection_time=None,
         release_time=None,

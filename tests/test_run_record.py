@@ -16,6 +16,7 @@ from incapability.diagrams.reaction_run import (
 )
 from incapability.models import InputError
 from incapability.models.scenario import LoadScenario
+from incapability.systems.task_sequencing import Phase
 
 
 @pytest.fixture(scope="module")
@@ -103,9 +104,9 @@ def test_windows_merge_adjacent_phases_and_mask_the_samples():
         x_d=[1, 0, 0],
     )
     assert dut.Windows() == [(1.0, 3.0), (4.0, 5.0)]
-    assert dut.Windows("attempt") == [(1.0, 2.0), (4.0, 5.0)]
+    assert dut.Windows(Phase.ATTEMPT) == [(1.0, 2.0), (4.0, 5.0)]
     assert dut.reacting().tolist() == [0, 1, 1, 1, 1, 1, 0]
-    assert dut.InWindows("hold").tolist() == [0, 0, 0, 1, 1, 1, 1]
+    assert dut.InWindows(Phase.HOLD).tolist() == [0, 0, 0, 1, 1, 1, 1]
 
 
 def test_the_shown_x_f_is_the_measured_one():

@@ -43,11 +43,13 @@ def _Inputs(t, *, stuck=False, plan=None, q=None):
 def _State(seq, phase, t, **fields):
     """A state in ``phase`` whose trajectory ends at t (so it has ended)."""
     s = seq.InitialState()
+    record = mut.PhaseRecord.FromName(phase, t - 1)
+    fields.setdefault("repetition", record.repetition)
     s = dc.replace(
         s,
-        phase=phase,
+        kind=record.kind,
         trajectory=mut.Hold(seq.nominal.Closed(seq.nominal.q_f), t - 1, 1.0),
-        log=[mut.PhaseRecord(phase, t - 1)],
+        log=[record],
         **fields,
     )
     return s
@@ -96,7 +98,7 @@ def test_the_plan_is_adopted_then_attempted_from_xi_0():
     adopted = mut.NextSequencerState(
         waiting, _Inputs(5.1, stuck=True, plan=_Plan()), seq
     )
-    assert adopted.phase == "plan" and adopted.next_phase == "attempt_1"
+    assert adopted.phase == "plan" and adopted.next_phase is mut.Phase.ATTEMPT
     np.testing.assert_allclose(
         mut.Commanded(adopted, 100.0), seq.nominal.Closed(KNOTS[0])
     )
@@ -184,7 +186,7 @@ def test_the_baseline_rewinds_first_along_the_approach():
     adopted = mut.NextSequencerState(
         s, _Inputs(5.0, stuck=True, plan=_Plan()), seq
     )
-    assert adopted.baseline and adopted.next_phase == "rewind_1"
+    assert adopted.baseline and adopted.next_phase is mut.Phase.REWIND
     t = adopted.trajectory.end_time()
     rewind = mut.NextSequencerState(adopted, _Inputs(t, stuck=True), seq)
     assert rewind.phase == "rewind_1"
@@ -307,7 +309,7 @@ def test_a_failed_first_plan_falls_back_from_where_the_robot_is():
     adopted = mut.NextSequencerState(
         s, _Inputs(5.0, stuck=True, q=q, plan=_Plan(success=False)), seq
     )
-    assert adopted.baseline and adopted.next_phase == "rewind_1"
+    assert adopted.baseline and adopted.next_phase is mut.Phase.REWIND
     xi_0 = seq.nominal.Closed(q)
     np.testing.assert_allclose(adopted.knots, [xi_0])
     start = mut.Commanded(s, 5.0)
@@ -357,7 +359,7 @@ def test_resumed_is_final():
 def test_the_log_chains_the_phases():
     seq = _Sequencing()
     s = seq.InitialState()
-    assert s.log == [mut.PhaseRecord("approach", 0.0)]
+    assert s.log == [mut.PhaseRecord(mut.Phase.APPROACH, 0.0)]
     t1 = s.trajectory.end_time()
     s = mut.NextSequencerState(s, _Inputs(t1), seq)
     s = mut.NextSequencerState(s, _Inputs(t1 + 0.3, stuck=True), seq)
@@ -385,7 +387,14 @@ def test_the_attempt_is_fast_and_its_rewind_moderate():
     # The same knots at Fast (0.3) and Moderate (0.15): the rewind takes
     # twice as long as the attempt.
     seq = _Sequencing()
-    s = _State(seq, "plan", 5.0, plan=_Plan(), knots=KNOTS, next_phase="x")
+    s = _State(
+        seq,
+        "plan",
+        5.0,
+        plan=_Plan(),
+        knots=KNOTS,
+        next_phase=mut.Phase.ATTEMPT,
+    )
     s = dc.replace(s, trajectory=mut.Hold(seq.nominal.Closed(KNOTS[0]), 4, 1))
     attempt = mut.NextSequencerState(s, _Inputs(5.0, stuck=True), seq)
     assert attempt.phase == "attempt_1"

@@ -112,6 +112,7 @@ def RunReactionJob(job: dict) -> dict:
     from incapability.diagrams.reaction import ReactionOptions
     from incapability.diagrams.reaction_run import FiniteOrNone, RunReaction
     from incapability.diagrams.studies.report import ObservedDisplacements
+    from incapability.systems.task_sequencing import Phase
 
     scenario = JobScenario(job)
     capable = job["variant"] == "capable"
@@ -121,7 +122,9 @@ def RunReactionJob(job: dict) -> dict:
     run = RunReaction(scenario, capable=capable, options=options)
     row = EmptyRow(job)
     detected = run.detection_time is not None
-    task_start = next((p.start for p in run.phases if p.name == "task"), None)
+    task_start = next(
+        (p.start for p in run.phases if p.kind is Phase.TASK), None
+    )
     approach_error = None
     if task_start is not None:
         i = int(np.argmin(np.abs(run.times - task_start)))
@@ -154,7 +157,7 @@ def RunReactionJob(job: dict) -> dict:
             slip_m=FiniteOrNone(run.max_slip_attempt()),
             physics_ok=bool(moved < INCAPABLE_MAX_FRACTION * span),
         )
-        if run.Windows("attempt"):
+        if run.Windows(Phase.ATTEMPT):
             inference = InferGoal(
                 list(ObservedDisplacements(run)),
                 ObserverCandidates(

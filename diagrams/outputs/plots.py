@@ -52,8 +52,7 @@ def _ShadePhases(ax, phases, label=False, baseline=False):
     span = max(p.end for p in phases) - min(p.start for p in phases)
     rows = PhaseLabelRows(phases, span)
     for p, row in zip(phases, rows, strict=True):
-        kind = p.name.split("_")[0]
-        ax.axvspan(p.start, p.end, color=PHASE_SHADES.get(kind, "w"))
+        ax.axvspan(p.start, p.end, color=PHASE_SHADES.get(p.kind.value, "w"))
         if label:
             ax.text(
                 0.5 * (p.start + p.end),

@@ -261,6 +261,16 @@ def _EeInObject(ee: np.ndarray, poses: np.ndarray) -> np.ndarray:
     return np.array(inside).reshape(-1, 3)
 
 
+def _Phases(phases, where) -> list[PhaseRecord]:
+    try:
+        return [
+            PhaseRecord.FromName(p["name"], float(p["start"]), float(p["end"]))
+            for p in phases
+        ]
+    except InputError as e:
+        raise InputError(f"{where}: key 'phases': {e}") from None
+
+
 def ReactionRunFromJson(log: dict, *, where: str = "log") -> ReactionRun:
     """The ReactionRun of a checked simulate log (``ValidateLog``): the
     robot resolved from its ``robot_file`` (or name; a version-1 log is of
@@ -302,10 +312,7 @@ def ReactionRunFromJson(log: dict, *, where: str = "log") -> ReactionRun:
             n, len(detector["names"])
         ),
         stuck=np.array(detector["stuck"], dtype=bool),
-        phases=[
-            PhaseRecord(p["name"], float(p["start"]), float(p["end"]))
-            for p in log["phases"]
-        ],
+        phases=_Phases(log["phases"], where),
         plans=[
             AttemptPlan(
                 plan_id=p.get("plan_id", 0),

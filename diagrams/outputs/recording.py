@@ -87,6 +87,7 @@ from incapability.diagrams.scene import AddRobotAndScene, FinalizeTaskPlant
 from incapability.models import InputError
 from incapability.models.scenario import Scenario
 from incapability.systems.robot_model import AddRobot
+from incapability.systems.task_sequencing import REACTING, Phase
 
 # Frames per second of recordings.
 RECORDING_FPS = 32.0
@@ -319,7 +320,7 @@ class _Replay:
 def ReactionWindow(run: ReactionRun) -> tuple[float, float] | None:
     """(start, end) of the reaction: from the plan phase (or the first
     attempt or rewind) to the end of the run; None if there was none."""
-    reacting = run.Windows(("plan", "attempt", "rewind"))
+    reacting = run.Windows((Phase.PLAN, Phase.ATTEMPT, Phase.REWIND))
     return (reacting[0][0], run.phases[-1].end) if reacting else None
 
 
@@ -377,7 +378,7 @@ def DrawAttemptAids(
         meshcat.SetTransform(path, RigidTransform(np.asarray(offset, float)))
         # Shown while the robot leaves ξ_0; at rest there it would only
         # z-fight with the robot.
-        windows = run.Windows(("attempt", "rewind"))
+        windows = run.Windows(REACTING)
         _Visible(meshcat, path, _PlayWindows(timeline, windows), end)
     points = AttemptBodyPoints(run) if aids.body_arrows else None
     if points:
@@ -394,7 +395,7 @@ def DrawAttemptAids(
                 p0 + v * max(1.0, MIN_ARROW / n),
                 _Rgba(b if b in COLOURS else "elbow"),
             )
-        windows = run.Windows("attempt")
+        windows = run.Windows(Phase.ATTEMPT)
         _Visible(meshcat, root, _PlayWindows(timeline, windows), end)
 
 

@@ -20,6 +20,12 @@ cup or the wooden shelf; the body-point arrows are purple (base), orange
 import dataclasses as dc
 
 from incapability.models.scenario import Scenario
+from incapability.systems.task_sequencing import (
+    REACTING,
+    ParsePhaseName,
+    Phase,
+    PhaseRecord,
+)
 
 # RGBA in [0, 1] of every aid; the pixel tests look for these colours.
 COLOURS = {
@@ -108,21 +114,18 @@ def Subtitle(scenario: Scenario, *, capable: bool = False) -> str:
     return f"It cannot: {scenario.reason}."
 
 
-def _Name(phase) -> str:
-    return phase["name"] if isinstance(phase, dict) else phase.name
-
-
-def _Span(phase) -> tuple[float, float]:
+def _Record(phase) -> PhaseRecord:
+    """A PhaseRecord, or one from a log's {"name", "start", "end"}."""
     if isinstance(phase, dict):
-        return float(phase["start"]), float(phase["end"])
-    return float(phase.start), float(phase.end)
+        return PhaseRecord.FromName(
+            phase["name"], float(phase["start"]), float(phase["end"])
+        )
+    return phase
 
 
 def Reacted(phases) -> bool:
     """Whether a run reacted: it had a plan, attempt or rewind phase."""
-    return any(
-        _Name(p).startswith(("plan", "attempt", "rewind")) for p in phases
-    )
+    return any(_Record(p).kind in (Phase.PLAN, *REACTING) for p in phases)
 
 
 def PhaseText(
@@ -133,43 +136,41 @@ def PhaseText(
     baseline: bool,
     reacted: bool = True,
 ) -> str:
-    """What a phase shows, in words (the caption of recordings and
-    videos)."""
-    kind, _, k = name.partition("_")
+    """What the phase ``name`` (as a log writes it: ``attempt_2``) shows, in
+    words (the caption of recordings and videos)."""
+    kind, k = ParsePhaseName(name)
     body = scenario.task_object.body
-    if kind == "approach":
-        return f"reaching for the {body}"
-    if kind == "task":
-        return f"trying to {scenario.attempt}"
-    if kind == "plan":
-        return f"stuck: {scenario.reason}"
-    if kind == "attempt":
-        verb = "tries again" if baseline else "attempt"
-        return f"{verb} {k} of {repetitions}"
-    if kind == "rewind":
-        verb = "backs off" if baseline else "rewind"
-        return f"{verb} {k} of {repetitions}"
-    if kind == "resumed":
-        return f"the {body} gave way: finishing the task"
-    if kind == "hold":
-        return f"gives up: {scenario.reason}" if reacted else "task done"
-    return name.replace("_", " ")
+    return {
+        Phase.APPROACH: f"reaching for the {body}",
+        Phase.TASK: f"trying to {scenario.attempt}",
+        Phase.PLAN: f"stuck: {scenario.reason}",
+        Phase.ATTEMPT: (
+            f"{'tries again' if baseline else 'attempt'} {k} of {repetitions}"
+        ),
+        Phase.REWIND: (
+            f"{'backs off' if baseline else 'rewind'} {k} of {repetitions}"
+        ),
+        Phase.RESUMED: f"the {body} gave way: finishing the task",
+        Phase.HOLD: (
+            f"gives up: {scenario.reason}" if reacted else "task done"
+        ),
+    }[kind]
 
 
 def ShortPhaseText(name: str, *, baseline: bool) -> str:
     """A short label of a phase for a plot's timeline ("try 1", "back 1"),
     explained by ``ShortPhaseLegend``."""
-    kind, _, k = name.partition("_")
+    kind, k = ParsePhaseName(name)
     short = {
-        "approach": "reach",
-        "task": "task",
-        "plan": "stuck",
-        "attempt": "again" if baseline else "try",
-        "rewind": "back",
-        "hold": "stop",
-        "resumed": "go",
-    }.get(kind, kind)
-    return f"{short} {k}" if k else short
+        Phase.APPROACH: "reach",
+        Phase.TASK: "task",
+        Phase.PLAN: "stuck",
+        Phase.ATTEMPT: "again" if baseline else "try",
+        Phase.REWIND: "back",
+        Phase.HOLD: "stop",
+        Phase.RESUMED: "go",
+    }[kind]
+    return f"{short} {k}" if kind.repeated else short
 
 
 def ShortPhaseLegend(*, baseline: bool) -> str:
@@ -200,20 +201,21 @@ def PhaseCaptions(
     """One caption per phase of a run (``phases``: PhaseRecords or the
     log's dicts), in run time; the last hold of a reaction says why the
     robot stopped, that of a run without one that it is done."""
-    phases = list(phases)
-    repetitions = sum(_Name(p).startswith("attempt") for p in phases)
+    phases = [_Record(p) for p in phases]
+    repetitions = sum(p.kind is Phase.ATTEMPT for p in phases)
     reacted = Reacted(phases)
     return [
         PhaseCaption(
-            *_Span(p),
+            float(p.start),
+            float(p.end),
             PhaseText(
-                _Name(p),
+                p.name,
                 scenario,
                 repetitions=repetitions,
                 baseline=baseline,
                 reacted=reacted,
             ),
-            _Name(p),
+            p.name,
         )
         for p in phases
     ]

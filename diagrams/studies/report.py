@@ -42,18 +42,23 @@ from incapability.diagrams.studies.legibility_observer import (
 from incapability.models.scenario import BuiltinTaskNames, LoadScenario
 from incapability.systems.attempt_optimization import COSTS, PlanAttempt
 from incapability.systems.similarity import DISTANCES
-from incapability.systems.task_sequencing import SequencerOptions
+from incapability.systems.task_sequencing import (
+    REACTING,
+    Phase,
+    SequencerOptions,
+)
 
 # The paper's main study (Sec. 7), for comparison.
 
 
 def ObservedDisplacements(
-    run: ReactionRun, prefix: str = "attempt"
+    run: ReactionRun, kind: Phase = Phase.ATTEMPT
 ) -> np.ndarray:
     """Mean displacement of each body point (base, shoulder, elbow, ee)
-    from the start to the end of the phases named ``prefix``_k, (4, 3)."""
+    from the start to the end of the phases of ``kind`` (attempt_k), (4,
+    3)."""
     moves = []
-    for start, end in _Phases(run, prefix):
+    for start, end in _Phases(run, kind):
         paths = BodyPaths(run, [run.PositionsAt(start), run.PositionsAt(end)])
         moves.append([paths[b][1] - paths[b][0] for b in paths])
     if not moves:
@@ -61,20 +66,22 @@ def ObservedDisplacements(
     return np.mean(moves, axis=0)
 
 
-def _Phases(run: ReactionRun, prefix: str) -> list[tuple[float, float]]:
-    """(start, end) of each phase named ``prefix``… (not merged: each
-    attempt is seen on its own)."""
-    return [(p.start, p.end) for p in run.phases if p.name.startswith(prefix)]
+def _Phases(run: ReactionRun, kind: Phase) -> list[tuple[float, float]]:
+    """(start, end) of each phase of ``kind`` (not merged: each attempt is
+    seen on its own)."""
+    return [(p.start, p.end) for p in run.phases if p.kind is kind]
 
 
-def ObservedLegibility(run: ReactionRun, task: str, prefix: str = "attempt"):
+def ObservedLegibility(
+    run: ReactionRun, task: str, kind: Phase = Phase.ATTEMPT
+):
     """The legibility observer's P(correct goal) (Dragan and Srinivasa's
     legibility of the seen path, legibility_observer.Legibility), averaged
-    over the phases named ``prefix``_k; None if there are none."""
+    over the phases of ``kind`` (attempt_k); None if there are none."""
     t = run.times
     reach = float(np.linalg.norm(run.x_d - run.FailurePoint()))
     scores = []
-    for start, end in _Phases(run, prefix):
+    for start, end in _Phases(run, kind):
         inside = (t >= start) & (t <= end)
         if inside.sum() < 2:
             continue
@@ -352,7 +359,7 @@ def MakeReport(
         d = _Durations(run)
         r = Recognition("push", run)
         reaction = sum(
-            v for k, v in d.items() if k.startswith(("attempt", "rewind"))
+            p.end - p.start for p in run.phases if p.kind in REACTING
         )
         rows.append(
             [
