@@ -266,22 +266,13 @@ def MakeReactionDiagram(
     )
     _Connect(builder, plant, handles, controller, sequencer, detector, planner)
     _ExportPorts(builder, plant, handles, sequencer, detector, planner)
-    builder.ExportOutput(
-        object_point.get_point_output_port(), "object_point.point"
-    )
-    builder.ExportOutput(
-        object_point.get_velocity_output_port(), "object_point.velocity"
-    )
     lock = task_plant.lock
     if lock is not None:
         builder.ExportInput(lock.get_release_input_port(), "lock.release")
         builder.ExportOutput(lock.get_engaged_output_port(), "lock.engaged")
     # What a run's record reads, and what a viewer sees.
     loggers = _AddLoggers(builder, plant, sequencer, detector, options)
-    loggers["object_point"] = LogVectorOutput(
-        object_point.get_point_output_port(), builder, options.log_period
-    )
-    loggers["object_point"].set_name("log_object_point")
+    loggers["object_point"] = _LogObjectPoint(builder, object_point, options)
     visualizer = None
     if meshcat is not None:
         visualizer = MeshcatVisualizer.AddToBuilder(
@@ -394,7 +385,23 @@ def _AddObjectPoint(builder, plant, handles, scenario, detector) -> ObjectPoint:
         object_point.get_velocity_output_port(),
         detector.get_object_velocity_input_port(),
     )
+    builder.ExportOutput(
+        object_point.get_point_output_port(), "object_point.point"
+    )
+    builder.ExportOutput(
+        object_point.get_velocity_output_port(), "object_point.velocity"
+    )
     return object_point
+
+
+def _LogObjectPoint(builder, object_point, options):
+    """The object point's VectorLogSink, at ``options.log_period`` (as the
+    other signals a run's record reads)."""
+    logger = LogVectorOutput(
+        object_point.get_point_output_port(), builder, options.log_period
+    )
+    logger.set_name("log_object_point")
+    return logger
 
 
 def _AddPlanner(

@@ -59,6 +59,8 @@ def test_smoke_diagram_builds_with_dotted_ports():
         "sequencer.phase",
         "detector.stuck",
         "detector.diagnostics",
+        "object_point.point",
+        "object_point.velocity",
         "planner.plan",
         "lock.engaged",
     ):
