@@ -171,11 +171,22 @@ def MakeReport(
         "(`incapability.diagrams.studies.goal_observer`), not people.\n",
     ]
 
-    # 1. Section 4.
-    compare_tasks = _CompareTasks(quick)
     problems = {
         t: MakeAttemptProblem(LoadScenario(t, robot=robot)) for t in tasks
     }
+    md += _CostSection(out, quick, tasks, problems, step)
+    recognition, runs, walls = _RecognitionSection(out, tasks, robot, step)
+    md += recognition
+    md += _TimingSection(quick, robot, step)
+    md += _SpeedSection(quick, tasks, problems, runs, walls, step)
+    md.append(f"\nThe report took {time.perf_counter() - start:.0f} s.\n")
+    return WriteAtomically(out / "REPORT.md", "".join(md))
+
+
+def _CostSection(out, quick, tasks, problems, step) -> list[str]:
+    """1. Section 4: every cost × distance, and c_ee on every task."""
+    md = []
+    compare_tasks = _CompareTasks(quick)
     rows, results = RunComparison(
         {t: problems[t] for t in compare_tasks},
         progress=lambda what: step(f"1. cost × distance: {what}"),
@@ -241,7 +252,15 @@ def MakeReport(
         )
     )
 
-    # 2. Goal recognition: attempt against the repeated-failure baseline.
+    return md
+
+
+def _RecognitionSection(out, tasks, robot, step):
+    """2. Goal recognition: the attempt against the repeated-failure
+    baseline, by the observers; returns the section, the runs and their
+    wall times (by task and condition). Its length is the section's prose
+    and table heads; the computation is the first loop."""
+    md = []
     md.append("\n## 2. Goal recognition (paper Sec. 7), by the observer\n\n")
     recognition = {"attempt": [], "baseline": []}
     runs, walls = {}, {}
@@ -343,7 +362,12 @@ def MakeReport(
         f"\n![timeline](timeline_{first}.png)\n\n![paths](paths_{first}.png)\n"
     )
 
-    # 3. Repetition and timing.
+    return md, runs, walls
+
+
+def _TimingSection(quick, robot, step) -> list[str]:
+    """3. Repetition and timing, on push."""
+    md = []
     md.append(
         "\n## 3. Timing and repetition (paper Sec. 5–6), in simulation\n\n"
     )
@@ -394,7 +418,12 @@ def MakeReport(
         )
     )
 
-    # 4. Speed.
+    return md
+
+
+def _SpeedSection(quick, tasks, problems, runs, walls, step) -> list[str]:
+    """4. Planning and simulation speed on this machine."""
+    md = []
     md.append("\n## 4. Speed on this machine\n\n")
     rows = []
     for task in tasks:
@@ -427,5 +456,4 @@ def MakeReport(
             ["task", "plan ms", "reaction latency ms", "real-time factor"], rows
         )
     )
-    md.append(f"\nThe report took {time.perf_counter() - start:.0f} s.\n")
-    return WriteAtomically(out / "REPORT.md", "".join(md))
+    return md
