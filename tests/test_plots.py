@@ -1,4 +1,4 @@
-"""Figures of a simulate log."""
+"""Figures of a run, simulated or read back from its log."""
 
 import itertools
 import json
@@ -9,7 +9,11 @@ import pytest
 from reaction_runs import DEFAULT_RUNS
 
 import incapability.diagrams.outputs.plots as mut
-from incapability.diagrams.outputs.reaction_log import LoadLog
+from incapability.diagrams.outputs.reaction_log import (
+    LoadLog,
+    LoadReactionRun,
+    ReactionRunToJson,
+)
 from incapability.diagrams.outputs.vocabulary import Rgb, ShortPhaseText
 from incapability.diagrams.reaction import ReactionOptions
 from incapability.models.scenario import LoadScenario
@@ -19,10 +23,15 @@ pytestmark = pytest.mark.xdist_group(DEFAULT_RUNS)
 
 
 @pytest.fixture(scope="module")
-def log(reaction_runs):
-    return reaction_runs.Log(
+def run(reaction_runs):
+    return reaction_runs.Run(
         LoadScenario("pull_down"), options=ReactionOptions()
     )
+
+
+@pytest.fixture(scope="module")
+def log(run):
+    return ReactionRunToJson(run)
 
 
 def _Image(png: bytes, path):
@@ -31,25 +40,23 @@ def _Image(png: bytes, path):
     return matplotlib.image.imread(str(path))[..., :3]
 
 
-def test_timeline(log, tmp_path):
-    image = _Image(mut.TimelinePng(log), tmp_path / "timeline.png")
+def test_timeline(run, tmp_path):
+    image = _Image(mut.TimelinePng(run), tmp_path / "timeline.png")
     assert image.shape[0] > 400 and image.std() > 0.05
     # Not blank: many distinct colours (shaded phases, curves, text).
     assert len(np.unique(image.reshape(-1, 3), axis=0)) > 20
 
 
-def test_timeline_labels_do_not_overprint_and_are_explained(log):
+def test_timeline_labels_do_not_overprint_and_are_explained(run):
     import matplotlib.pyplot as plt
 
-    fig = mut.TimelineFigure(log)
+    fig = mut.TimelineFigure(run)
     try:
         fig.canvas.draw()
         renderer = fig.canvas.get_renderer()
-        names = {
-            ShortPhaseText(p["name"], baseline=False) for p in log["phases"]
-        }
+        names = {ShortPhaseText(p.name, baseline=False) for p in run.phases}
         labels = [t for t in fig.axes[0].texts if t.get_text() in names]
-        assert len(labels) == len(log["phases"])
+        assert len(labels) == len(run.phases)
         boxes = [t.get_window_extent(renderer) for t in labels]
         for a, b in itertools.combinations(boxes, 2):
             assert not a.overlaps(b)
@@ -59,8 +66,8 @@ def test_timeline_labels_do_not_overprint_and_are_explained(log):
         plt.close(fig)
 
 
-def test_body_paths(log, tmp_path):
-    image = _Image(mut.BodyPathsPng(log), tmp_path / "paths.png")
+def test_body_paths(run, tmp_path):
+    image = _Image(mut.BodyPathsPng(run), tmp_path / "paths.png")
     assert image.std() > 0.05
     # The elbow's path is in the recordings' magenta, not x_f's colour.
     elbow = np.linalg.norm(image - Rgb("elbow"), axis=-1) < 0.1
@@ -84,8 +91,9 @@ def test_load_log_reads_both_versions(log, tmp_path):
     # robot description and is of the PR2-like robot.
     v1 = {k: v for k, v in log.items() if not k.startswith("robot")}
     v1["schema_version"] = 1
-    loaded = LoadLog(_Write(tmp_path / "v1.json", v1))
-    assert mut.BodyPaths(loaded, loaded["positions"][:2])["elbow"].shape == (
+    loaded = LoadReactionRun(_Write(tmp_path / "v1.json", v1))
+    assert loaded.robot.name == "pr2_like"
+    assert mut.BodyPaths(loaded, loaded.positions[:2])["elbow"].shape == (
         2,
         3,
     )
