@@ -6,8 +6,7 @@ a legend, and per robot a label and the caption of the phase being played
 ("attempt 2 of 3: trying"). The script reads the animation's time from the
 page's Meshcat viewer (``viewer.animator``: the time of its longest clip
 action, which wraps when the recording loops) on every animation frame, so
-the
-captions follow playing, pausing and seeking. It also styles scene nodes in
+the captions follow playing, pausing and seeking. It also styles scene nodes in
 time windows (the task object made translucent during the attempts, the
 aids drawn on top of the scene, the ghost tinted), says when the
 recording plays in slow motion, takes keys to pause, seek and slow down,
