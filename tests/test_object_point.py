@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from object_point_inputs import ObjectPointAt
 from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import SpatialInertia
@@ -19,26 +20,6 @@ def _FreeBody():
     return plant, body
 
 
-def _Eval(plant, body, p_WO0, q, v):
-    dut = mut.ObjectPoint(plant=plant, body=body, p_WO0=p_WO0)
-    plant_context = plant.CreateDefaultContext()
-    plant.SetPositions(plant_context, q)
-    plant.SetVelocities(plant_context, v)
-    context = dut.CreateDefaultContext()
-    dut.get_body_poses_input_port().FixValue(
-        context, plant.get_body_poses_output_port().Eval(plant_context)
-    )
-    dut.get_body_spatial_velocities_input_port().FixValue(
-        context,
-        plant.get_body_spatial_velocities_output_port().Eval(plant_context),
-    )
-    return (
-        dut,
-        dut.get_point_output_port().Eval(context),
-        dut.get_velocity_output_port().Eval(context),
-    )
-
-
 def test_the_point_moves_with_the_body_by_hand_and_by_differences():
     plant, body = _FreeBody()
     # At the default pose (identity) the point is at p_WO0 = p_BO.
@@ -46,7 +27,8 @@ def test_the_point_moves_with_the_body_by_hand_and_by_differences():
     X_WB = RigidTransform(RollPitchYaw(0.3, -0.5, 1.1), [1.0, 2.0, -0.5])
     q = np.r_[X_WB.rotation().ToQuaternion().wxyz(), X_WB.translation()]
     w, v_Bo = np.array([0.4, -1.2, 0.7]), np.array([0.5, 0.1, -0.3])
-    dut, p_WO, v_WO = _Eval(plant, body, p_WO0, q, np.r_[w, v_Bo])
+    p_WO, v_WO = ObjectPointAt(plant, body, p_WO0, np.r_[q, w, v_Bo])
+    dut = mut.ObjectPoint(plant=plant, body=body, p_WO0=p_WO0)
     np.testing.assert_allclose(dut.p_BO(), p_WO0, atol=1e-15)
     # By hand: p_WO = p_WBo + R_WB p_BO, v_WO = v_WBo + ω × (R_WB p_BO).
     r = X_WB.rotation().matrix() @ p_WO0
@@ -58,7 +40,7 @@ def test_the_point_moves_with_the_body_by_hand_and_by_differences():
     qdot = plant.MapVelocityToQDot(context, np.r_[w, v_Bo])
     h = 1e-6
     p = [
-        _Eval(plant, body, p_WO0, q + s * h * qdot, 0 * qdot[:6])[1]
+        ObjectPointAt(plant, body, p_WO0, np.r_[q + s * h * qdot, w, v_Bo])[0]
         for s in (1, -1)
     ]
     np.testing.assert_allclose((p[0] - p[1]) / (2 * h), v_WO, atol=1e-6)
