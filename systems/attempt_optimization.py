@@ -280,7 +280,13 @@ def _Weakness(ctx, displacements: dict, xi_0) -> tuple[float, str]:
             "redundant joint, e.g. an upper-arm roll)"
         )
     if not problem.base_free:
-        missing.append("base: fixed (base_free: true would free it)")
+        # base_free is refused on a robot without a mobile base: suggest it
+        # only where it can be given.
+        missing.append(
+            "base: fixed (base_free: true would free it)"
+            if len(ctx.kinematics.base_indices)
+            else "base: none (the robot has no mobile base)"
+        )
     kind, _ = _HandFreedom(ctx)
     if kind == "none":
         missing.append(

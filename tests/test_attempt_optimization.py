@@ -359,3 +359,18 @@ def test_the_last_step_still_gains_similarity(robot, task, robot_results):
     mean_gain = (c[0] - c[-1]) / (len(c) - 1)
     assert mean_gain > 0
     assert c[-2] - c[-1] >= 0.25 * mean_gain, c
+
+
+def test_a_weak_attempt_on_a_fixed_arm_does_not_suggest_base_free():
+    """The pedestal arm has no mobile base (base_free would be refused):
+    its weak attempt says so instead of suggesting base_free."""
+    from robot_corpus import Fixture
+
+    scenario = LoadScenario("lift", robot=Fixture("pedestal_arm", None))
+    dut = mut.PlanAttempt(
+        MakeAttemptProblem(scenario),
+        mut.AttemptOptions(cost="q", distance="l2"),
+    )
+    assert dut.status == "weak", dut.status
+    assert "base_free" not in dut.weakness, dut.weakness
+    assert "no mobile base" in dut.weakness, dut.weakness
