@@ -72,6 +72,18 @@ from incapability.systems.timing import SPEED_NAMES
 
 
 @dc.dataclass
+class VerdictConfig:
+    """Tolerances of the run's verdict (reaction_run.JudgeRun), m."""
+
+    # The hand reached x_f if it came this close to it.
+    reach_tolerance: float = 0.02
+    # A detected x_f this far from the scenario's is "far".
+    x_f_tolerance: float = 0.05
+    # A capable run must end with the hand this close to x_d.
+    goal_tolerance: float = 0.03
+
+
+@dc.dataclass
 class ReactionOptions:
     """Everything that shapes a reaction run (defaults: the paper's).
     Loadable from YAML (``LoadReactionOptions``)."""
@@ -108,6 +120,9 @@ class ReactionOptions:
     max_duration: float = 40.0
     # Period of the logged signals, s (50 Hz).
     log_period: float = 0.02
+    # When the run did what its variant was built to do (simulate's verdict
+    # and exit status).
+    verdict: VerdictConfig = dc.field(default_factory=VerdictConfig)
 
 
 @dc.dataclass(frozen=True)
@@ -569,6 +584,9 @@ OPTION_BOUNDS = {
     "settle_time": (0.0, 60.0),
     "max_duration": (0.1, 3600.0),
     "log_period": (1e-3, 1.0),
+    "verdict.reach_tolerance": (1e-4, 1.0),
+    "verdict.x_f_tolerance": (1e-4, 1.0),
+    "verdict.goal_tolerance": (1e-4, 1.0),
     "plant.time_step": (1e-5, 0.01),
     "plant.penetration_allowance": (1e-6, 0.1),
     "plant.stiction_tolerance": (1e-7, 0.1),

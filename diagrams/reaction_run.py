@@ -22,6 +22,7 @@ from pydrake.systems.framework import EventStatus
 from incapability.diagrams.reaction import (
     MakeReactionDiagram,
     ReactionDiagram,
+    VerdictConfig,
 )
 from incapability.models import InputError
 from incapability.models.robot import RobotConfig
@@ -367,18 +368,6 @@ class Outcome(enum.Enum):
     @property
     def exit_code(self) -> int:
         return self.value
-
-
-@dc.dataclass
-class VerdictConfig:
-    """Tolerances of JudgeRun, m."""
-
-    # The hand reached x_f if it came this close to it.
-    reach_tolerance: float = 0.02
-    # A detected x_f this far from the scenario's is "far".
-    x_f_tolerance: float = 0.05
-    # A capable run must end with the hand this close to x_d.
-    goal_tolerance: float = 0.03
 
 
 @dc.dataclass

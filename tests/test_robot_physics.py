@@ -250,7 +250,8 @@ def _Run(**fields) -> ReactionRun:
         task="toy",
         variant="incapable",
         baseline=None,
-        robot={},
+        robot=None,
+        robot_fields={},
         times=np.linspace(0, 1, n),
         plant_states=np.zeros((n, 1)),
         positions=np.zeros((n, 1)),
@@ -310,3 +311,20 @@ def test_verdicts_tell_the_outcomes_apart():
     codes = [o.exit_code for o in Outcome]
     assert len(set(codes)) == len(codes)
     assert not {1, 2} & set(codes) and max(codes) < 128
+
+
+def test_the_verdict_tolerances_are_reaction_options(tmp_path):
+    """simulate judges with ReactionOptions.verdict, loadable from its
+    --options YAML and checked like every other option."""
+    from incapability.diagrams.reaction import LoadReactionOptions
+    from incapability.models import InputError
+
+    path = tmp_path / "options.yaml"
+    path.write_text("verdict: {goal_tolerance: 0.3}\n")
+    options = LoadReactionOptions(str(path))
+    assert options.verdict == VerdictConfig(goal_tolerance=0.3)
+    capable = _Run(variant="capable", detection_time=None, x_f=None)
+    assert JudgeRun(capable, options.verdict).exit_code == 0
+    path.write_text("verdict: {reach_tolerance: -0.01}\n")
+    with pytest.raises(InputError, match="verdict.reach_tolerance"):
+        LoadReactionOptions(str(path))

@@ -107,7 +107,7 @@ def Run(args) -> int:
             )
             runs, html = [run], None
         _PrintRun(scenario, runs[0])
-        verdict = _Judge(runs[0])
+        verdict = _Judge(runs[0], options.verdict)
         if not runs[0].finished:
             print(
                 "  warning: cut short at the time limit "
@@ -118,7 +118,7 @@ def Run(args) -> int:
         if args.compare_baseline:
             print("beside it, the baseline:")
             _PrintRun(scenario, runs[1], indent="  ")
-            _Judge(runs[1], indent="  ")
+            _Judge(runs[1], options.verdict, indent="  ")
         _Write(args, runs[0], verdict, html)
     if args.meshcat:
         _ServeUntilInterrupted(meshcat, args.command_run)
@@ -126,11 +126,12 @@ def Run(args) -> int:
     return verdict.exit_code
 
 
-def _Judge(run, indent=""):
-    """Prints the run's verdict; returns it."""
+def _Judge(run, config, indent=""):
+    """Prints the run's verdict under ``config`` (VerdictConfig, the
+    options' ``verdict``); returns it."""
     from incapability.diagrams.reaction_run import JudgeRun
 
-    verdict = JudgeRun(run)
+    verdict = JudgeRun(run, config)
     print(f"{indent}  {verdict.Describe()}")
     return verdict
 
