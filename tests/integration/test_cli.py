@@ -170,3 +170,20 @@ def test_simulate_log_and_plot(tmp_path):
         "plot", str(tmp_path / "missing.json"), "--out", str(tmp_path)
     )
     assert result.returncode == 2 and "Traceback" not in result.stderr
+
+
+def test_simulate_that_drake_cannot_step_exits_2_naming_the_cause(tmp_path):
+    """A run Drake stops (here strict hydroelastic contact, asked for in
+    the options, meets the scene's point-contact boxes at the first step):
+    exit 2 with the time and Drake's reason, no traceback, no log."""
+    options = tmp_path / "options.yaml"
+    options.write_text("plant: {contact_model: hydroelastic}\n")
+    log_path = tmp_path / "push.json"
+    result = _Run(
+        "simulate", "push", "--options", str(options), "--log", str(log_path)
+    )
+    assert result.returncode == 2, (result.stdout, result.stderr)
+    assert "the simulation failed at t = 0.001 s" in result.stderr
+    assert "without hydroelastic representation" in result.stderr
+    assert "Traceback" not in result.stderr
+    assert not log_path.exists()
