@@ -8,7 +8,7 @@ import pytest
 from robot_corpus import CORPUS, Fixture
 
 from incapability.diagrams.cli.main import main
-from incapability.models import ARM_JOINTS
+from incapability.models.robot import LoadRobotConfig
 
 
 def test_robots_check_reports_a_description(capsys):
@@ -235,7 +235,7 @@ def test_robots_check_says_when_the_task_would_not_fail(capsys, tmp_path):
     # Efforts as the Jaco's URDF claims them (2000 N·m): the 15 kg cup is
     # within the arm's strength, and the check says so.
     path = Fixture("weak_shoulder", tmp_path, fixed=False)
-    arm = list(ARM_JOINTS)
+    arm = LoadRobotConfig(path).arm_joints
     text = (
         Path(path)
         .read_text()
