@@ -108,10 +108,12 @@ class ReactionOptions:
     # its fingertips, and a deeper press rocks and slides them on the face
     # (AttemptPressDistance).
     push_press_distance: float = 0.005
-    # How far an open-hand push's attempt may turn the hand, rad (over
+    # How far an open-hand push's attempt may turn the hand, rad (at most
     # attempt.orientation_tolerance): the turn is about the tool point, 2 cm
-    # behind the fingertips, so it moves them on the face.
-    push_orientation_tolerance: float = 0.01
+    # behind the fingertips, so it moves them on the face. 0.01 halves the
+    # drift but slows the re-planned attempts (AttemptOptionsFor); the
+    # default holds the turn as every task does.
+    push_orientation_tolerance: float = 0.1
     # When the object's lock gives way by itself, s (None: never).
     give_way_time: float | None = None
     # How long to simulate after the reaction (or the task) is done, s.
@@ -480,7 +482,11 @@ def AttemptOptionsFor(
     touches the face 2 cm ahead of it, so a turn of θ moves the fingertips
     (or, pinned by friction, the tool point) by about 2 cm · θ. On the
     built-in push the 0.1 rad allowed commanded turns of up to 6.5°, and
-    the drift was 3.2 mm; held within 0.01 rad, 1.3 mm."""
+    the drift was 3.2 mm; held within 0.01 rad, 1.3 mm, but then the
+    re-planned attempts (from where the rewind ended) took 1.36-1.38 s
+    against the first's 1.14 s, so a moderate rewind was 1.65-1.68 times an
+    attempt, not 2 (fast / moderate). So the default is 0.1 rad, no
+    tighter than the other tasks'."""
     attempt = dc.replace(options.attempt, random_seed=options.random_seed)
     if scenario.gripper_command != scenario.gripper_open:
         return attempt

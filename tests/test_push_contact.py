@@ -31,7 +31,9 @@ def test_a_grasp_presses_the_full_distance(task):
     [("push", 0.01), ("push_sideways", 0.01), ("lift", 0.1), ("pull", 0.1)],
 )
 def test_only_a_push_holds_the_hand_turn_tighter(task, tolerance):
-    options = mut.ReactionOptions(random_seed=7)
+    options = mut.ReactionOptions(
+        random_seed=7, push_orientation_tolerance=0.01
+    )
     attempt = mut.AttemptOptionsFor(LoadScenario(task), options)
     assert attempt.orientation_tolerance == tolerance
     assert attempt.random_seed == 7
@@ -40,7 +42,7 @@ def test_only_a_push_holds_the_hand_turn_tighter(task, tolerance):
 @pytest.mark.slow
 def test_the_built_in_push_keeps_the_hand_at_x_f():
     """Issue 20's target for pushes: drift ≤ 5 mm during the attempts
-    (7.5 mm with a grasp's 15 mm press and 0.1 rad turn; 1.3 mm measured)."""
+    (7.5 mm with a grasp's 15 mm press; 3.2 mm measured with 5 mm)."""
     run = RunReaction(LoadScenario("push"))
     assert [p.name for p in run.phases][-2:] == ["rewind_3", "hold"]
     assert run.max_ee_drift_attempt() <= 0.005
