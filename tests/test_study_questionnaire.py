@@ -183,8 +183,11 @@ def test_every_question_answerable_with_the_keyboard_alone(browser, page_path):
             break
         if f["tag"] == "VIDEO" and f["ended"] == "0":
             page.keyboard.press("Space")
+            # A tiny video, but a busy 2-core machine (two test workers and
+            # their browsers) once needed over Playwright's default 30 s.
             page.wait_for_function(
-                "() => document.activeElement.dataset.ended === '1'"
+                "() => document.activeElement.dataset.ended === '1'",
+                timeout=120_000,
             )
         elif f["tag"] == "TEXTAREA" and not f["value"]:
             page.keyboard.type("the cup")
