@@ -81,19 +81,27 @@ def MakeRobotParser(plant: MultibodyPlant, config: RobotConfig) -> Parser:
     return parser
 
 
+def AddRobotModelFile(
+    plant: MultibodyPlant, config: RobotConfig
+) -> list[ModelInstanceIndex]:
+    """Adds the model instances of the description's ``model`` (a path or a
+    ``package://`` URL, resolved with its packages) to an unfinalized
+    plant, as the file declares them; errors name the field."""
+    parser = MakeRobotParser(plant, config)
+    try:
+        return parser.AddModels(
+            parser.package_map().ResolveUrl(config.model)
+            if config.model.startswith("package://")
+            else config.model
+        )
+    except RuntimeError as e:
+        _Fail(config, "model", f"{config.model} does not load: {e}")
+
+
 def AddRobot(plant: MultibodyPlant, config: RobotConfig) -> ModelInstanceIndex:
     """Adds the robot's model and the frames its description defines to an
     unfinalized plant; returns the robot's model instance."""
-    parser = MakeRobotParser(plant, config)
-    try:
-        if config.model.startswith("package://"):
-            instances = parser.AddModels(
-                parser.package_map().ResolveUrl(config.model)
-            )
-        else:
-            instances = parser.AddModels(config.model)
-    except RuntimeError as e:
-        _Fail(config, "model", f"{config.model} does not load: {e}")
+    instances = AddRobotModelFile(plant, config)
     if config.model_instance:
         named = [
             i

@@ -26,10 +26,10 @@ from incapability.models.robot import LoadRobotConfig
 from incapability.models.scenario import BuiltinTaskNames, LoadScenario
 from incapability.systems.robot_model import (
     AddRobot,
+    AddRobotModelFile,
     AdjacentOverlaps,
     BodyPair,
     CollidingPairs,
-    MakeRobotParser,
     RobotModel,
 )
 from incapability.systems.statics import StaticStrength
@@ -163,11 +163,7 @@ def _FileEfforts(config) -> dict[str, float]:
     """Joint name -> the effort limit of its actuator in the model file
     itself (before the description's overrides)."""
     plant = MultibodyPlant(0.0)
-    (instance,) = MakeRobotParser(plant, config).AddModels(
-        plant.package_map().ResolveUrl(config.model)
-        if config.model.startswith("package://")
-        else config.model
-    )[:1]
+    (instance,) = AddRobotModelFile(plant, config)[:1]
     out = {}
     for i in range(plant.num_actuators()):
         actuator = plant.get_joint_actuator(JointActuatorIndex(i))

@@ -251,3 +251,17 @@ def test_robots_check_says_when_the_task_would_not_fail(capsys, tmp_path):
     assert "against 147 N (incapable variant)" in out
     assert "task lift: the arm could do it (" in out
     assert "its incapable variant would not fail" in out
+
+
+@pytest.mark.parametrize(
+    "path", sorted(CORPUS.glob("*.yaml")), ids=lambda p: p.stem
+)
+def test_robots_check_reads_every_corpus_description(capsys, path):
+    """Every fixture as written (its fix in place), a package:// model
+    included (shadowing_package crashed in reading the file's own effort
+    limits): a report, no traceback."""
+    code = main(["robots", "check", str(path)])
+    captured = capsys.readouterr()
+    assert code in (0, 1), captured
+    assert "frames:" in captured.out
+    assert "Traceback" not in captured.err
