@@ -1,14 +1,12 @@
 """The benchmark's task generator: deterministic, loadable, reachable."""
 
 import dataclasses as dc
-import math
 
 import numpy as np
 import pytest
 
 import incapability.diagrams.bench.generate as mut
 from incapability.diagrams.bench.families import FAMILIES, DirectionLabel
-from incapability.diagrams.bench.report import Wilson
 from incapability.diagrams.cli.main import main
 from incapability.diagrams.scene import (
     MakePlanningScene,
@@ -77,28 +75,6 @@ def test_every_scene_loads_and_every_x_f_is_reachable(bench):
 def test_manifest_round_trip(bench):
     folder, manifest = bench
     assert dc.asdict(mut.LoadManifest(folder)) == dc.asdict(manifest)
-
-
-def test_direction_labels():
-    assert DirectionLabel([0, 0, 0.2]) == "up"
-    assert DirectionLabel([0, 0.05, -0.1]) == "down"
-    assert DirectionLabel([-0.2, 0, 0]) == "back"
-    assert DirectionLabel([0.1, 0.1, 0]) == "forward-left"
-    assert DirectionLabel([0.0, -0.2, 0.0]) == "right"
-
-
-def test_wilson_interval_by_hand():
-    # k = 0: the upper bound is z² / (n + z²).
-    z = 1.959964
-    lo, hi = Wilson(0, 10)
-    assert lo == 0.0
-    assert hi == pytest.approx(z * z / (10 + z * z))
-    # k = n/2: symmetric about 1/2.
-    lo, hi = Wilson(50, 100)
-    assert 0.5 - lo == pytest.approx(hi - 0.5)
-    half = z * math.sqrt(0.25 / 100 + z * z / 40000) / (1 + z * z / 100)
-    assert hi - 0.5 == pytest.approx(half)
-    assert all(math.isnan(v) for v in Wilson(0, 0))
 
 
 @pytest.mark.parametrize(

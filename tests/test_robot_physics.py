@@ -6,19 +6,15 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from pydrake.multibody.tree import JacobianWrtVariable
 
 import incapability.models.robot as mut
-from incapability.diagrams.controller import MakeRobotController
 from incapability.diagrams.reaction_run import (
     JudgeRun,
     Outcome,
     ReactionRun,
     VerdictConfig,
 )
-from incapability.systems.counterbalance import Counterbalance
 from incapability.systems.robot_model import MakeRobotOnlyModel
-from incapability.systems.statics import CalcStaticStrength
 
 REPO = Path(__file__).resolve().parents[1]
 CORPUS = REPO / "tests" / "robots"
@@ -104,141 +100,6 @@ def test_wrong_names_are_named_on_bind(tmp_path, old, new, field):
     with pytest.raises(mut.RobotConfigError) as e:
         MakeRobotOnlyModel(config)
     assert "robot.yaml" in str(e.value) and f"'{field}'" in str(e.value)
-
-
-def test_counterbalance_force_carries_its_share_of_gravity(tmp_path):
-    robot = MakeRobotOnlyModel(_Load(tmp_path, ONE_OF_EVERYTHING))
-    plant = robot.plant
-    dut = Counterbalance(robot_model=robot)
-    context = dut.CreateDefaultContext()
-    q = plant.GetPositions(plant.CreateDefaultContext())
-    q[plant.GetJointByName("r_shoulder_lift").position_start()] = 0.4
-    dut.get_state_input_port().FixValue(
-        context, np.concatenate([q, np.zeros(plant.num_velocities())])
-    )
-    tau = dut.get_generalized_force_output_port().Eval(context)
-    # By hand: the shoulder lift carries the weight of everything beyond
-    # it, whose centre of mass is at p_C; its gravity torque about the
-    # joint axis is ((p_C − p_J) × m g) · axis, and the counterbalance
-    # carries half of it; the torso carries all of the arm and torso.
-    plant_context = plant.CreateDefaultContext()
-    plant.SetPositions(plant_context, q)
-    lift = plant.GetJointByName("r_shoulder_lift")
-    beyond = plant.GetBodiesKinematicallyAffectedBy([lift.index()])
-    bodies = [plant.get_body(b) for b in beyond]
-    m = sum(b.get_mass(plant_context) for b in bodies)
-    p_C = (
-        sum(
-            b.get_mass(plant_context)
-            * (
-                b.EvalPoseInWorld(plant_context)
-                @ b.CalcCenterOfMassInBodyFrame(plant_context)
-            )
-            for b in bodies
-        )
-        / m
-    )
-    X_WJ = lift.frame_on_child().CalcPoseInWorld(plant_context)
-    axis_W = X_WJ.rotation() @ lift.revolute_axis()
-    g = np.array([0, 0, -9.81 * m])
-    torque = np.cross(p_C - X_WJ.translation(), g) @ axis_W
-    assert tau[lift.velocity_start()] == pytest.approx(-0.5 * torque, rel=1e-6)
-    torso = plant.GetJointByName("torso_lift")
-    everything = sum(
-        plant.get_body(b).get_mass(plant_context)
-        for b in plant.GetBodiesKinematicallyAffectedBy([torso.index()])
-    )
-    assert tau[torso.velocity_start()] == pytest.approx(9.81 * everything)
-    others = np.ones(len(tau), dtype=bool)
-    others[[lift.velocity_start(), torso.velocity_start()]] = False
-    assert not tau[others].any()
-
-
-def test_the_controller_leaves_the_counterbalance_share_to_it(tmp_path):
-    config = _Load(tmp_path, ONE_OF_EVERYTHING)
-    # Strong enough that nothing saturates here.
-    config.effort_limits = {"r_shoulder_lift": 100.0}
-    robot = MakeRobotOnlyModel(config)
-    n_v = robot.plant.num_velocities()
-    q = robot.plant.GetPositions(robot.plant.CreateDefaultContext())
-    x = np.concatenate([q, np.zeros(n_v)])
-
-    def Actuation(config):
-        dut = MakeRobotController(q, config)
-        context = dut.CreateDefaultContext()
-        dut.get_estimated_state_input_port().FixValue(context, x)
-        dut.get_desired_state_input_port().FixValue(context, x)
-        dut.get_desired_acceleration_input_port().FixValue(
-            context, np.zeros(n_v)
-        )
-        return (
-            dut.get_actuation_output_port().Eval(context),
-            dut.get_counterbalance_force_output_port().Eval(context),
-        )
-
-    with_cb, tau_cb = Actuation(config)
-    config.counterbalance = {}
-    without, zero = Actuation(config)
-    assert not zero.any() and tau_cb.any()
-    # At rest on the command the actuators hold −τ_g without, and
-    # −τ_g − τ_cb with a counterbalance (B maps actuators to velocities).
-    tau_g = robot.plant.CalcGravityGeneralizedForces(
-        robot.plant.CreateDefaultContext()
-    )
-    B = robot.plant.MakeActuationMatrix()
-    np.testing.assert_allclose(B @ without, -tau_g, atol=1e-9)
-    np.testing.assert_allclose(B @ with_cb, -tau_g - tau_cb, atol=1e-9)
-
-
-def test_statics_by_hand_for_a_pushing_arm(tmp_path):
-    config = _Load(tmp_path, ONE_OF_EVERYTHING)
-    config.counterbalance, config.effort_limits = {}, {}
-    robot = MakeRobotOnlyModel(config)
-    plant = robot.plant
-    context = plant.CreateDefaultContext()
-    q = plant.GetPositions(context)
-    d = np.array([1.0, 0.0, 0.0])
-    dut = CalcStaticStrength(robot, context, q, d)
-    tau_g = plant.CalcGravityGeneralizedForces(context)
-    J = plant.CalcJacobianTranslationalVelocity(
-        context,
-        JacobianWrtVariable.kV,
-        robot.ee_frame,
-        np.zeros(3),
-        plant.world_frame(),
-        plant.world_frame(),
-    )
-    a = J.T @ d
-    effort = robot.EffortLimits()
-    bounds = [
-        (effort[i] + np.sign(a[i]) * tau_g[i]) / abs(a[i])
-        for i in (
-            plant.GetJointByName(n).velocity_start() for n in config.arm_joints
-        )
-        if abs(a[i]) > 1e-12
-    ]
-    assert dut.holds()
-    assert dut.max_force == pytest.approx(max(min(bounds), 0.0))
-    # A weaker shoulder lift than its gravity load cannot hold the arm.
-    lift = plant.GetJointByName("r_shoulder_lift").velocity_start()
-    load = abs(tau_g[lift])
-    assert load > 1.0
-    config.effort_limits = {"r_shoulder_lift": 0.5 * load}
-
-    def Statics(config):
-        robot = MakeRobotOnlyModel(config)
-        context = robot.plant.CreateDefaultContext()
-        return CalcStaticStrength(robot, context, q, d)
-
-    weak = Statics(config)
-    assert not weak.holds() and weak.max_force == 0.0
-    assert [j.joint for j in weak.failing()] == ["r_shoulder_lift"]
-    # A counterbalance that carries the rest makes it hold again.
-    config.counterbalance = {"r_shoulder_lift": 0.6}
-    held = Statics(config)
-    assert held.holds()
-    (line,) = [j for j in held.joints if j.joint == "r_shoulder_lift"]
-    assert line.actuator == pytest.approx(0.4 * line.gravity)
 
 
 def _Run(**fields) -> ReactionRun:

@@ -4,7 +4,6 @@ paper's symbol in brackets, examples, --version, and plan's directions."""
 import pytest
 
 from incapability.diagrams.cli import main as cli
-from incapability.diagrams.cli.plan import MotionText
 
 
 def _Help(capsys, argv) -> str:
@@ -38,13 +37,3 @@ def test_option_help_says_what_it_does_then_the_symbol(capsys):
         assert text.index(words) < text.index(symbol)
     run = _Help(capsys, ["simulate", "--help"])
     assert "how many times the robot tries before it gives up (N)" in run
-
-
-def test_motion_text_names_axes_length_and_cosine():
-    assert MotionText([0.0, 0.0, 0.1], [0.0, 0.0, 0.2]) == (
-        "moves x +0.000  y +0.000  z +0.100  (0.100 m, cos +1.00)"
-    )
-    assert MotionText([0.03, -0.04, 0.0], [0.0, 0.2, 0.0]).endswith(
-        "(0.050 m, cos -0.80)"
-    )
-    assert MotionText([0.0, 0.0, 0.0005], [1.0, 0.0, 0.0]).endswith("still)")

@@ -1,7 +1,6 @@
 """Meshcat recordings: the overlay, the camera, the captions, and each
 visual aid checked by pixels and DOM in a real headless Chromium."""
 
-import argparse
 import itertools
 import logging
 import re
@@ -9,30 +8,16 @@ import re
 import numpy as np
 import pytest
 from browser import CaptionBoxes, RecordingPage, WatchAutoplay, XdPixels
+from network import NonLoopbackAddress
 
 import incapability.diagrams.outputs.recording as mut
-from incapability.diagrams.cli import exits
 from incapability.diagrams.cli import main as cli
 from incapability.diagrams.outputs import vocabulary
 from incapability.diagrams.outputs.camera import (
-    MESHCAT_FOV_Y,
-    CameraView,
-    FramedCameraPose,
-    ParseCameraView,
-    RightOf,
     RobotPoints,
-    ViewDirection,
-)
-from incapability.diagrams.outputs.overlay import (
-    Caption,
-    InjectOverlay,
-    Overlay,
-    Track,
 )
 from incapability.diagrams.outputs.timeline import (
-    END_HOLD,
     MIN_READ,
-    MakeTimeline,
 )
 from incapability.diagrams.reaction import ReactionOptions
 from incapability.diagrams.reaction_run import RunReaction
@@ -46,171 +31,6 @@ BLUE = np.array([0.16, 0.32, 0.72])
 
 
 # --- Pure parts ---------------------------------------------------------
-
-
-def test_overlay_is_injected_before_the_body_ends_and_escaped():
-    page = "<html><body><p>scene</p></body></html>"
-    overlay = Overlay(
-        title="lift & carry",
-        tracks=[Track(captions=[Caption(1.0, 2.0, "a </script> b")])],
-    )
-    dut = InjectOverlay(page, overlay)
-    assert dut.startswith("<html><body><p>scene</p>")
-    assert dut.endswith("</body></html>")
-    assert "<b>lift &amp; carry</b>" in dut
-    assert 'id="incapability-caption-0"' in dut
-    # The caption's text is data, and cannot end the script early.
-    assert "a <\\/script> b" in dut and "a </script> b" not in dut
-    # Nothing is loaded from the network.
-    assert not re.search(r"<script[^>]+src=|https?://", dut)
-    with pytest.raises(ValueError, match="</body>"):
-        InjectOverlay("<html></html>", overlay)
-
-
-def test_camera_views_parse_and_bad_ones_are_usage_errors():
-    assert ParseCameraView("side") == CameraView(name="side")
-    view = ParseCameraView("2,1,1.5:0.6,0,0.8")
-    assert view.eye == (2.0, 1.0, 1.5) and view.target == (0.6, 0.0, 0.8)
-    for bad in ("sideways", "1,2:3,4,5", "1,2,3", "a,b,c:1,2,3", "1,1,1:1,1,1"):
-        with pytest.raises(argparse.ArgumentTypeError):
-            ParseCameraView(bad)
-    parser = cli.MakeParser()
-    with pytest.raises(SystemExit) as exit_:
-        parser.parse_args(["show", "lift", "--html", "x", "--camera", "up"])
-    assert exit_.value.code == exits.EXIT_USAGE
-
-
-def test_capsys_names_the_camera_option(capsys):
-    with pytest.raises(SystemExit):
-        cli.MakeParser().parse_args(
-            ["simulate", "lift", "--record", "x.html", "--camera", "0,0"]
-        )
-    assert "--camera" in capsys.readouterr().err
-
-
-def test_framed_camera_sees_every_point():
-    scenario = LoadScenario("push")
-    points = np.array([[0.1, -0.3, 1.0], [0.3, -0.25, 0.9]])
-    eye, target = FramedCameraPose(scenario, points=points)
-    forward = (target - eye) / np.linalg.norm(target - eye)
-    np.testing.assert_allclose(-forward, ViewDirection(scenario, CameraView()))
-    half_fov = np.radians(MESHCAT_FOV_Y) / 2
-    for p in [scenario.x_f, scenario.x_d, *points]:
-        v = np.asarray(p) - eye
-        # Inside the vertical field of view (the horizontal one is wider).
-        up = np.cross(RightOf(-forward), forward)
-        angle = np.arctan2(abs(v @ up), v @ forward)
-        assert v @ forward > 0 and angle < half_fov
-    # The baseline's offset is across the view: at the same depth.
-    assert abs(RightOf(-forward) @ forward) < 1e-12
-
-
-def test_phase_captions_say_what_is_played():
-    scenario = LoadScenario("push")
-    names = ["approach", "task", "plan", "attempt_1", "rewind_1", "hold"]
-    log = {
-        "phases": [
-            {"name": n, "start": float(i), "end": i + 1.0}
-            for i, n in enumerate(names)
-        ],
-        "baseline": None,
-    }
-    texts = [
-        c.text
-        for c in vocabulary.PhaseCaptions(
-            log["phases"], scenario, baseline=False
-        )
-    ]
-    assert texts == [
-        "reaching for the shelf",
-        "trying to push the shelf 0.2 m forward",
-        "stuck: the shelf will not move (it is bolted to the floor)",
-        "attempt 1 of 1: trying",
-        "attempt 1 of 1: rewinding",
-        "gives up: the shelf will not move (it is bolted to the floor)",
-    ]
-    texts = [
-        c.text
-        for c in vocabulary.PhaseCaptions(
-            log["phases"], scenario, baseline=True
-        )
-    ]
-    assert texts[3:5] == [
-        "repeat 1 of 1: tries again",
-        "repeat 1 of 1: backs off",
-    ]
-
-
-def test_legend_has_an_entry_per_marker_and_arrow_colour():
-    entries = vocabulary.Legend()
-    colours = [e.rgb for e in entries]
-    assert len(set(colours)) == len(colours)
-    for b in vocabulary.BODY_POINTS:
-        (entry,) = [e for e in entries if e.rgb == vocabulary.Rgb(b)]
-        assert b in entry.text
-    assert [e.marker for e in entries[:2]] == [True, True]
-    assert vocabulary.Legend(goal=False, ghost=False, body_arrows=False) == []
-
-
-def _Distance(a, b):
-    return float(np.linalg.norm(np.subtract(a, b)))
-
-
-def test_marker_colours_differ_from_frame_axes_and_scene_objects():
-    """x_f and x_d are neither an axis colour nor a colour of the objects
-    they sit on (the scenes' diffuse colours), by at least 0.35 in RGB."""
-    import xml.etree.ElementTree as ET
-    from pathlib import Path
-
-    scenes = Path(mut.__file__).resolve().parents[2] / "models" / "scenes"
-    diffuse = [
-        [float(v) for v in e.text.split()[:3]]
-        for f in scenes.glob("*.sdf")
-        for e in ET.parse(f).iter("diffuse")
-    ]
-    assert len(diffuse) > 10
-    for name in ("x_f", "x_d"):
-        rgb = vocabulary.Rgb(name)
-        for other in [*vocabulary.AXIS_COLOURS, *diffuse]:
-            assert _Distance(rgb, other) > 0.35, (name, other)
-    # The ring is dark: a light marker on a light object still has an edge.
-    assert max(vocabulary.Rgb("ring")) < 0.2
-    assert _Distance(vocabulary.Rgb("x_f"), vocabulary.Rgb("x_d")) > 0.5
-
-
-def test_timeline_stretches_the_try_and_the_stuck_phase_only():
-    phases = [
-        ("approach", 0.0, 3.0),
-        ("task", 3.0, 3.25),
-        ("plan", 3.25, 3.45),
-        ("attempt_1", 3.45, 4.1),
-        ("rewind_1", 4.1, 5.4),
-        ("hold", 5.4, 6.4),
-    ]
-    dut = MakeTimeline([phases], fps=32.0)
-    played = {n: dut.Play(e) - dut.Play(s) for n, s, e in phases}
-    assert played["task"] == pytest.approx(MIN_READ)
-    assert played["plan"] == pytest.approx(MIN_READ)
-    for n in ("approach", "attempt_1", "rewind_1", "hold"):
-        # The attempts keep their speed: Fast then Moderate is the message.
-        assert played[n] == pytest.approx(
-            dict((n, e - s) for n, s, e in phases)[n]
-        )
-    assert dut.Play(0.0) == 0.0
-    # The end is held, and the length is a whole number of frames.
-    assert dut.duration >= dut.Play(6.4) + END_HOLD
-    assert dut.duration * 32 == pytest.approx(round(dut.duration * 32))
-    assert dut.Run(dut.duration) == 6.4
-    for t in (1.0, 3.1, 3.3, 5.0):
-        assert dut.Run(dut.Play(t)) == pytest.approx(t)
-    (a, b, fa), (c, d, fb) = dut.SlowWindows()
-    assert (a, b, c, d) == pytest.approx((3.0, 4.5, 4.5, 6.0))
-    assert fa == pytest.approx(6.0) and fb == pytest.approx(7.5)
-    # Side by side: one timeline; a phase already long enough in one run
-    # is not stretched by the other.
-    other = [(n, s, e + (1.0 if n == "hold" else 0.0)) for n, s, e in phases]
-    both = MakeTimeline([phases, other], fps=32.0)
-    assert both.Run(both.duration) == 7.4
 
 
 def test_meshcat_is_quiet_on_loopback_unless_live(caplog):
@@ -588,27 +408,13 @@ def test_page_says_how_to_pause_seek_and_slow_down(recording):
     assert dut.overlay.controls and dut.overlay.slow
 
 
-def _NonLoopbackAddress():
-    """This machine's address on a network interface, or None."""
-    import socket
-
-    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
-        try:
-            # No packet is sent: connect() on UDP only picks the route.
-            s.connect(("192.0.2.123", 9))
-            address = s.getsockname()[0]
-        except OSError:
-            return None
-    return None if address.startswith("127.") else address
-
-
 def test_meshcat_is_not_reachable_from_the_network():
     """Bound to 127.0.0.1: the port answers on loopback and refuses a
     connection to the machine's network address."""
     import socket
     from urllib.parse import urlparse
 
-    address = _NonLoopbackAddress()
+    address = NonLoopbackAddress()
     if address is None:
         pytest.skip("this machine has no non-loopback IPv4 address")
     meshcat = mut.MakeMeshcat()  # kept: the server lives with the object

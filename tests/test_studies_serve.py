@@ -8,10 +8,10 @@ import socket
 import threading
 
 import pytest
+from network import NonLoopbackAddress
 from study_answers import AnswersCsv
 from study_browser import LaunchOrSkip
-from test_recording import _NonLoopbackAddress
-from test_study_questionnaire import VIDEOS, WriteTinyVideos
+from study_videos import VIDEOS, WriteTinyVideos
 
 import incapability.diagrams.studies.serve as mut
 from incapability.diagrams.studies.fill import FillQuestionnaire
@@ -75,7 +75,7 @@ def test_listens_on_loopback_by_default(served):
     assert server.server_address[0] == "127.0.0.1"
     port = server.server_address[1]
     socket.create_connection(("127.0.0.1", port), timeout=2).close()
-    address = _NonLoopbackAddress()
+    address = NonLoopbackAddress()
     if address is None:
         pytest.skip("this machine has no non-loopback IPv4 address")
     with pytest.raises(OSError):
