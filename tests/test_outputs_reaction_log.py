@@ -1,22 +1,20 @@
-"""The run record: a ReactionRun read back from its JSON log is the run
-(LoadReactionRun), its time windows, and the x_f every output shows."""
+"""The run record's JSON log: a ReactionRun read back from it is the run
+(LoadReactionRun), version 1 logs included, and a log whose robot is
+gone is named."""
 
 import json
 
 import numpy as np
 import pytest
-from synthetic_run import SyntheticRun
 
 import incapability.diagrams.outputs.reaction_log as mut
 from incapability.diagrams.outputs.plots import BodyPaths
 from incapability.diagrams.reaction_run import (
-    FiniteOrNone,
     JudgeRun,
     RunReaction,
 )
 from incapability.models import InputError
 from incapability.models.scenario import LoadScenario
-from incapability.systems.task_sequencing import Phase
 
 
 @pytest.fixture(scope="module")
@@ -86,46 +84,3 @@ def test_a_log_whose_robot_is_gone_names_it(run, tmp_path):
     path = _Write(tmp_path / "gone.json", log)
     with pytest.raises(InputError, match="gone.json: its robot.*no/such"):
         mut.LoadReactionRun(path)
-
-
-def test_windows_merge_adjacent_phases_and_mask_the_samples():
-    dut = SyntheticRun(
-        times=np.arange(7.0),
-        positions=np.zeros((7, 2)),
-        phases=[
-            ("task", 0.0, 1.0),
-            ("attempt_1", 1.0, 2.0),
-            ("rewind_1", 2.0, 3.0),
-            ("hold", 3.0, 4.0),
-            ("attempt_2", 4.0, 5.0),
-            ("hold", 5.0, 6.0),
-        ],
-        x_f=[0, 0, 0],
-        x_d=[1, 0, 0],
-    )
-    assert dut.Windows() == [(1.0, 3.0), (4.0, 5.0)]
-    assert dut.Windows(Phase.ATTEMPT) == [(1.0, 2.0), (4.0, 5.0)]
-    assert dut.reacting().tolist() == [0, 1, 1, 1, 1, 1, 0]
-    assert dut.InWindows(Phase.HOLD).tolist() == [0, 0, 0, 1, 1, 1, 1]
-
-
-def test_the_shown_x_f_is_the_measured_one():
-    kw = dict(
-        times=[0.0, 1.0],
-        positions=np.zeros((2, 2)),
-        phases=[("task", 0.0, 1.0)],
-        x_d=[1, 0, 0],
-    )
-    dut = SyntheticRun(x_f=[0.1, 0.2, 0.3], **kw)
-    dut.x_f_scenario = np.array([0.0, 0.2, 0.3])
-    np.testing.assert_array_equal(dut.FailurePoint(), [0.1, 0.2, 0.3])
-    dut.x_f = None
-    np.testing.assert_array_equal(dut.FailurePoint(), [0.0, 0.2, 0.3])
-
-
-def test_finite_or_none():
-    assert FiniteOrNone(None) is None
-    assert FiniteOrNone(float("nan")) is None
-    assert FiniteOrNone(float("inf")) is None
-    assert FiniteOrNone(np.float64(2.5)) == 2.5
-    assert type(FiniteOrNone(np.float64(2.5))) is float

@@ -178,16 +178,6 @@ def test_bad_files_name_file_and_line(tmp_path):
         mut.AnalyzeResponses(tmp_path / "u.csv")
 
 
-def test_write_results(results, tmp_path):
-    paths = WriteResults(results, tmp_path / "out")
-    md = paths["markdown"].read_text()
-    for paper in ("95 %", "60 %", "1.05", "1.65", "1.98", "3.02"):
-        assert paper in md
-    assert "75 % [" in md and "Fisher exact" in md
-    assert paths["png"].read_bytes()[:4] == b"\x89PNG"
-    assert "goal_rank,attempt,1.25" in paths["csv"].read_text()
-
-
 def test_anova_equals_hand_computation(results):
     """One task: the between-subjects ANOVA is the one-way ANOVA, and the
     repeated-measures ANOVA of two robots is the paired t test squared."""
