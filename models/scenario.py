@@ -309,6 +309,17 @@ def ValidateScenario(scenario: Scenario, where: str = "<scenario>"):
     Checks what can be checked without building a plant; frame and body
     names are checked when the scene is built.
     """
+    _ValidateGeometry(scenario, where)
+    _ValidateTaskObject(scenario.task_object, where)
+    _ValidateVariants(scenario, where)
+    ValidateHandFreedom(scenario.hand_freedom, where)
+    scene = ResolveUrl(scenario.scene)
+    _Check(Path(scene).is_file(), where, "scene", f"an existing file: {scene}")
+
+
+def _ValidateGeometry(scenario: Scenario, where: str):
+    """ValidateScenario's checks of the name, x_f, the orientations,
+    the displacement and the approach offset, in that order."""
     _Check(
         isinstance(scenario.name, str) and bool(_NAME.fullmatch(scenario.name)),
         where,
@@ -336,7 +347,11 @@ def ValidateScenario(scenario: Scenario, where: str = "<scenario>"):
         "displacement",
         "a motion of at least 1 mm (x_d must differ from x_f)",
     )
-    obj = scenario.task_object
+
+
+def _ValidateTaskObject(obj: TaskObject, where: str):
+    """ValidateScenario's checks of task_object: its joint, axis and
+    frames, limits, and lock."""
     _Check(
         obj.joint in JOINT_TYPES,
         where,
@@ -382,6 +397,12 @@ def ValidateScenario(scenario: Scenario, where: str = "<scenario>"):
         "task_object.lock_deflection",
         "a deflection (m or rad)",
     )
+
+
+def _ValidateVariants(scenario: Scenario, where: str):
+    """ValidateScenario's checks of the gripper values, the variants'
+    locks, masses and gains, and the start positions."""
+    obj = scenario.task_object
     for name in ("gripper_open", "gripper_command"):
         value = getattr(scenario, name)
         _Check(
@@ -425,9 +446,6 @@ def ValidateScenario(scenario: Scenario, where: str = "<scenario>"):
             f"start_positions.{joint}",
             "a joint position",
         )
-    ValidateHandFreedom(scenario.hand_freedom, where)
-    scene = ResolveUrl(scenario.scene)
-    _Check(Path(scene).is_file(), where, "scene", f"an existing file: {scene}")
 
 
 def BuiltinTaskNames() -> list[str]:
