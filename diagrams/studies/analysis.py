@@ -513,18 +513,7 @@ def AnalyzeResponses(
         )
     seen = {b.condition for b in blocks}
     conditions = list(conditions) if conditions else CanonicalOrder(seen)
-    measures = {c: {m: [] for m in MEASURES} for c in conditions}
-    anova_rows = {m: [] for m in MEASURES}
-    for b in blocks:
-        if b.condition not in measures:
-            raise InputError(
-                f"{b.where}: condition {b.condition!r} is not one of "
-                f"{', '.join(conditions)}"
-            )
-        for m, x in BlockMeasures(b).items():
-            measures[b.condition][m].append(x)
-            if not math.isnan(x):
-                anova_rows[m].append((b.condition, b.task, x))
+    measures, anova_rows = _Measures(blocks, conditions)
     estimates = {
         m: {
             c: BootstrapCi(
@@ -534,51 +523,9 @@ def AnalyzeResponses(
         }
         for m in MEASURES
     }
-    comparisons = []
-    a = conditions[0]
-    for b in conditions[1:]:
-        for m in MEASURES:
-            x, y = _Finite(measures[a][m]), _Finite(measures[b][m])
-            if not x or not y:
-                continue
-            if m in _SHARES:
-                table = [[sum(x), len(x) - sum(x)], [sum(y), len(y) - sum(y)]]
-                r = stats.fisher_exact(table)
-                comparisons.append(
-                    Comparison(
-                        m,
-                        "Fisher exact",
-                        a,
-                        b,
-                        float(r.statistic),
-                        float(r.pvalue),
-                        "odds ratio",
-                        float(r.statistic),
-                        *_OddsRatioCi(table),
-                    )
-                )
-                continue
-            anova = BetweenAnova(
-                anova_rows[m], a, b, m, seed=seed, n_resamples=n_resamples
-            )
-            if anova:
-                comparisons.append(anova)
-            r = stats.mannwhitneyu(x, y, alternative="two-sided")
-            comparisons.append(
-                Comparison(
-                    m,
-                    "Mann-Whitney U",
-                    a,
-                    b,
-                    float(r.statistic),
-                    float(r.pvalue),
-                    "rank-biserial r",
-                    RankBiserial(x, y),
-                    *_BootEffect(
-                        RankBiserial, [x, y], seed=seed, n_resamples=500
-                    ),
-                )
-            )
+    comparisons = _Comparisons(
+        measures, anova_rows, conditions, seed, n_resamples
+    )
     perception, pc = _Perception(blocks, conditions, seed, n_resamples)
     need = design.NeededPerCondition()
     warnings = [
@@ -599,6 +546,81 @@ def AnalyzeResponses(
         excluded=excluded,
         warnings=warnings,
         kappa=_Kappa(blocks, second_coder) if second_coder else {},
+    )
+
+
+def _Measures(blocks, conditions):
+    """Per condition and measure, every block's value (NaN where a block
+    does not answer it), and per measure the (condition, task, value)
+    rows of the answered ones for the ANOVA."""
+    measures = {c: {m: [] for m in MEASURES} for c in conditions}
+    anova_rows = {m: [] for m in MEASURES}
+    for b in blocks:
+        if b.condition not in measures:
+            raise InputError(
+                f"{b.where}: condition {b.condition!r} is not one of "
+                f"{', '.join(conditions)}"
+            )
+        for m, x in BlockMeasures(b).items():
+            measures[b.condition][m].append(x)
+            if not math.isnan(x):
+                anova_rows[m].append((b.condition, b.task, x))
+    return measures, anova_rows
+
+
+def _Comparisons(measures, anova_rows, conditions, seed, n_resamples):
+    """The first condition against each other one, per measure: Fisher's
+    exact test of a share; the ANOVA and the rank test of a score."""
+    comparisons = []
+    a = conditions[0]
+    for b in conditions[1:]:
+        for m in MEASURES:
+            x, y = _Finite(measures[a][m]), _Finite(measures[b][m])
+            if not x or not y:
+                continue
+            if m in _SHARES:
+                comparisons.append(_FisherComparison(m, a, b, x, y))
+                continue
+            anova = BetweenAnova(
+                anova_rows[m], a, b, m, seed=seed, n_resamples=n_resamples
+            )
+            if anova:
+                comparisons.append(anova)
+            comparisons.append(_RankComparison(m, a, b, x, y, seed))
+    return comparisons
+
+
+def _FisherComparison(m, a, b, x, y) -> Comparison:
+    """Fisher's exact test of the shares x and y (0/1 values)."""
+    table = [[sum(x), len(x) - sum(x)], [sum(y), len(y) - sum(y)]]
+    r = stats.fisher_exact(table)
+    return Comparison(
+        m,
+        "Fisher exact",
+        a,
+        b,
+        float(r.statistic),
+        float(r.pvalue),
+        "odds ratio",
+        float(r.statistic),
+        *_OddsRatioCi(table),
+    )
+
+
+def _RankComparison(m, a, b, x, y, seed) -> Comparison:
+    """The Mann-Whitney U test of x against y, with the rank-biserial r
+    and its bootstrap interval."""
+    r = stats.mannwhitneyu(x, y, alternative="two-sided")
+    return Comparison(
+        m,
+        "Mann-Whitney U",
+        a,
+        b,
+        float(r.statistic),
+        float(r.pvalue),
+        "rank-biserial r",
+        RankBiserial(x, y),
+        *_BootEffect(RankBiserial, [x, y], seed=seed, n_resamples=500),
     )
 
 
