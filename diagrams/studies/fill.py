@@ -112,6 +112,52 @@ def _Recognition(section, page, kind, text, ratings, ranking, attentive):
     _Submit(section, page)
 
 
+def _Goal(section, page, pid, answer) -> Answers:
+    """Answers a goal screen with ``answer`` of its task and condition
+    (and the conditions the participant rates); returns the answers, which
+    the task's cause and perception screens use too."""
+    task = section.get_attribute("data-task")
+    condition = section.get_attribute("data-condition")
+    _LOG.debug("pid %s: %s / %s", pid, task, condition)
+    rated = page.evaluate(
+        "([pid, task]) => studyAssign(pid).blocks"
+        ".find(b => b.task === task).rated_conditions",
+        [pid, task],
+    )
+    a = answer(task, condition, rated)
+    _Recognition(
+        section,
+        page,
+        "goal",
+        a.goal_text,
+        a.goal_ratings,
+        a.goal_ranking,
+        a.attentive,
+    )
+    return a
+
+
+def _Perception(section, page, a: Answers):
+    """Rates every robot of a perception screen, after its videos."""
+    WatchVideos(section)
+    for f in section.locator('fieldset[data-name="perception"]').all():
+        robot = f.get_attribute("data-robot")
+        item = int(f.get_attribute("data-item"))
+        _Rate(f, a.perception[robot][item], page)
+    _Attention(section, page, a.attentive)
+
+
+def _SubmitAndPost(section, page, leaves_to) -> int:
+    """Submits the last screen of a served page: the HTTP status of the
+    page's POST of the answers (after it went to ``leaves_to``, if
+    given)."""
+    with page.expect_response(lambda r: r.request.method == "POST") as posted:
+        _Submit(section, page)
+    if leaves_to:
+        page.wait_for_url(leaves_to)
+    return posted.value.status
+
+
 def FillQuestionnaire(
     *,
     browser,
@@ -167,24 +213,7 @@ def FillQuestionnaire(
             )
             kind = section.get_attribute("class")
             if kind == "goal":
-                task = section.get_attribute("data-task")
-                condition = section.get_attribute("data-condition")
-                _LOG.debug("pid %s: %s / %s", pid, task, condition)
-                rated = page.evaluate(
-                    "([pid, task]) => studyAssign(pid).blocks"
-                    ".find(b => b.task === task).rated_conditions",
-                    [pid, task],
-                )
-                a = answer(task, condition, rated)
-                _Recognition(
-                    section,
-                    page,
-                    "goal",
-                    a.goal_text,
-                    a.goal_ratings,
-                    a.goal_ranking,
-                    a.attentive,
-                )
+                a = _Goal(section, page, pid, answer)
             elif kind == "cause":
                 _Recognition(
                     section,
@@ -196,26 +225,13 @@ def FillQuestionnaire(
                     a.attentive,
                 )
             else:
-                WatchVideos(section)
-                for f in section.locator(
-                    'fieldset[data-name="perception"]'
-                ).all():
-                    robot = f.get_attribute("data-robot")
-                    item = int(f.get_attribute("data-item"))
-                    _Rate(f, a.perception[robot][item], page)
-                _Attention(section, page, a.attentive)
+                _Perception(section, page, a)
                 last = (
                     page.evaluate("pid => studyAssign(pid).blocks.length", pid)
                     == 1 + int(screen) // 3
                 )
                 if last and not download:
-                    with page.expect_response(
-                        lambda r: r.request.method == "POST"
-                    ) as posted:
-                        _Submit(section, page)
-                    if leaves_to:
-                        page.wait_for_url(leaves_to)
-                    return posted.value.status
+                    return _SubmitAndPost(section, page, leaves_to)
                 _Submit(section, page)
             page.wait_for_function(
                 "s => document.body.dataset.screen !== s", arg=screen

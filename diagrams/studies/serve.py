@@ -152,6 +152,91 @@ def _WriteNew(folder: Path, name: str, data: bytes) -> Path:
     return final
 
 
+class _StudyHandler(http.server.BaseHTTPRequestHandler):
+    """The study's requests (module doc). MakeServer makes a subclass per
+    server that sets the class attributes below."""
+
+    server_version = "incapability-study"
+    # The study's folder and the answers' folder (resolved), the page's
+    # bytes, the study, the options, and the lock of the answers' folder.
+    folder: Path
+    answers: Path
+    page: bytes
+    study: object
+    options: ServeOptions
+    lock: threading.Lock
+
+    def log_message(self, fmt, *args):
+        _LOG.info("%s %s", self.address_string(), fmt % args)
+
+    def _Reply(self, code: int, body: bytes, kind="text/plain"):
+        self.send_response(code)
+        self.send_header("Content-Type", f"{kind}; charset=utf-8")
+        self.send_header("Content-Length", str(len(body)))
+        self.send_header("X-Content-Type-Options", "nosniff")
+        self.end_headers()
+        if self.command != "HEAD":
+            self.wfile.write(body)
+
+    def _Refuse(self, code: int, message: str):
+        _LOG.warning("refused (%d): %s", code, message)
+        self.close_connection = True
+        self._Reply(
+            code,
+            json.dumps({"error": message}).encode(),
+            "application/json",
+        )
+
+    def do_GET(self):  # noqa: N802 (http.server's name)
+        path = unquote(urlsplit(self.path).path)
+        if path in ("/", "/index.html"):
+            return self._Reply(200, self.page, "text/html")
+        target = (self.folder / path.lstrip("/")).resolve()
+        inside = target.is_relative_to(self.folder) and not (
+            target.is_relative_to(self.answers)
+        )
+        if not inside or not target.is_file() or target.name == "study.json":
+            return self._Reply(404, b"not found\n")
+        kind = (
+            mimetypes.guess_type(target.name)[0] or "application/octet-stream"
+        )
+        data = target.read_bytes()
+        self.send_response(200)
+        self.send_header("Content-Type", kind)
+        self.send_header("Content-Length", str(len(data)))
+        self.end_headers()
+        if self.command != "HEAD":
+            self.wfile.write(data)
+
+    do_HEAD = do_GET  # noqa: N815
+
+    def do_POST(self):  # noqa: N802 (http.server's name)
+        if urlsplit(self.path).path != "/submit":
+            return self._Refuse(404, "POST only to /submit")
+        length = self.headers.get("Content-Length")
+        if length is None or not length.isdigit():
+            return self._Refuse(411, "a Content-Length is required")
+        max_body = self.options.max_body
+        if int(length) > max_body:
+            return self._Refuse(413, f"more than {max_body} bytes")
+        data = self.rfile.read(int(length))
+        try:
+            pid, data = Validate(self.study, data)
+        except InputError as e:
+            return self._Refuse(400, str(e))
+        with self.lock:
+            try:
+                path = _WriteNew(self.answers, f"{pid}.csv", data)
+            except FileExistsError:
+                return self._Refuse(
+                    409, f"participant {pid} has already submitted"
+                )
+        _LOG.info("stored %s", path)
+        self._Reply(
+            201, json.dumps({"stored": pid}).encode(), "application/json"
+        )
+
+
 def MakeServer(folder, options: ServeOptions | None = None):
     """A ``ThreadingHTTPServer`` serving the study in ``folder`` (module
     doc); call ``serve_forever``. ``server.server_address`` is where it
@@ -159,93 +244,25 @@ def MakeServer(folder, options: ServeOptions | None = None):
     options = options or ServeOptions()
     folder = Path(folder).resolve()
     study = LoadStudy(folder)
-    answers = Path(options.answers or folder / "answers").resolve()
     page = PageHtml(
         dc.replace(
             study, post_url="submit", completion_url=options.completion_url
         )
     ).encode("utf-8")
-    lock = threading.Lock()
-
-    class Handler(http.server.BaseHTTPRequestHandler):
-        server_version = "incapability-study"
-
-        def log_message(self, fmt, *args):
-            _LOG.info("%s %s", self.address_string(), fmt % args)
-
-        def _Reply(self, code: int, body: bytes, kind="text/plain"):
-            self.send_response(code)
-            self.send_header("Content-Type", f"{kind}; charset=utf-8")
-            self.send_header("Content-Length", str(len(body)))
-            self.send_header("X-Content-Type-Options", "nosniff")
-            self.end_headers()
-            if self.command != "HEAD":
-                self.wfile.write(body)
-
-        def _Refuse(self, code: int, message: str):
-            _LOG.warning("refused (%d): %s", code, message)
-            self.close_connection = True
-            self._Reply(
-                code,
-                json.dumps({"error": message}).encode(),
-                "application/json",
-            )
-
-        def do_GET(self):  # noqa: N802 (http.server's name)
-            path = unquote(urlsplit(self.path).path)
-            if path in ("/", "/index.html"):
-                return self._Reply(200, page, "text/html")
-            target = (folder / path.lstrip("/")).resolve()
-            inside = target.is_relative_to(folder) and not (
-                target.is_relative_to(answers)
-            )
-            if (
-                not inside
-                or not target.is_file()
-                or target.name == "study.json"
-            ):
-                return self._Reply(404, b"not found\n")
-            kind = (
-                mimetypes.guess_type(target.name)[0]
-                or "application/octet-stream"
-            )
-            data = target.read_bytes()
-            self.send_response(200)
-            self.send_header("Content-Type", kind)
-            self.send_header("Content-Length", str(len(data)))
-            self.end_headers()
-            if self.command != "HEAD":
-                self.wfile.write(data)
-
-        do_HEAD = do_GET  # noqa: N815
-
-        def do_POST(self):  # noqa: N802 (http.server's name)
-            if urlsplit(self.path).path != "/submit":
-                return self._Refuse(404, "POST only to /submit")
-            length = self.headers.get("Content-Length")
-            if length is None or not length.isdigit():
-                return self._Refuse(411, "a Content-Length is required")
-            if int(length) > options.max_body:
-                return self._Refuse(413, f"more than {options.max_body} bytes")
-            data = self.rfile.read(int(length))
-            try:
-                pid, data = Validate(study, data)
-            except InputError as e:
-                return self._Refuse(400, str(e))
-            with lock:
-                try:
-                    path = _WriteNew(answers, f"{pid}.csv", data)
-                except FileExistsError:
-                    return self._Refuse(
-                        409, f"participant {pid} has already submitted"
-                    )
-            _LOG.info("stored %s", path)
-            self._Reply(
-                201, json.dumps({"stored": pid}).encode(), "application/json"
-            )
-
+    handler = type(
+        "Handler",
+        (_StudyHandler,),
+        {
+            "folder": folder,
+            "answers": Path(options.answers or folder / "answers").resolve(),
+            "page": page,
+            "study": study,
+            "options": options,
+            "lock": threading.Lock(),
+        },
+    )
     server = http.server.ThreadingHTTPServer(
-        (options.host, options.port), Handler
+        (options.host, options.port), handler
     )
     server.daemon_threads = True
     return server
