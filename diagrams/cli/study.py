@@ -25,6 +25,12 @@ def _List(values) -> list[str]:
 
 def Add(parser):
     study = parser.add_subparsers(dest="study_command", required=True)
+    _AddMake(study)
+    _AddServe(study)
+    _AddAnalyze(study)
+
+
+def _AddMake(study):
     q = study.add_parser(
         "make", help="videos of every condition and a questionnaire page"
     )
@@ -53,6 +59,9 @@ def Add(parser):
     )
     AddVideoOptions(q)
     AddRobotOption(q)
+
+
+def _AddServe(study):
     q = study.add_parser(
         "serve",
         help="serve a study's page and store each participant's answers",
@@ -82,6 +91,9 @@ def Add(parser):
         "stored, e.g. Prolific's https://app.prolific.com/submissions/"
         "complete?cc=CODE",
     )
+
+
+def _AddAnalyze(study):
     q = study.add_parser(
         "analyze", help="the paper-style results of downloaded answers"
     )
