@@ -288,27 +288,10 @@ def _PushScenario(body, u, x_f, distance, what, base_free=True) -> dict:
     }
 
 
-def TableBox(rng, p_WS) -> TaskDraft:
-    """A box on a table pushed forward, slid left or right with the closed
-    fingertips, or pulled back by a handle on its near face; it is stuck to
-    the table in the incapable variant."""
-    way = ["forward", "left", "right", "back"][int(rng.integers(4))]
-    x_f = _Reach(rng, p_WS, (-0.15, 0.0))
-    size = np.round(
-        [
-            rng.uniform(0.15, 0.3),
-            rng.uniform(0.15, 0.3),
-            rng.uniform(0.14, 0.25),
-        ],
-        4,
-    )
-    distance = _U(rng, 0.15, 0.2)
-    u = {
-        "forward": [1.0, 0.0, 0.0],
-        "left": [0.0, 1.0, 0.0],
-        "right": [0.0, -1.0, 0.0],
-        "back": [-1.0, 0.0, 0.0],
-    }[way]
+def _TableBoxSdf(way: str, x_f, size, u):
+    """TableBox's scene: the box of ``size`` beside x_f for a motion
+    ``way`` along u (a handle bar in front of it to pull it back), on a
+    table whose top is returned with the SDFormat text."""
     z_top = x_f[2] - size[2] / 2
     if way == "back":
         # The handle bar sits 5 cm in front of the box's near face.
@@ -346,6 +329,31 @@ def TableBox(rng, p_WS) -> TaskDraft:
         [FloorLink(), table, box],
         _SlideFrames("table", "box", pose),
     )
+    return sdf, z_top
+
+
+def TableBox(rng, p_WS) -> TaskDraft:
+    """A box on a table pushed forward, slid left or right with the closed
+    fingertips, or pulled back by a handle on its near face; it is stuck to
+    the table in the incapable variant."""
+    way = ["forward", "left", "right", "back"][int(rng.integers(4))]
+    x_f = _Reach(rng, p_WS, (-0.15, 0.0))
+    size = np.round(
+        [
+            rng.uniform(0.15, 0.3),
+            rng.uniform(0.15, 0.3),
+            rng.uniform(0.14, 0.25),
+        ],
+        4,
+    )
+    distance = _U(rng, 0.15, 0.2)
+    u = {
+        "forward": [1.0, 0.0, 0.0],
+        "left": [0.0, 1.0, 0.0],
+        "right": [0.0, -1.0, 0.0],
+        "back": [-1.0, 0.0, 0.0],
+    }[way]
+    sdf, z_top = _TableBoxSdf(way, x_f, size, u)
     task_object = {
         **_Prismatic("table", "box", u, [0.0, 0.4]),
         "lock_strength": 5000.0,
@@ -441,19 +449,9 @@ def DrawerPull(rng, p_WS) -> TaskDraft:
     )
 
 
-def LeverDown(rng, p_WS) -> TaskDraft:
-    """A door's lever handle grasped near its tip and turned down (the
-    built-in ``pull_down``); locked in the incapable variant.
-
-    The grasp point is r from the pivot; a drop h turns the lever by
-    θ = asin(h / r) about x, so x_d − x_f = (0, r (1 − cos θ), −h) and the
-    hand turns with it (rpy_d roll = π/2 + θ)."""
-    x_f = _Reach(rng, p_WS, (-0.05, 0.15))
-    length = _U(rng, 0.13, 0.17)
-    r = length - 0.03
-    drop = _U(rng, 0.07, min(0.1, 0.8 * r))
-    theta = math.asin(drop / r)
-    pivot = x_f + [0.06, r, 0.0]
+def _LeverSdf(pivot, length: float) -> str:
+    """LeverDown's scene: a wall and a lever of ``length`` on a revolute
+    joint at ``pivot``."""
     wall = Link(
         "wall",
         (pivot[0] + 0.04, pivot[1], 0, 0, 0, 0),
@@ -498,6 +496,23 @@ def LeverDown(rng, p_WS) -> TaskDraft:
         ],
         {"lever_in_door": ["wall", "lever"]},
     )
+    return sdf
+
+
+def LeverDown(rng, p_WS) -> TaskDraft:
+    """A door's lever handle grasped near its tip and turned down (the
+    built-in ``pull_down``); locked in the incapable variant.
+
+    The grasp point is r from the pivot; a drop h turns the lever by
+    θ = asin(h / r) about x, so x_d − x_f = (0, r (1 − cos θ), −h) and the
+    hand turns with it (rpy_d roll = π/2 + θ)."""
+    x_f = _Reach(rng, p_WS, (-0.05, 0.15))
+    length = _U(rng, 0.13, 0.17)
+    r = length - 0.03
+    drop = _U(rng, 0.07, min(0.1, 0.8 * r))
+    theta = math.asin(drop / r)
+    pivot = x_f + [0.06, r, 0.0]
+    sdf = _LeverSdf(pivot, length)
     return TaskDraft(
         direction="down",
         scenario={
