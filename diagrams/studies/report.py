@@ -258,8 +258,7 @@ def _CostSection(out, quick, tasks, problems, step) -> list[str]:
 def _RecognitionSection(out, tasks, robot, step):
     """2. Goal recognition: the attempt against the repeated-failure
     baseline, by the observers; returns the section, the runs and their
-    wall times (by task and condition). Its length is the section's prose
-    and table heads; the computation is the first loop."""
+    wall times (by task and condition)."""
     md = []
     md.append("\n## 2. Goal recognition (paper Sec. 7), by the observer\n\n")
     recognition = {"attempt": [], "baseline": []}
@@ -276,6 +275,26 @@ def _RecognitionSection(out, tasks, robot, step):
             runs[task, condition] = run
             recognition[condition].append(Recognition(task, run))
             step(f"2. goal recognition: {task}, {condition}")
+    md += _RecognitionTables(tasks, recognition)
+    first = tasks[0]
+    WriteAtomically(
+        out / f"timeline_{first}.png", TimelinePng(runs[first, "attempt"])
+    )
+    WriteAtomically(
+        out / f"paths_{first}.png", BodyPathsPng(runs[first, "attempt"])
+    )
+    md.append(
+        f"\n![timeline](timeline_{first}.png)\n\n![paths](paths_{first}.png)\n"
+    )
+
+    return md, runs, walls
+
+
+def _RecognitionTables(tasks, recognition) -> list[str]:
+    """Section 2's prose and tables: per task, then overall beside the
+    paper's participants, of the observers' ``recognition`` (by
+    condition, a Recognition per task in the order of ``tasks``)."""
+    md = []
     rows = []
     for task_index, task in enumerate(tasks):
         a = recognition["attempt"][task_index]
@@ -316,6 +335,14 @@ def _RecognitionSection(out, tasks, robot, step):
             rows,
         )
     )
+    md += _RecognitionOverall(recognition)
+    return md
+
+
+def _RecognitionOverall(recognition) -> list[str]:
+    """Section 2's overall table beside the paper's participants, and
+    what it does not reproduce."""
+    md = []
     summary = []
     for name, index in (("attempt", 0), ("baseline", 1)):
         r = recognition[name]
@@ -351,18 +378,7 @@ def _RecognitionSection(out, tasks, robot, step):
         f"{cause[0]} against {cause[1]}) and the perception and collaboration "
         "ratings; the observer has no model of causes or attitudes.\n"
     )
-    first = tasks[0]
-    WriteAtomically(
-        out / f"timeline_{first}.png", TimelinePng(runs[first, "attempt"])
-    )
-    WriteAtomically(
-        out / f"paths_{first}.png", BodyPathsPng(runs[first, "attempt"])
-    )
-    md.append(
-        f"\n![timeline](timeline_{first}.png)\n\n![paths](paths_{first}.png)\n"
-    )
-
-    return md, runs, walls
+    return md
 
 
 def _TimingSection(quick, robot, step) -> list[str]:
