@@ -12,6 +12,7 @@ RobotConfigError naming the file and the field.
 
 import dataclasses as dc
 import logging
+from pathlib import Path
 from xml.etree import ElementTree
 
 import numpy as np
@@ -79,6 +80,12 @@ def MakeRobotParser(plant: MultibodyPlant, config: RobotConfig) -> Parser:
         except RuntimeError as e:
             _Fail(config, f"packages.{name}", f"{folder}: {e}")
     return parser
+
+
+def RobotPackageMap(config: RobotConfig):
+    """The package map the robot's models are parsed with (MakeRobotParser's,
+    on a plant of its own)."""
+    return MakeRobotParser(MultibodyPlant(0.0), config).package_map()
 
 
 def AddRobotModelFile(
@@ -355,7 +362,9 @@ class RobotModel:
                 ratio=ratio,
                 offset=offset,
             )
-            for f, d, ratio, offset in ReadMimics(config.model)
+            for f, d, ratio, offset in ReadMimics(
+                config.model, RobotPackageMap(config)
+            )
             if plant.HasJointNamed(f, robot)
         ]
         self.robot_joints = [
@@ -602,31 +611,88 @@ def _Velocities(joints) -> np.ndarray:
     return np.array(out, dtype=int)
 
 
-def ReadMimics(model_file: str) -> list[tuple[str, str, float, float]]:
+def ReadMimics(
+    model_file: str, package_map=None
+) -> list[tuple[str, str, float, float]]:
     """(follower, driver, ratio, offset) joint names of the mimic joints of a
-    model file: URDF ``<mimic joint= multiplier= offset=>`` and SDFormat
-    ``<drake:mimic joint= multiplier= offset=>``. (Drake makes them coupler
-    constraints on discrete SAP plants, and pydrake does not expose the
-    constraints' specs, so the file is read here.)"""
-    try:
-        root = ElementTree.parse(model_file).getroot()
-    except (ElementTree.ParseError, OSError):
-        return []
+    model file and of every file it includes: URDF ``<mimic joint=
+    multiplier= offset=>`` and SDFormat ``<drake:mimic joint= multiplier=
+    offset=>``, in the file itself and in the files its ``<include><uri>``s
+    name (a wrapper SDFormat that mounts a published URDF declares none
+    itself). ``package://`` and ``model://`` URLs are resolved with
+    ``package_map`` (a pydrake PackageMap; the robot's parser's), relative
+    URIs against the including file's folder. (Drake makes the mimics
+    coupler constraints on discrete SAP plants, and pydrake does not expose
+    the constraints' specs, so the files are read here.) A file that cannot
+    be read adds nothing: the parser has already loaded it, or named it."""
     out = []
-    for joint in root.iter("joint"):
-        for mimic in joint.iter():
-            tag = mimic.tag.rsplit("}", 1)[-1]
-            if tag != "mimic" or "joint" not in mimic.attrib:
-                continue
-            out.append(
-                (
-                    joint.attrib.get("name", ""),
-                    mimic.attrib["joint"],
-                    float(mimic.attrib.get("multiplier", 1.0)),
-                    float(mimic.attrib.get("offset", 0.0)),
+    for path in _ModelFiles(model_file, package_map):
+        try:
+            root = ElementTree.parse(path).getroot()
+        except (ElementTree.ParseError, OSError):
+            continue
+        for joint in root.iter("joint"):
+            for mimic in joint.iter():
+                tag = mimic.tag.rsplit("}", 1)[-1]
+                if tag != "mimic" or "joint" not in mimic.attrib:
+                    continue
+                out.append(
+                    (
+                        joint.attrib.get("name", ""),
+                        mimic.attrib["joint"],
+                        float(mimic.attrib.get("multiplier", 1.0)),
+                        float(mimic.attrib.get("offset", 0.0)),
+                    )
                 )
-            )
     return out
+
+
+def _ModelFiles(model_file: str, package_map) -> list[str]:
+    """``model_file`` (resolved) and, depth first, every file its
+    SDFormat ``<include><uri>``s name, each once (an include cycle, which
+    the parser refuses anyway, ends here too)."""
+    seen, order = set(), []
+
+    def Visit(url: str, folder: Path | None):
+        path = _ResolveModelUrl(url, folder, package_map)
+        if path is None or path in seen:
+            return
+        seen.add(path)
+        order.append(str(path))
+        try:
+            root = ElementTree.parse(path).getroot()
+        except (ElementTree.ParseError, OSError):
+            return
+        for include in root.iter("include"):
+            uri = include.findtext("uri")
+            if uri:
+                Visit(uri.strip(), path.parent)
+
+    Visit(model_file, None)
+    return order
+
+
+def _ResolveModelUrl(url: str, folder, package_map) -> Path | None:
+    """The file a model URI names, or None when it cannot be resolved
+    here (an unknown package; the parser reports those)."""
+    if url.startswith(("package://", "model://")):
+        if package_map is None:
+            return None
+        try:
+            url = package_map.ResolveUrl(
+                "package://" + url.split("://", 1)[1]
+            )
+        except RuntimeError:
+            return None
+    elif url.startswith("file://"):
+        url = url[len("file://") :]
+    path = Path(url)
+    if not path.is_absolute() and folder is not None:
+        path = folder / path
+    # A folder (SDFormat's model:// of a model directory): its model.sdf.
+    if path.is_dir():
+        path = path / "model.sdf"
+    return path.resolve()
 
 
 @dc.dataclass
