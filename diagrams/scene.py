@@ -615,11 +615,11 @@ GRASP_REACH = 0.01
 GRASP_RESOLUTION_HINT = 0.02
 
 
-def GraspedGeometries(plant, scene_graph, handles, p_WG) -> list:
+def GraspedGeometries(plant, scene_graph, handles, p_WG) -> dict:
     """The task object's collision geometries within GRASP_REACH of the
-    grasp point p_WG (world frame) with the object as the scene draws it:
-    a signed-distance query of SceneGraph on the finalized plant's default
-    context (any shape)."""
+    grasp point p_WG (world frame) with the object as the scene draws it,
+    each with its pose in the world: a signed-distance query of SceneGraph
+    on the finalized plant's default context (any shape)."""
     plant_context = plant.CreateDefaultContext()
     sg_context = scene_graph.CreateDefaultContext()
     scene_graph.get_source_pose_port(plant.get_source_id()).FixValue(
@@ -628,13 +628,40 @@ def GraspedGeometries(plant, scene_graph, handles, p_WG) -> list:
     query = scene_graph.get_query_output_port().Eval(sg_context)
     body = plant.GetBodyByName(handles.object_body_name, handles.scene)
     mine = set(plant.GetCollisionGeometriesForBody(body))
-    return [
-        d.id_G
+    return {
+        d.id_G: query.GetPoseInWorld(d.id_G)
         for d in query.ComputeSignedDistanceToPoint(
             np.asarray(p_WG, dtype=float), GRASP_REACH
         )
         if d.id_G in mine and d.distance <= GRASP_REACH
-    ]
+    }
+
+
+# A body of revolution whose axis is within this angle's cosine of the
+# task's motion is pulled along its axis (a cup lifted by its side).
+ALONG_AXIS_COS = 0.9
+
+
+def PulledAlongItsAxis(shape, X_WG, displacement) -> bool:
+    """Whether ``shape`` (posed X_WG) is a cylinder or capsule that the
+    task's motion pulls along its own axis.
+
+    Two finger pads across such a body hold it with point contact: the pull
+    meets friction at both pads and passes through the line between them,
+    so nothing turns the body about that line. Rigid hydroelastic contact
+    then holds worse, not better (measured, lift with the PR2-like over 4
+    repetitions: drift 5.42 mm with the cup rigid hydroelastic, 1.54 mm
+    with point contact; a 5 mm press instead of 15 mm: 4.36 vs 0.93 mm):
+    SAP's friction on a compliant pad's patch lets the load creep. Pulled
+    across its axis (a handle bar), point contact lets the bar roll and
+    slide out (a user's drawer: 47.6 mm, 3.9 mm with the property)."""
+    if not isinstance(shape, (Cylinder, Capsule)):
+        return False
+    d = np.asarray(displacement, dtype=float)
+    if np.linalg.norm(d) == 0.0:
+        return False
+    axis = X_WG.rotation().matrix()[:, 2]
+    return abs(axis @ d) / np.linalg.norm(d) >= ALONG_AXIS_COS
 
 
 def GiveGraspContactProperties(
@@ -650,7 +677,9 @@ def GiveGraspContactProperties(
     task object's geometry within GRASP_REACH of x_f gets
     ``rigid_hydroelastic`` (resolution hint GRASP_RESOLUTION_HINT, or the
     shape's size if smaller) when it has no hydroelastic properties, and
-    a friction coefficient of 1 when it has none. Only when the hand
+    a friction coefficient of 1 when it has none; except a cylinder or
+    capsule the task pulls along its axis (a cup lifted), which point
+    contact holds better (PulledAlongItsAxis). Only when the hand
     closes on the object (gripper_command differs from gripper_open).
     Call on the finalized plant, before the diagram is built.
     """
@@ -659,10 +688,15 @@ def GiveGraspContactProperties(
     inspector = scene_graph.model_inspector()
     source = plant.get_source_id()
     notes = []
-    for g in GraspedGeometries(plant, scene_graph, handles, scenario.x_f):
+    grasped = GraspedGeometries(plant, scene_graph, handles, scenario.x_f)
+    for g, X_WG in grasped.items():
         old = inspector.GetProximityProperties(g)
         if old is not None and old.HasProperty(
             "hydroelastic", "compliance_type"
+        ):
+            continue
+        if PulledAlongItsAxis(
+            inspector.GetShape(g), X_WG, scenario.displacement
         ):
             continue
         props = ProximityProperties(old) if old is not None else None

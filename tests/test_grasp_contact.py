@@ -100,3 +100,33 @@ def test_the_plain_drawer_still_holds_its_grasp_in_the_reaction(plain_drawer):
     (change,) = ReactionRunToJson(run)["scene_changes"]
     assert "'drawer_scene::handle'" in change
     assert np.isfinite(run.max_slip_attempt())
+
+
+def test_the_built_in_cup_lifted_along_its_axis_keeps_point_contact():
+    """The lift's cup has no hydroelastic properties (models/scenes/
+    lift.sdf) and is given none: lifted along its axis, point contact at
+    both pads holds it (scene.PulledAlongItsAxis)."""
+    task_plant = _TaskPlant(LoadScenario("lift"))
+    assert task_plant.contact_notes == []
+    assert not _IsHydroelastic(task_plant, "cup")
+
+
+def test_pulled_along_its_axis_only_for_a_body_of_revolution_pulled_so():
+    from pydrake.geometry import Box, Capsule, Cylinder
+    from pydrake.math import RigidTransform, RollPitchYaw
+
+    from incapability.diagrams.scene import PulledAlongItsAxis
+
+    upright = RigidTransform()
+    lying = RigidTransform(RollPitchYaw(np.pi / 2, 0, 0), [0, 0, 0])
+    up, out = [0, 0, 0.2], [0.2, 0, 0]
+    assert PulledAlongItsAxis(Cylinder(0.03, 0.1), upright, up)
+    assert PulledAlongItsAxis(Capsule(0.03, 0.1), upright, [0, 0, -0.1])
+    # A bar across the pull (the drawer's handle) and a box: added.
+    assert not PulledAlongItsAxis(Cylinder(0.01, 0.1), upright, out)
+    assert not PulledAlongItsAxis(Cylinder(0.01, 0.1), lying, up)
+    assert not PulledAlongItsAxis(Box(0.05, 0.05, 0.1), upright, up)
+    # 30° off the axis is across it (cos 0.87 < ALONG_AXIS_COS).
+    tilted = [np.sin(np.pi / 6), 0, np.cos(np.pi / 6)]
+    assert not PulledAlongItsAxis(Cylinder(0.03, 0.1), upright, tilted)
+    assert not PulledAlongItsAxis(Cylinder(0.03, 0.1), upright, [0, 0, 0])

@@ -368,17 +368,6 @@ def _End(log, name):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="a known regression, bisected to issue 20's merge (d955a20): "
-    "the cup's rigid hydroelastic property (models/scenes/lift.sdf) makes "
-    "the grasp creep 1.2-1.4 mm per repetition instead of 0.3 mm with "
-    "point contact, so ten repetitions drift 12.4 mm (bound 10 mm; 3.0 mm "
-    "before). Stiffer pads (1e8 Pa: 1.6 mm per repetition), more "
-    "dissipation (50 s/m: 1.3) or a finer cup mesh (4 mm: 1.9) do not help; "
-    "point contact needs the scene not to add the property to the cup. "
-    "Three repetitions stay within 5 mm (test_reaction).",
-)
 def test_sixty_seconds_with_ten_repetitions():
     from incapability.diagrams.outputs.reaction_log import ReactionRunToJson
     from incapability.diagrams.reaction import ReactionOptions
