@@ -679,9 +679,7 @@ def _ResolveModelUrl(url: str, folder, package_map) -> Path | None:
         if package_map is None:
             return None
         try:
-            url = package_map.ResolveUrl(
-                "package://" + url.split("://", 1)[1]
-            )
+            url = package_map.ResolveUrl("package://" + url.split("://", 1)[1])
         except RuntimeError:
             return None
     elif url.startswith("file://"):
