@@ -42,6 +42,7 @@ NUMERIC = [
     (["video", "lift", "--out", "x.mp4"], "--fps"),
     (["video", "lift", "--out", "x.mp4"], "--repetitions"),
     (["study", "make", "--out", "s"], "--fps"),
+    (["study", "make", "--out", "s"], "--jobs"),
     (["study", "analyze", "r.csv", "--out", "s"], "--seed"),
     (["study", "serve", "s"], "--port"),
     (["bench", "generate", "--out", "b"], "--n"),

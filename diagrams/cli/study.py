@@ -5,6 +5,7 @@ Lists (``--tasks``, ``--conditions``) are written the same way: names
 separated by spaces (commas work too).
 """
 
+import os
 from pathlib import Path
 
 from incapability.diagrams.cli.options import (
@@ -50,6 +51,13 @@ def Add(parser):
         action="store_true",
         help="each participant sees every task in a balanced order (the "
         "paper: one task each, task between-subjects)",
+    )
+    q.add_argument(
+        "--jobs",
+        type=Bounded(int, 1, 256),
+        default=os.cpu_count() or 1,
+        help="worker processes that simulate and render the stimuli "
+        "(default: one per CPU, here %(default)s)",
     )
     AddVideoOptions(q)
     AddRobotOption(q)
@@ -136,6 +144,7 @@ def _Make(args) -> int:
             size=Size(args.size),
             aids=args.aids,
             every_task=args.every_task,
+            jobs=args.jobs,
             progress=lambda message: print(message, flush=True),
         )
         print(

@@ -28,6 +28,7 @@ def test_the_corpus_is_there():
         "shadowing_package",
         "unlimited_base",
         "weak_shoulder",
+        "wrapped_mimic_fingers",
     ]
 
 
