@@ -114,7 +114,7 @@ class DetectorObservation:
     push_force: float = math.nan
 
 
-@dc.dataclass
+@dc.dataclass(frozen=True)
 class DetectorMemory:
     """The detector's state between updates."""
 
@@ -145,9 +145,9 @@ class DetectorMemory:
     object_motion: float = 0.0
 
     def __deepcopy__(self, memo):
-        # Immutable by convention: UpdateDetector returns a new memory
-        # (dc.replace, new arrays), so the copies Drake makes of abstract
-        # state need not copy this one.
+        # Frozen, and UpdateDetector builds a new memory (dc.replace, new
+        # arrays) rather than writing one, so the copies Drake makes of
+        # abstract state need not copy this one.
         return self
 
 
@@ -204,20 +204,18 @@ def UpdateDetector(
     memory: DetectorMemory, obs: DetectorObservation, config: DetectorConfig
 ) -> DetectorMemory:
     """Returns the detector's next memory (see the module docstring); the
-    rule sees the low-pass filtered observation."""
-    m = dc.replace(memory)
-    obs = m.filtered = Filter(memory.filtered, obs, config)
-    m.contact_force = float(obs.contact_force)
-    m.lead = Lead(obs)
-    m.object_speed = float(obs.object_speed)
+    rule sees the low-pass filtered observation. ``memory`` is not changed
+    (it is frozen)."""
+    obs = Filter(memory.filtered, obs, config)
+    m = dc.replace(
+        memory,
+        filtered=obs,
+        contact_force=float(obs.contact_force),
+        lead=Lead(obs),
+        object_speed=float(obs.object_speed),
+    )
     if m.stuck:
-        moved = obs.p_WO - m.p_WO_detected
-        m.object_motion = float(np.linalg.norm(moved))
-        if moved @ obs.direction > config.release_distance:
-            m.stuck = False
-            m.release_time = obs.time
-            m.since, m.p_WO_since = math.nan, None
-        return m
+        return _AfterDetection(m, obs, config)
     conditions = (
         m.contact_force > config.min_contact_force
         and m.lead > config.min_lead
@@ -225,16 +223,22 @@ def UpdateDetector(
         and np.linalg.norm(obs.p_WE - obs.x_d) > config.goal_tolerance
     )
     if conditions and m.p_WO_since is not None:
-        m.object_motion = float(np.linalg.norm(obs.p_WO - m.p_WO_since))
+        m = dc.replace(
+            m, object_motion=float(np.linalg.norm(obs.p_WO - m.p_WO_since))
+        )
         conditions = m.object_motion < config.max_object_motion
     if not conditions:
-        m.since, m.p_WO_since = math.nan, None
-        return m
+        return dc.replace(m, since=math.nan, p_WO_since=None)
     command = float(obs.p_WE_cmd @ obs.direction)
     if m.p_WO_since is None:
-        m.since, m.p_WO_since = obs.time, np.array(obs.p_WO, dtype=float)
-        m.lead_since, m.command_since = m.lead, command
-        m.object_motion = 0.0
+        m = dc.replace(
+            m,
+            since=obs.time,
+            p_WO_since=np.array(obs.p_WO, dtype=float),
+            lead_since=m.lead,
+            command_since=command,
+            object_motion=0.0,
+        )
     elapsed = obs.time - m.since
     advance = command - m.command_since
     lead_drop = m.lead_since - m.lead
@@ -257,12 +261,33 @@ def UpdateDetector(
             f"{1000 * config.max_lead_drop:g}) and the object pushed toward "
             f"x_d with {obs.push_force:.1f} N (>= {config.min_push_force:g})"
         )
-    if trying:
-        m.stuck = True
-        m.x_f = np.array(obs.p_WE, dtype=float)
-        m.p_WO_detected = np.array(obs.p_WO, dtype=float)
-        m.detection_time = obs.time
-        m.reason = ExplainDetection(m, obs, config, elapsed, why)
+    if not trying:
+        return m
+    m = dc.replace(
+        m,
+        stuck=True,
+        x_f=np.array(obs.p_WE, dtype=float),
+        p_WO_detected=np.array(obs.p_WO, dtype=float),
+        detection_time=obs.time,
+    )
+    return dc.replace(m, reason=ExplainDetection(m, obs, config, elapsed, why))
+
+
+def _AfterDetection(
+    m: DetectorMemory, obs: DetectorObservation, config: DetectorConfig
+) -> DetectorMemory:
+    """After a detection: the object's motion since, and the release when
+    it gives way toward x_d by ``release_distance``."""
+    moved = obs.p_WO - m.p_WO_detected
+    m = dc.replace(m, object_motion=float(np.linalg.norm(moved)))
+    if moved @ obs.direction > config.release_distance:
+        m = dc.replace(
+            m,
+            stuck=False,
+            release_time=obs.time,
+            since=math.nan,
+            p_WO_since=None,
+        )
     return m
 
 
