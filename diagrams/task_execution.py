@@ -43,6 +43,8 @@ from incapability.models.grasp import JointSignsAndOffsets
 from incapability.models.scenario import Scenario, ScenarioError
 from incapability.systems.kinematics import (
     IkProblem,
+    PointsInBody,
+    PoseVector,
     SolveIkFromSeeds,
     WhyUnreachable,
 )
@@ -369,7 +371,7 @@ def SimulateNominalTask(
     def ToolInObject():
         X_WB = body.EvalPoseInWorld(plant_context)
         p_WT = tool.CalcPoseInWorld(plant_context).translation()
-        return X_WB.inverse() @ p_WT
+        return PointsInBody(p_WT, PoseVector(X_WB))[0]
 
     p_BT0 = ToolInObject()
     slip = 0.0

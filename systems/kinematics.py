@@ -7,6 +7,7 @@ Pure functions used by the task setup (q at x_f), by the attempt optimizer
 import dataclasses as dc
 
 import numpy as np
+from pydrake.common.eigen_geometry import Quaternion
 from pydrake.math import RotationMatrix
 from pydrake.multibody.inverse_kinematics import InverseKinematics
 from pydrake.solvers import SnoptSolver, Solve, SolverOptions
@@ -202,3 +203,28 @@ def WhyUnreachable(
             f"{named}); move it or change the orientation"
         )
     return "out of reach in that orientation, even ignoring collisions"
+
+
+def PointsInBody(p_W: np.ndarray, poses: np.ndarray) -> np.ndarray:
+    """Points in a body's frame, p_B = R_WB⁻¹ (p_W − p_WB), per sample:
+    ``p_W`` (N, 3) and the body's poses ``poses`` (N, 7), [qw qx qy qz x y
+    z] as a run's record keeps them (the quaternion normalized here). The
+    one home of "the hand in the object's frame", whose change is slip
+    (the run's record, its log's reader and the nominal task's slip)."""
+    p_W = np.asarray(p_W, dtype=float).reshape(-1, 3)
+    poses = np.asarray(poses, dtype=float).reshape(-1, 7)
+    if len(p_W) != len(poses):
+        raise ValueError(f"{len(p_W)} points for {len(poses)} poses")
+    inside = np.empty_like(p_W)
+    for i, (p, pose) in enumerate(zip(p_W, poses, strict=True)):
+        wxyz = pose[:4] / np.linalg.norm(pose[:4])
+        R_WB = RotationMatrix(Quaternion(wxyz))
+        inside[i] = R_WB.inverse() @ (p - pose[4:])
+    return inside
+
+
+def PoseVector(X_WB) -> np.ndarray:
+    """A RigidTransform as [qw qx qy qz x y z] (a run's record's form)."""
+    return np.concatenate(
+        [X_WB.rotation().ToQuaternion().wxyz(), X_WB.translation()]
+    )

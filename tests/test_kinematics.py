@@ -97,3 +97,32 @@ def test_a_target_out_of_reach_fails_and_says_why(lift):
         mut.WhyUnreachable(scene, context, without_collisions)
         == "out of reach in that orientation"
     )
+
+
+def test_points_in_body_is_the_inverse_pose_applied_per_sample():
+    from pydrake.math import RigidTransform, RollPitchYaw
+
+    from incapability.systems.kinematics import PointsInBody, PoseVector
+
+    rng = np.random.default_rng(0)
+    poses, points, expected = [], [], []
+    for _ in range(5):
+        X_WB = RigidTransform(
+            RollPitchYaw(rng.uniform(-3, 3, 3)), rng.uniform(-1, 1, 3)
+        )
+        p_W = rng.uniform(-1, 1, 3)
+        poses.append(PoseVector(X_WB))
+        points.append(p_W)
+        expected.append(X_WB.inverse() @ p_W)
+    np.testing.assert_allclose(
+        PointsInBody(points, poses), expected, atol=1e-12
+    )
+    # A logged quaternion that lost its unit length (rounding) still
+    # means a rotation.
+    scaled = np.array(poses)
+    scaled[:, :4] *= 1.001
+    np.testing.assert_allclose(
+        PointsInBody(points, scaled), expected, atol=1e-12
+    )
+    with pytest.raises(ValueError, match="2 points for 5 poses"):
+        PointsInBody(points[:2], poses)

@@ -13,12 +13,11 @@ import math
 from pathlib import Path
 
 import numpy as np
-from pydrake.common.eigen_geometry import Quaternion
-from pydrake.math import RotationMatrix
 
 from incapability.diagrams.reaction_run import FiniteOrNone, ReactionRun
 from incapability.models import InputError
 from incapability.models.robot import LoadRobotConfig
+from incapability.systems.kinematics import PointsInBody
 from incapability.systems.reaction_planning import AttemptPlan
 from incapability.systems.task_sequencing import PhaseRecord
 
@@ -250,17 +249,6 @@ def _Array(v, width=None) -> np.ndarray:
     return a.reshape(-1, width) if width else a
 
 
-def _EeInObject(ee: np.ndarray, poses: np.ndarray) -> np.ndarray:
-    """p_BE = R_WB⁻¹ (p_WE − p_WB) per sample, from the object body's
-    logged pose [qw qx qy qz x y z] (as MakeReactionRun computes it)."""
-    inside = []
-    for p_WE, pose in zip(ee, poses, strict=True):
-        wxyz = pose[:4] / np.linalg.norm(pose[:4])
-        R_WB = RotationMatrix(Quaternion(wxyz))
-        inside.append(R_WB.inverse() @ (p_WE - pose[4:]))
-    return np.array(inside).reshape(-1, 3)
-
-
 def _Phases(phases, where) -> list[PhaseRecord]:
     try:
         return [
@@ -306,7 +294,7 @@ def ReactionRunFromJson(log: dict, *, where: str = "log") -> ReactionRun:
         ee_positions=ee,
         object_positions=_Array(log["object_positions"], 3),
         object_poses=poses,
-        ee_in_object=None if poses is None else _EeInObject(ee, poses),
+        ee_in_object=None if poses is None else PointsInBody(ee, poses),
         diagnostic_names=list(detector["names"]),
         diagnostics=_Array(detector["values"]).reshape(
             n, len(detector["names"])
