@@ -2,7 +2,7 @@
 efforts as the plant has them, the start pose's collisions, the tasks'
 statics (a task that cannot be set up is a line, not an error), and the
 problems it asks the user to look at. (The command on every corpus
-description is tests/integration/test_cli_robots.py.)"""
+description is tests/integration/test_robots_end_to_end.py.)"""
 
 import pytest
 from robot_corpus import Fixture
