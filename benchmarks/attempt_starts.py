@@ -3,11 +3,12 @@ q_reference and the supplied ξ_0 moved by 1e-9 rad (issue 25).
 
 The check of tests/test_attempt_starts.py on all 90 rows (both robots ×
 five tasks × three costs × three distances; CI plans ten of them), as a
-table: per row the status of both plans, the largest distance of a body
-point between them at any knot (mm; stable is ≤ 1 mm and the same
-status), both objectives and the wall time of the first plan. The last
-line counts the stable rows; rows that tests/test_attempt_starts.py
-expects to move (UNSTABLE, strict xfails) are marked.
+table (``--seed`` and ``--scale`` choose the perturbation): per row the
+status of both plans, the largest distance of a body point between them
+at any knot (mm; stable is ≤ 1 mm and the same status), both objectives
+and the wall time of the first plan. The last line counts the stable
+rows; the rows that moved before the candidates were rounded
+(tests/test_attempt_starts.py's ONCE_UNSTABLE) are marked.
 """
 
 import argparse
@@ -18,7 +19,12 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
-from test_attempt_starts import UNSTABLE, AllRows, Compare, Perturbed  # noqa: E402
+from test_attempt_starts import (  # noqa: E402
+    ONCE_UNSTABLE,
+    AllRows,
+    Compare,
+    Perturbed,
+)
 
 from incapability.diagrams.planning import MakeAttemptProblem  # noqa: E402
 from incapability.diagrams.studies.comparison import SECTION_4  # noqa: E402
@@ -33,6 +39,18 @@ def main():
     parser.add_argument(
         "--tasks", nargs="+", help="only these tasks (default: all five)"
     )
+    parser.add_argument(
+        "--seed",
+        type=int,
+        default=1,
+        help="seed of the perturbation (default: 1, the test's)",
+    )
+    parser.add_argument(
+        "--scale",
+        type=float,
+        default=1e-9,
+        help="size of the perturbation, rad or m (default: 1e-9)",
+    )
     args = parser.parse_args()
     rows = [
         r
@@ -42,14 +60,17 @@ def main():
     ]
     print(
         "| robot | task | cost | d | status | moved mm | objective | "
-        "objective (moved) | time s | expected |"
+        "objective (moved) | time s | moved once |"
     )
     print("|---|---|---|---|---|---|---|---|---|---|")
     problems, stable = {}, 0
     for robot, task, cost, distance in rows:
         if (robot, task) not in problems:
             problem = MakeAttemptProblem(LoadScenario(task, robot=robot))
-            problems[robot, task] = problem, Perturbed(problem)
+            problems[robot, task] = (
+                problem,
+                Perturbed(problem, scale=args.scale, seed=args.seed),
+            )
         problem, moved = problems[robot, task]
         options = dc.replace(SECTION_4, cost=cost, distance=distance)
         start = time.perf_counter()
@@ -61,7 +82,7 @@ def main():
             a.status if a.status == b.status else f"{a.status} / {b.status}"
         )
         expected = (
-            "moves (xfail)" if (robot, task, cost, distance) in UNSTABLE else ""
+            "yes" if (robot, task, cost, distance) in ONCE_UNSTABLE else ""
         )
         print(
             f"| {robot} | {task} | {cost} | {distance} | {status[:40]} | "
@@ -70,7 +91,10 @@ def main():
             f"{expected} |",
             flush=True,
         )
-    print(f"\n{stable} of {len(rows)} rows stable (≤ 1 mm, same status)")
+    print(
+        f"\n{stable} of {len(rows)} rows stable (≤ 1 mm, same status) under "
+        f"a {args.scale:g} perturbation, seed {args.seed}"
+    )
 
 
 if __name__ == "__main__":

@@ -16,7 +16,10 @@ with one of the similarity costs (φ'_b is the translation of body point b)
 
 and q_d = argmin ||q − ξ_0||² s.t. φ_ee(q) = x_d (Eq. 2). As in the paper
 (Sec. 4.1), ξ_0 is fixed per candidate (IK solutions at x_f, plus any
-configurations the caller supplies) and ξ_1 … ξ_T are optimized for it.
+configurations the caller supplies) and ξ_1 … ξ_T are optimized for it;
+each candidate is first rounded to a grid (``xi_0_resolution``, 1e-4 rad
+or m), so that the solves see the same numbers for any input that rounds
+alike (see _Canonical).
 
 Each candidate is solved in two stages: stage 1 optimizes the final knot
 ξ_T alone, with the smoothness of the straight line ξ_0 → ξ_T, from
@@ -151,6 +154,9 @@ class AttemptOptions:
     # (the paper's selection); by default candidates are ranked by their
     # stage-1 objective and the first one that refines wins.
     refine_all_candidates: bool = False
+    # Grid to which every ξ_0 candidate's positions are rounded before it
+    # is planned from, rad or m (0: not rounded); see _Canonical.
+    xi_0_resolution: float = 1e-4
 
 
 @dc.dataclass
@@ -354,6 +360,7 @@ def ValidateAttempt(problem: AttemptProblem, options: AttemptOptions):
         ("stage1_random_starts", options.stage1_random_starts >= 0),
         ("position_tolerance", 0 < options.position_tolerance <= 1e-3),
         ("max_iterations", options.max_iterations >= 1),
+        ("xi_0_resolution", 0 <= options.xi_0_resolution <= 1e-2),
     ]
     for field, ok in checks:
         if not ok:
@@ -617,6 +624,36 @@ def _MinDistance(ctx: _Context, q) -> float:
     return min((p.distance for p in pairs), default=np.inf)
 
 
+def _Canonical(ctx: _Context, q, x_f):
+    """ξ_0 candidate q with every position rounded to ``xi_0_resolution``
+    (then clipped to the limits, the mimic joints following), or q itself
+    if the rounded one puts the tool farther from x_f than every knot may
+    be (``position_tolerance`` along any axis; IK leaves its solutions up
+    to half that away, and a rounding moves the tool by about 0.1 mm).
+
+    Why: both stages are solved from data that depend on ξ_0 (the bounds,
+    the cost's v1 = ξ_T − ξ_0, the smoothness), and SNOPT's path from them
+    is chaotic where the knots slide along the collision boundary and end
+    at info 41: IK solutions that differ by 1e-8 rad (from a 1e-9 change
+    of q_reference) gave stage-1 ends 4e-7 apart, stage-2 ends 1–4 mm
+    apart, and once a stage-1 end 2.2 rad away (c_q with d_proj on lift).
+    From the rounded ξ_0 every solve sees the same numbers, so the attempt
+    is a function of the rounded candidate: a change of the input moves
+    it only if it moves a position of a candidate across a rounding
+    boundary (odds about Σ_i |Δξ_0,i| / xi_0_resolution). It does not make
+    the optimization less chaotic: two candidates a grid step apart may
+    still end far apart."""
+    g = ctx.options.xi_0_resolution
+    if g == 0:
+        return q
+    rounded = np.clip(np.round(q / g) * g, ctx.lower, ctx.upper)
+    rounded = ctx.problem.planning_scene.robot.FollowMimics(rounded)
+    p = ctx.kinematics.Points(rounded, rounded, ["ee"], jacobians=False)
+    if np.max(np.abs(p["ee"][0] - x_f)) > ctx.options.position_tolerance:
+        return q
+    return rounded
+
+
 def _Candidates(ctx: _Context):
     """ξ_0 candidates: supplied configurations (projected onto x_f if they
     are off by more than the tolerance), then IK solutions at x_f from the
@@ -653,6 +690,7 @@ def _Candidates(ctx: _Context):
                 log.info("supplied ξ_0 %d: %s", i, result.status)
                 continue
             q = result.q
+        q = _Canonical(ctx, q, x_f)
         found.append(q)
         yield f"supplied_{i}", q
     rng = np.random.default_rng(options.random_seed)
@@ -680,8 +718,9 @@ def _Candidates(ctx: _Context):
                 "IK candidate %d: more than %.2f from q_reference", i, limit
             )
             continue
-        found.append(result.q)
-        yield f"ik_{i}", result.q
+        q = _Canonical(ctx, result.q, x_f)
+        found.append(q)
+        yield f"ik_{i}", q
 
 
 def _GoalConfiguration(ctx: _Context, xi_0):

@@ -158,6 +158,39 @@ def test_deterministic(problems, results):
     assert again.objective == results["push"].objective
 
 
+def test_every_candidate_is_on_the_xi_0_grid(problems, results):
+    """ξ_0 is rounded to xi_0_resolution (see _Canonical), so that a
+    change of the input below it leaves every solve's data the same: the
+    winner's ξ_0 is a multiple of the grid in every position, and q_f
+    with its free positions moved within their grid cells (to 3e-6 rad
+    from the grid point) gives the same candidate."""
+    g = mut.AttemptOptions().xi_0_resolution
+    for task, dut in results.items():
+        np.testing.assert_allclose(
+            dut.xi_0, np.round(dut.xi_0 / g) * g, atol=1e-12, err_msg=task
+        )
+    problem = problems["push"]
+    ctx = mut._MakeContext(problem, mut.AttemptOptions())
+    q_f = problem.initial_configurations[0]
+    near = (np.round(q_f / g) + 0.03) * g  # 3e-6 off the grid point
+    off = ctx.free & (np.abs(q_f / g - np.round(q_f / g)) < 0.4)
+    moved = np.where(off, near, q_f)
+    a = mut._Canonical(ctx, q_f, problem.x_f)
+    b = mut._Canonical(ctx, moved, problem.x_f)
+    np.testing.assert_array_equal(a, b)
+    assert np.any(moved != q_f)
+
+
+def test_a_zero_xi_0_resolution_plans_from_the_candidates_as_found(problems):
+    problem = problems["push"]
+    options = mut.AttemptOptions(xi_0_resolution=0.0)
+    ctx = mut._MakeContext(problem, options)
+    q_f = problem.initial_configurations[0]
+    np.testing.assert_array_equal(mut._Canonical(ctx, q_f, problem.x_f), q_f)
+    with pytest.raises(ValueError, match="xi_0_resolution"):
+        mut.PlanAttempt(problem, mut.AttemptOptions(xi_0_resolution=-1e-4))
+
+
 @pytest.mark.parametrize("cost", mut.COSTS)
 @pytest.mark.parametrize("fixed_base_fk", [False, True])
 def test_similarity_gradient_matches_finite_differences(
