@@ -21,7 +21,7 @@ def MakeAttemptProblem(scenario: Scenario) -> AttemptProblem:
     q_f = MakeNominalTask(planning_scene, scenario).q_f
     return AttemptProblem(
         planning_scene=planning_scene,
-        x_f=np.asarray(scenario.x_f, dtype=float),
+        target=np.asarray(scenario.x_f, dtype=float),
         x_d=scenario.x_d,
         q_reference=q_f,
         base_free=scenario.base_free,

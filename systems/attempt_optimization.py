@@ -52,7 +52,6 @@ import logging
 import time
 
 import numpy as np
-from pydrake.autodiffutils import AutoDiffXd, ExtractGradient, ExtractValue
 from pydrake.math import RotationMatrix
 from pydrake.multibody.inverse_kinematics import (
     AngleBetweenVectorsConstraint,
@@ -71,16 +70,19 @@ from pydrake.solvers import (
 from incapability.models import InputError
 from incapability.systems.collision_pairs import FilterPairs, SelectPairs
 from incapability.systems.kinematics import IkProblem, SolveIk
-from incapability.systems.similarity import DISTANCES, Distance
+from incapability.systems.similarity import (
+    COSTS,
+    DISTANCES,
+    SIMILARITY_COSTS,
+    MakeDistance,
+    SimilarityCost,
+)
 
-COSTS = ("ee", "b", "q")
 SOLVERS = ("snopt", "ipopt")
 # The paper's body points B per cost (Sec. 4.1); a robot that lacks one of
 # them uses those it has (see BodyPointsFor).
 DEFAULT_BODY_POINTS = {
-    "ee": ("base", "elbow", "shoulder"),
-    "b": ("elbow", "shoulder"),
-    "q": (),
+    name: cost.default_body_points for name, cost in SIMILARITY_COSTS.items()
 }
 
 log = logging.getLogger(__name__)
@@ -165,8 +167,10 @@ class AttemptProblem:
 
     # The scene (see incapability.diagrams.scene.MakePlanningScene).
     planning_scene: object
-    # Failure point x_f, world frame, m.
-    x_f: np.ndarray
+    # Where the tool is held at every knot, world frame, m: the failure
+    # point x_f (MakeAttemptProblem), or the point a reaction presses
+    # beyond it toward x_d (PlanReaction); the paper's x_f in Eq. 1.
+    target: np.ndarray
     # Desired goal x_d, world frame, m.
     x_d: np.ndarray
     # Reference configuration: seeds IK and gives the torso and fingers.
@@ -322,10 +326,10 @@ def _CheckVector(value, name):
 
 def ValidateAttempt(problem: AttemptProblem, options: AttemptOptions):
     """Raises ValueError naming the first invalid input."""
-    _CheckVector(problem.x_f, "x_f")
+    _CheckVector(problem.target, "target")
     _CheckVector(problem.x_d, "x_d")
-    if np.linalg.norm(np.subtract(problem.x_d, problem.x_f)) < 1e-6:
-        raise InputError("x_d: must differ from x_f")
+    if np.linalg.norm(np.subtract(problem.x_d, problem.target)) < 1e-6:
+        raise InputError("x_d: must differ from target")
     plant = problem.planning_scene.plant
     configurations = [("q_reference", problem.q_reference)] + [
         (f"initial_configurations[{i}]", q)
@@ -425,47 +429,20 @@ class _Kinematics:
         return self._frames["ee"].CalcPoseInWorld(self._context).rotation()
 
 
-class _SimilarityCost:
-    """c(ξ_T) with its analytic gradient, for one ξ_0 and q_d."""
-
-    def __init__(self, kinematics, options, xi_0, q_d, x_f, x_d):
-        self._kin = kinematics
-        self._opt = options
-        self._xi_0 = xi_0
-        self._q_d = q_d
-        self.points = BodyPointsFor(kinematics, options)
-        self._p0 = {
-            b: p
-            for b, (p, _) in kinematics.Points(
-                xi_0, xi_0, self.points, jacobians=False
-            ).items()
-        }
-        if options.cost == "ee":
-            target = np.asarray(x_d) - np.asarray(x_f)
-            self.targets = {b: target for b in self.points}
-        elif options.cost == "b":
-            pd = kinematics.Points(q_d, xi_0, self.points, jacobians=False)
-            self.targets = {b: pd[b][0] - self._p0[b] for b in self.points}
-
-    def Eval(self, q):
-        """Returns (c, ∂c/∂q)."""
-        o = self._opt
-        if o.cost == "q":
-            return Distance(
-                o.distance, q - self._xi_0, self._q_d - self._xi_0, o.k
-            )
-        value, grad = 0.0, np.zeros_like(q)
-        for b, (p, J) in self._kin.Points(q, self._xi_0, self.points).items():
-            d, dd = Distance(o.distance, p - self._p0[b], self.targets[b], o.k)
-            value += d
-            grad += dd @ J
-        return value, grad
-
-    def __call__(self, x):
-        if x.dtype == object:
-            value, grad = self.Eval(ExtractValue(x).ravel())
-            return AutoDiffXd(value, grad @ ExtractGradient(x))
-        return self.Eval(np.asarray(x, dtype=float))[0]
+def SimilarityCostFor(
+    kinematics, options: AttemptOptions, xi_0, q_d, x_f, x_d
+) -> SimilarityCost:
+    """The similarity cost the options name (systems/similarity.py), for
+    one ξ_0 and q_d, on the body points of BodyPointsFor."""
+    return SIMILARITY_COSTS[options.cost](
+        kinematics=kinematics,
+        distance=MakeDistance(options.distance, options.k),
+        points=BodyPointsFor(kinematics, options),
+        xi_0=xi_0,
+        q_d=q_d,
+        x_f=x_f,
+        x_d=x_d,
+    )
 
 
 def BodyPointsFor(kinematics, options) -> tuple[str, ...]:
@@ -659,7 +636,7 @@ def _Candidates(ctx: _Context):
     are off by more than the tolerance), then IK solutions at x_f from the
     reference and from seeds drawn around it. Yields (source, ξ_0)."""
     problem, options = ctx.problem, ctx.options
-    x_f = np.asarray(problem.x_f, dtype=float)
+    x_f = np.asarray(problem.target, dtype=float)
     # The base stays where the reference has it (the robot is there now).
     arm_only = ctx.free.copy()
     arm_only[list(ctx.kinematics.base_indices)] = False
@@ -759,7 +736,7 @@ def _NullSpaceStep(ctx: _Context, xi_0, direction):
     return full
 
 
-def _Starts(ctx: _Context, cost: _SimilarityCost, xi_0, q_d):
+def _Starts(ctx: _Context, cost: SimilarityCost, xi_0, q_d):
     """Initial guesses of ξ_T for stage 1, [(name, ξ_T)] in a fixed order.
 
     ξ_T = ξ_0 is a stationary point of d_proj (its reward and gradient
@@ -775,15 +752,7 @@ def _Starts(ctx: _Context, cost: _SimilarityCost, xi_0, q_d):
     and, first, the caller's ``xi_T_guess`` (a re-plan's previous ξ_T).
     Starts that point the same way (cos > 0.999) are kept once."""
     o, free = ctx.options, ctx.free
-    directions = []
-    if o.cost == "q":
-        directions.append(("reward", q_d - xi_0))
-    else:
-        reward = np.zeros_like(xi_0)
-        points = ctx.kinematics.Points(xi_0, xi_0, cost.points)
-        for b, (_, Jb) in points.items():
-            reward += Jb.T @ cost.targets[b]
-        directions.append(("reward", reward))
+    directions = [("reward", cost.RewardDirection())]
     directions.append(("q_d", q_d - xi_0))
     rng = np.random.default_rng(o.random_seed)
     for i in range(o.stage1_random_starts):
@@ -850,7 +819,7 @@ def _AddKnotConstraints(ctx: _Context, prog, q, label, R_WT0=None):
     """Tool at x_f (within the tolerance) and collision-free, at knot q;
     with R_WT0, the tool's orientation within orientation_tolerance of it."""
     plant, o = ctx.plant, ctx.options
-    x_f = np.asarray(ctx.problem.x_f, dtype=float)
+    x_f = np.asarray(ctx.problem.target, dtype=float)
     tol = o.position_tolerance
     kind, value = _HandFreedom(ctx)
     if R_WT0 is not None and kind == "axis":
@@ -920,7 +889,7 @@ def _Verified(ctx: _Context, q, lower, upper, R_WT0=None) -> bool:
     the PositionConstraint's box), stays within
     bounds and keeps at least half the collision margin."""
     o = ctx.options
-    x_f = np.asarray(ctx.problem.x_f, dtype=float)
+    x_f = np.asarray(ctx.problem.target, dtype=float)
     p = ctx.kinematics.Points(q, q, ["ee"], jacobians=False)["ee"][0]
     kind, value = _HandFreedom(ctx)
     turned, limit = 0.0, np.inf
@@ -972,12 +941,21 @@ def _Accepted(ctx: _Context, result, knots, lower, upper, R_WT0=None):
     return None
 
 
-def _Failure(prog, result, elapsed, stage):
+@dc.dataclass(frozen=True)
+class _Failed:
+    """A stage that gave no result for a candidate, and why."""
+
+    # "<stage>: <solution result> (SNOPT info …): infeasible <names>".
+    status: str
+    # Wall time spent on the candidate, s.
+    time: float
+
+
+def _Failure(prog, result, elapsed, stage) -> _Failed:
     names = result.GetInfeasibleConstraintNames(prog)
     info = getattr(result.get_solver_details(), "info", None)
     code = "" if info is None else f" (SNOPT info {info})"
-    return dict(
-        success=False,
+    return _Failed(
         status=(
             f"{stage}: {result.get_solution_result().name}{code}: infeasible "
             f"{', '.join(names[:4]) or 'none'}"
@@ -1000,21 +978,19 @@ def _FinalKnotProgram(ctx: _Context, cost, xi_0, lower, upper):
     prog.AddQuadraticErrorCost(
         np.eye(len(xi_0)) / (o.lam * o.num_steps), xi_0, q
     ).evaluator().set_description("smoothness of a straight line")
-    prog.AddCost(cost, q).evaluator().set_description(
-        f"similarity c_{o.cost} with d_{o.distance}"
-    )
+    prog.AddCost(cost, q).evaluator().set_description(cost.description)
     _AddKnotConstraints(ctx, prog, q, "final knot", _ToolRotation(ctx, xi_0))
     return prog, q
 
 
-@dc.dataclass
+@dc.dataclass(frozen=True)
 class _Stage1:
     """A candidate after stage 1 (its final knot alone)."""
 
     source: str
     xi_0: np.ndarray
     q_d: np.ndarray
-    cost: _SimilarityCost
+    cost: SimilarityCost
     lower: np.ndarray
     upper: np.ndarray
     xi_T: np.ndarray
@@ -1042,8 +1018,8 @@ def _SolveStage1(ctx: _Context, source, xi_0, q_d):
     reach the same ξ_T (within ``_SAME``; with
     ``stage1_stop_on_agreement`` False, from every start). Returns the
     _Stage1 of the lowest objective among the ξ_T that at least two starts
-    reach, or of the lowest one if no two agree; or a failure dict (the
-    first start's reason). An optimum that a single start finds is one a
+    reach, or of the lowest one if no two agree; or _Failed (the first
+    start's reason). An optimum that a single start finds is one a
     rounding-sized change of that start can miss: the reward start of c_b
     with d_dot on push_sideways found a 1 % better ξ_T that a 1e-9 rad
     change of the start did not. Stopping at the first agreement solves
@@ -1051,8 +1027,8 @@ def _SolveStage1(ctx: _Context, source, xi_0, q_d):
     as robust (two starts reach it) but may be a worse optimum than a
     pair of later starts would reach."""
     o = ctx.options
-    cost = _SimilarityCost(
-        ctx.kinematics, o, xi_0, q_d, ctx.problem.x_f, ctx.problem.x_d
+    cost = SimilarityCostFor(
+        ctx.kinematics, o, xi_0, q_d, ctx.problem.target, ctx.problem.x_d
     )
     lower, upper = _Bounds(ctx, xi_0)
     R_WT0 = _ToolRotation(ctx, xi_0)
@@ -1081,11 +1057,8 @@ def _SolveStage1(ctx: _Context, source, xi_0, q_d):
         ):
             break
     if not ends:
-        failure = failure or dict(
-            success=False, status="final knot: no start", time=elapsed
-        )
-        failure["time"] = elapsed
-        return failure
+        status = "final knot: no start" if failure is None else failure.status
+        return _Failed(status=status, time=elapsed)
     agreed = [e for e in ends if sum(_Same(e[1], f[1]) for f in ends) >= 2]
     best = None
     for start, xi_T, objective in agreed or ends:
@@ -1093,7 +1066,16 @@ def _SolveStage1(ctx: _Context, source, xi_0, q_d):
             best = (start, xi_T, objective)
     start, xi_T, objective = best
     return _Stage1(
-        source, xi_0, q_d, cost, lower, upper, xi_T, objective, elapsed, start
+        source=source,
+        xi_0=xi_0,
+        q_d=q_d,
+        cost=cost,
+        lower=lower,
+        upper=upper,
+        xi_T=xi_T,
+        objective=objective,
+        time=elapsed,
+        start=start,
     )
 
 
@@ -1101,10 +1083,26 @@ def _SolveStage1(ctx: _Context, source, xi_0, q_d):
 _STAGE2_RESTARTS = 3
 
 
-def _SolveStage2(ctx: _Context, s1: _Stage1):
+@dc.dataclass(frozen=True)
+class _Stage2:
+    """A candidate's attempt after stage 2 (the whole trajectory)."""
+
+    # The solver's status ("SUCCESS" or "feasible (SNOPT info …)").
+    status: str
+    # Wall time of both stages, s.
+    time: float
+    # ξ_0 … ξ_T.
+    knots: np.ndarray
+    # The objective's terms (similarity, alpha, smoothness) and their sum.
+    terms: dict[str, float]
+    objective: float
+    solver: str
+
+
+def _SolveStage2(ctx: _Context, s1: _Stage1) -> "_Stage2 | _Failed":
     """Optimizes ξ_1 … ξ_T for a fixed ξ_0: first with ξ_T held at stage
     1's from the straight line ξ_0 → ξ_T, then with ξ_T free from that
-    path. Returns a dict."""
+    path."""
     o, plant = ctx.options, ctx.plant
     n, T = plant.num_positions(), o.num_steps
     xi_0, lower, upper = s1.xi_0, s1.lower, s1.upper
@@ -1119,7 +1117,7 @@ def _SolveStage2(ctx: _Context, s1: _Stage1):
         H, b, c, x, is_convex=True
     ).evaluator().set_description("smoothness (1/lambda) sum ||dxi||^2")
     prog.AddCost(s1.cost, Q[:, T - 1]).evaluator().set_description(
-        f"similarity c_{o.cost} with d_{o.distance}"
+        s1.cost.description
     )
     R_WT0 = _ToolRotation(ctx, xi_0)
     for t in range(T):
@@ -1159,8 +1157,7 @@ def _SolveStage2(ctx: _Context, s1: _Stage1):
     result, knots, status = accepted
     similarity = s1.cost.Eval(knots[-1])[0]
     smoothness = float(np.sum(np.diff(knots, axis=0) ** 2)) / o.lam
-    return dict(
-        success=True,
+    return _Stage2(
         status=status,
         time=elapsed,
         knots=knots,
@@ -1192,8 +1189,8 @@ def PlanAttempt(
             reasons.append(f"{source}: x_d unreachable ({goal.status})")
             continue
         solved = _SolveStage1(ctx, source, xi_0, goal.q)
-        if isinstance(solved, dict):
-            reasons.append(f"{source}: {solved['status']}")
+        if isinstance(solved, _Failed):
+            reasons.append(f"{source}: {solved.status}")
             continue
         stage1.append(solved)
     # Refine in the order of the stage-1 bound (stable: candidates keep
@@ -1207,22 +1204,22 @@ def PlanAttempt(
         if (
             best is not None
             and not options.refine_all_candidates
-            and s1.objective >= best["objective"] + _TIE
+            and s1.objective >= best.objective + _TIE
         ):
             break
         refined += 1
         solved = _SolveStage2(ctx, s1)
-        if not solved["success"]:
-            reasons.append(f"{s1.source}: {solved['status']}")
+        if isinstance(solved, _Failed):
+            reasons.append(f"{s1.source}: {solved.status}")
             continue
         succeeded += 1
-        if best is None or solved["objective"] < best["objective"] - _TIE:
+        if best is None or solved.objective < best.objective - _TIE:
             best, best_s1 = solved, s1
     elapsed = time.perf_counter() - start
     if best is None:
         why = (
             "x_f unreachable: no collision-free configuration puts the tool "
-            f"frame at {list(np.round(problem.x_f, 4))}"
+            f"frame at {list(np.round(problem.target, 4))}"
             if tried == 0
             else "no candidate solved: " + "; ".join(reasons)
         )
@@ -1236,12 +1233,12 @@ def PlanAttempt(
             seeds_stage1=len(stage1),
             seeds_refined=refined,
         )
-    knots = best["knots"]
+    knots = best.knots
     points = ctx.kinematics
     names = points.names
     p0 = points.Points(knots[0], knots[0], names, jacobians=False)
     pT = points.Points(knots[-1], knots[-1], names, jacobians=False)
-    x_f = np.asarray(problem.x_f, dtype=float)
+    x_f = np.asarray(problem.target, dtype=float)
     displacements = {b: pT[b][0] - p0[b][0] for b in names}
     largest, weakness = _Weakness(ctx, displacements, knots[0])
     return AttemptResult(
@@ -1254,16 +1251,16 @@ def PlanAttempt(
         knots=knots,
         xi_0=knots[0],
         q_d=best_s1.q_d,
-        objective=best["objective"],
-        terms=best["terms"],
+        objective=best.objective,
+        terms=best.terms,
         displacements=displacements,
         max_ee_drift=max(_ToolDrift(ctx, q, x_f) for q in knots),
         xi_0_source=best_s1.source,
         stage1_start=best_s1.start,
-        solver=best["solver"],
-        solver_status=best["status"],
+        solver=best.solver,
+        solver_status=best.status,
         solve_time_s=elapsed,
-        single_solve_time_s=best["time"],
+        single_solve_time_s=best.time,
         seeds_tried=tried,
         seeds_succeeded=succeeded,
     )
@@ -1301,12 +1298,12 @@ def SimilarityTargets(
     if not result.success or options.cost == "q":
         return {}
     ctx = _MakeContext(problem, options)
-    cost = _SimilarityCost(
+    cost = SimilarityCostFor(
         ctx.kinematics,
         options,
         result.xi_0,
         result.q_d,
-        problem.x_f,
+        problem.target,
         problem.x_d,
     )
     return dict(cost.targets)

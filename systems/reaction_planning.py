@@ -31,9 +31,10 @@ log = logging.getLogger(__name__)
 MAX_CANDIDATE_DISTANCE = 1.5
 
 
-@dc.dataclass
+@dc.dataclass(frozen=True)
 class AttemptPlan:
-    """One (re)plan of the reaction."""
+    """One (re)plan of the reaction (frozen: a change is a new plan, made
+    with dataclasses.replace)."""
 
     # 0 for "no plan yet", then 1, 2, … in the order planned.
     plan_id: int = 0
@@ -57,9 +58,9 @@ class AttemptPlan:
     xi_0_source: str = ""
 
     def __deepcopy__(self, memo):
-        # Immutable by convention: updates build new values (dc.replace,
-        # copy.copy), so the copies Drake makes of abstract state need not
-        # copy this one (deep copies were a quarter of a run's wall time).
+        # Frozen (its arrays are never written either), so the copies
+        # Drake makes of abstract state need not copy it (deep copies were
+        # a quarter of a run's wall time).
         return self
 
 
@@ -122,7 +123,7 @@ def PlanReaction(
         options = dc.replace(options, num_seeds=0)
     problem = AttemptProblem(
         planning_scene=planning_scene,
-        x_f=target,
+        target=target,
         x_d=x_d + press_distance * direction,
         q_reference=np.asarray(q_measured, dtype=float),
         base_free=base_free,
@@ -140,7 +141,9 @@ def PlanReaction(
     except Exception as e:  # A bug or a solver crash must not stop the robot.
         log.exception("planning raised")
         result = None
-        plan.status = f"planner raised {type(e).__name__}: {e}"
+        plan = dc.replace(
+            plan, status=f"planner raised {type(e).__name__}: {e}"
+        )
     if result is not None and result.success:
         transition = np.zeros((0, len(q_measured)))
         if result.xi_0_source != "supplied_0":
@@ -152,21 +155,28 @@ def PlanReaction(
                 0.5 * options.min_distance,
             )
         if transition is None:
-            plan.status = "no transition keeps the tool at x_f"
+            plan = dc.replace(
+                plan, status="no transition keeps the tool at x_f"
+            )
         else:
-            plan.success = True
-            # "success" or "weak" (the attempt hardly moves the body).
-            plan.status = result.status
-            plan.transition = transition
-            plan.knots = result.knots
-            plan.xi_0_source = result.xi_0_source
+            plan = dc.replace(
+                plan,
+                success=True,
+                # "success" or "weak" (the attempt hardly moves the body).
+                status=result.status,
+                transition=transition,
+                knots=result.knots,
+                xi_0_source=result.xi_0_source,
+            )
     elif result is not None:
-        plan.status = result.status
-    plan.fallback = not plan.success
-    if plan.fallback:
+        plan = dc.replace(plan, status=result.status)
+    if not plan.success:
         log.warning(
             "attempt planning failed (%s); falling back to repeated failure",
             plan.status,
         )
-    plan.planning_time_s = time.perf_counter() - start
-    return plan
+    return dc.replace(
+        plan,
+        fallback=not plan.success,
+        planning_time_s=time.perf_counter() - start,
+    )

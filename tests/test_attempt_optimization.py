@@ -68,7 +68,7 @@ def test_attempt_keeps_the_end_effector_at_x_f(robot, task, robot_results):
     plant = problem.planning_scene.plant
     assert dut.knots.shape == (11, plant.num_positions())
     drift = np.linalg.norm(
-        _ToolPositions(problem, dut.knots) - problem.x_f, axis=1
+        _ToolPositions(problem, dut.knots) - problem.target, axis=1
     )
     assert np.max(drift) <= 1e-3
     s = np.linspace(0, 1, 12)[1:-1]
@@ -78,7 +78,7 @@ def test_attempt_keeps_the_end_effector_at_x_f(robot, task, robot_results):
         for a in s
     ]
     drift = np.linalg.norm(
-        _ToolPositions(problem, between) - problem.x_f, axis=1
+        _ToolPositions(problem, between) - problem.target, axis=1
     )
     assert np.max(drift) <= 5e-3
     assert np.all(dut.knots >= plant.GetPositionLowerLimits() - 1e-9)
@@ -115,7 +115,7 @@ _WEAK = {
 )
 def test_body_points_mimic_the_end_effector(robot, task, robot_results):
     problem, dut = robot_results[robot, task]
-    direction = problem.x_d - problem.x_f
+    direction = problem.x_d - problem.target
     direction /= np.linalg.norm(direction)
     moves = [dut.displacements[b] for b in ("base", "shoulder", "elbow")]
     mean = np.mean(moves, axis=0)
@@ -175,8 +175,8 @@ def test_every_candidate_is_on_the_xi_0_grid(problems, results):
     near = (np.round(q_f / g) + 0.03) * g  # 3e-6 off the grid point
     off = ctx.free & (np.abs(q_f / g - np.round(q_f / g)) < 0.4)
     moved = np.where(off, near, q_f)
-    a = mut._Canonical(ctx, q_f, problem.x_f)
-    b = mut._Canonical(ctx, moved, problem.x_f)
+    a = mut._Canonical(ctx, q_f, problem.target)
+    b = mut._Canonical(ctx, moved, problem.target)
     np.testing.assert_array_equal(a, b)
     assert np.any(moved != q_f)
 
@@ -186,7 +186,7 @@ def test_a_zero_xi_0_resolution_plans_from_the_candidates_as_found(problems):
     options = mut.AttemptOptions(xi_0_resolution=0.0)
     ctx = mut._MakeContext(problem, options)
     q_f = problem.initial_configurations[0]
-    np.testing.assert_array_equal(mut._Canonical(ctx, q_f, problem.x_f), q_f)
+    np.testing.assert_array_equal(mut._Canonical(ctx, q_f, problem.target), q_f)
     with pytest.raises(ValueError, match="xi_0_resolution"):
         mut.PlanAttempt(problem, mut.AttemptOptions(xi_0_resolution=-1e-4))
 
@@ -200,8 +200,8 @@ def test_similarity_gradient_matches_finite_differences(
     options = mut.AttemptOptions(cost=cost, fixed_base_fk=fixed_base_fk)
     ctx = mut._MakeContext(problem, options)
     xi_0, q_d = result.xi_0, result.q_d
-    dut = mut._SimilarityCost(
-        ctx.kinematics, options, xi_0, q_d, problem.x_f, problem.x_d
+    dut = mut.SimilarityCostFor(
+        ctx.kinematics, options, xi_0, q_d, problem.target, problem.x_d
     )
     q = result.knots[5]
     _, grad = dut.Eval(q)
@@ -218,6 +218,40 @@ def test_similarity_gradient_matches_finite_differences(
         np.testing.assert_array_equal(grad[:3], 0)
     if cost == "ee":
         assert np.any(grad[:2] != 0)
+
+
+@pytest.mark.parametrize("cost", mut.COSTS)
+def test_each_cost_is_the_papers_formula(cost, problems, results):
+    """c_q, c_b and c_ee (Eqs. 3–5) computed by hand from the body points
+    at ξ_0, q_d and a knot; and, with d_dot, the first stage-1 start
+    (RewardDirection) is −∇c at ξ_0, the way the reward grows first."""
+    problem, result = problems["push"], results["push"]
+    options = mut.AttemptOptions(cost=cost, distance="dot")
+    ctx = mut._MakeContext(problem, options)
+    xi_0, q_d, q = result.xi_0, result.q_d, result.knots[5]
+    dut = mut.SimilarityCostFor(
+        ctx.kinematics, options, xi_0, q_d, problem.target, problem.x_d
+    )
+    assert dut.name == cost
+    points = mut.BodyPointsFor(ctx.kinematics, options)
+
+    def P(x):
+        return {
+            b: p for b, (p, _) in ctx.kinematics.Points(x, x, points).items()
+        }
+
+    p0, pd, pq = P(xi_0), P(q_d), P(q)
+    if cost == "q":
+        expected = -(q - xi_0) @ (q_d - xi_0)
+    elif cost == "b":
+        expected = sum(-(pq[b] - p0[b]) @ (pd[b] - p0[b]) for b in points)
+    else:
+        u = problem.x_d - problem.target
+        expected = sum(-(pq[b] - p0[b]) @ u for b in points)
+    assert dut.Eval(q)[0] == pytest.approx(expected, rel=1e-12, abs=1e-12)
+    np.testing.assert_allclose(
+        dut.RewardDirection(), -dut.Eval(xi_0)[1], atol=1e-12
+    )
 
 
 def test_fixed_base_fk_option_runs(problems):
@@ -237,10 +271,12 @@ def test_ipopt_also_solves(problems):
 
 def test_invalid_input_is_named(problems):
     problem = problems["lift"]
-    with pytest.raises(ValueError, match="x_f"):
-        mut.PlanAttempt(dc.replace(problem, x_f=np.array([0.6, np.nan, 0.7])))
+    with pytest.raises(ValueError, match="target"):
+        mut.PlanAttempt(
+            dc.replace(problem, target=np.array([0.6, np.nan, 0.7]))
+        )
     with pytest.raises(ValueError, match="x_d: must differ"):
-        mut.PlanAttempt(dc.replace(problem, x_d=problem.x_f.copy()))
+        mut.PlanAttempt(dc.replace(problem, x_d=problem.target.copy()))
     with pytest.raises(ValueError, match="ee, b, q"):
         mut.PlanAttempt(problem, mut.AttemptOptions(cost="legibility"))
     with pytest.raises(ValueError, match="proj, dot, l2"):
@@ -252,7 +288,7 @@ def test_invalid_input_is_named(problems):
 def test_unreachable_x_f_is_a_failed_status(problems):
     problem = dc.replace(
         problems["lift"],
-        x_f=np.array([2.5, 0.0, 0.8]),
+        target=np.array([2.5, 0.0, 0.8]),
         x_d=np.array([2.5, 0.0, 1.0]),
         initial_configurations=[],
     )
@@ -380,12 +416,12 @@ def test_the_last_step_still_gains_similarity(robot, task, robot_results):
     step empty and its gain 0."""
     problem, dut = robot_results[robot, task]
     ctx = mut._MakeContext(problem, mut.AttemptOptions())
-    cost = mut._SimilarityCost(
+    cost = mut.SimilarityCostFor(
         ctx.kinematics,
         mut.AttemptOptions(),
         dut.xi_0,
         dut.q_d,
-        problem.x_f,
+        problem.target,
         problem.x_d,
     )
     c = [cost.Eval(q)[0] for q in dut.knots]

@@ -213,7 +213,7 @@ def test_fixed_base_rows_by_an_independent_forward_kinematics(
     for b in points:
         moved = (pT if b == "base" else held_T)[b] - p0[b]
         if cost == "ee":
-            target = problem.x_d - problem.x_f
+            target = problem.x_d - problem.target
         else:
             target = (full_d if b == "base" else held_d)[b] - p0[b]
         similarity += Distance(distance, moved, target)[0]

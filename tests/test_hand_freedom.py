@@ -39,7 +39,7 @@ def test_the_built_in_tasks_state_none():
 
 
 def _MeanCos(problem, result):
-    d = problem.x_d - problem.x_f
+    d = problem.x_d - problem.target
     m = np.mean(
         [result.displacements[b] for b in ("base", "shoulder", "elbow")], 0
     )
@@ -128,7 +128,7 @@ def test_the_reaction_plans_with_the_scenario_hand_freedom():
     context = planner.CreateDefaultContext()
     planner.get_stuck_input_port().FixValue(context, [1.0])
     planner.get_replan_request_input_port().FixValue(context, [0.0])
-    planner.get_x_f_input_port().FixValue(context, problem.x_f)
+    planner.get_x_f_input_port().FixValue(context, problem.target)
     q_f = problem.q_reference
     planner.get_robot_state_input_port().FixValue(context, np.r_[q_f, 0 * q_f])
     Simulator(planner, context).AdvanceTo(0.001)
@@ -137,10 +137,12 @@ def test_the_reaction_plans_with_the_scenario_hand_freedom():
 
     # `plan`'s problem, pressed as the reaction presses (PlanReaction).
     press = ReactionOptions().press_distance
-    d = (problem.x_d - problem.x_f) / np.linalg.norm(problem.x_d - problem.x_f)
+    d = (problem.x_d - problem.target) / np.linalg.norm(
+        problem.x_d - problem.target
+    )
     pressed = dc.replace(
         problem,
-        x_f=problem.x_f + press * d,
+        target=problem.target + press * d,
         x_d=problem.x_d + press * d,
         max_candidate_distance=MAX_CANDIDATE_DISTANCE,
     )

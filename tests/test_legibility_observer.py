@@ -86,7 +86,7 @@ def seen():
         nominal = MakeNominalTask(problem.planning_scene, scenario)
         s = np.linspace(0, 1, 11)[:, None]
         baseline = (1 - s) * nominal.q_pre + s * nominal.q_f
-        reach = float(np.linalg.norm(problem.x_d - problem.x_f))
+        reach = float(np.linalg.norm(problem.x_d - problem.target))
         out[task] = (
             mut.SeenPath(robot.PointPaths(attempt.knots)),
             mut.SeenPath(robot.PointPaths(baseline)),
@@ -125,11 +125,11 @@ def test_the_report_reads_a_log_as_the_planned_path():
             times=np.arange(len(knots), dtype=float),
             positions=knots,
             phases=[(phase, 0.0, len(knots) - 1.0)],
-            x_f=problem.x_f,
+            x_f=problem.target,
             x_d=problem.x_d,
         )
 
-    reach = float(np.linalg.norm(problem.x_d - problem.x_f))
+    reach = float(np.linalg.norm(problem.x_d - problem.target))
     expected = mut.Legibility(
         mut.SeenPath(robot.PointPaths(knots)), CANDIDATES["push"], reach=reach
     ).probabilities[0]

@@ -27,7 +27,7 @@ def test_the_json_is_the_result():
     assert plan["task"] == "lift" and plan["success"] == result.success
     np.testing.assert_array_equal(plan["knots"], result.knots)
     assert len(plan["knots"]) == options.num_steps + 1
-    np.testing.assert_array_equal(plan["x_f"], problem.x_f)
+    np.testing.assert_array_equal(plan["x_f"], problem.target)
     assert plan["lambda"] == options.lam and plan["cost"] == options.cost
     for name, d in result.displacements.items():
         np.testing.assert_array_equal(plan["displacements"][name], d)

@@ -124,3 +124,34 @@ def test_proj_gradient_is_finite_where_cos_is_zero(k, v1, v2):
     _, grad = mut.Distance("proj", v1, v2, k)
     expected = -np.asarray(v2) if k == 1.0 else np.zeros(3)
     np.testing.assert_allclose(grad, expected, atol=1e-12)
+
+
+def test_each_distance_is_a_class_named_by_its_option():
+    """The option strings stay what users type (AttemptOptions.distance);
+    each selects one metric class, whose value is the paper's."""
+    assert mut.DISTANCES == ("proj", "dot", "l2")
+    v1, v2 = np.array([1.0, 1.0, 0.0]), np.array([2.0, 0.0, 0.0])
+    by_hand = {"proj": -1.0, "dot": -2.0, "l2": 2.0}  # k = 3, as above.
+    for name in mut.DISTANCES:
+        dut = mut.MakeDistance(name, 3.0)
+        assert isinstance(dut, mut.DISTANCE_METRICS[name])
+        assert dut.name == name
+        assert dut(v1, v2)[0] == pytest.approx(by_hand[name])
+    assert mut.MakeDistance("proj", 9.0).k == 9.0
+    with pytest.raises(ValueError, match="unknown distance 'cos'"):
+        mut.MakeDistance("cos")
+
+
+def test_each_cost_is_a_class_named_by_its_option():
+    assert mut.COSTS == ("ee", "b", "q")
+    for name, cls in mut.SIMILARITY_COSTS.items():
+        assert cls.name == name
+        assert issubclass(cls, mut.SimilarityCost)
+    # The paper's body points (Sec. 4.1).
+    assert mut.EndEffectorCost.default_body_points == (
+        "base",
+        "elbow",
+        "shoulder",
+    )
+    assert mut.BodyPointCost.default_body_points == ("elbow", "shoulder")
+    assert mut.ConfigurationCost.default_body_points == ()

@@ -66,7 +66,7 @@ def Run(args) -> int:
                 problem.planning_scene.robot,
                 results,
                 task,
-                problem.x_f,
+                problem.target,
                 problem.x_d,
                 COSTS,
                 DISTANCES,

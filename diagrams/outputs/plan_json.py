@@ -29,7 +29,7 @@ def AttemptToJson(
         if result.xi_0 is None
         else [float(v) for v in result.xi_0],
         "q_d": None if result.q_d is None else [float(v) for v in result.q_d],
-        "x_f": [float(v) for v in problem.x_f],
+        "x_f": [float(v) for v in problem.target],
         "x_d": [float(v) for v in problem.x_d],
         "base_free": problem.base_free,
         "cost": options.cost,

@@ -78,7 +78,7 @@ def MeasureAttempt(
     options: AttemptOptions,
     result: AttemptResult,
 ) -> ComparisonRow:
-    direction = np.asarray(problem.x_d) - np.asarray(problem.x_f)
+    direction = np.asarray(problem.x_d) - np.asarray(problem.target)
     if result.success:
         motion = {b: result.displacements[b] for b in BODY_POINTS}
         mean = np.mean(list(motion.values()), axis=0)
@@ -443,7 +443,9 @@ def Contrasts(rows, results, problems) -> list[Contrast]:
         claim = "d_l2 barely moves"
         if proj and l2 and proj.success and l2.success:
             ok = _Largest(l2) < BARELY
-            target = np.linalg.norm(problems["push"].x_d - problems["push"].x_f)
+            target = np.linalg.norm(
+                problems["push"].x_d - problems["push"].target
+            )
             reason = (
                 ""
                 if ok
@@ -470,7 +472,7 @@ def Contrasts(rows, results, problems) -> list[Contrast]:
         ee, b = Row("push", "ee", "proj"), Row("push", "b", "proj")
         claim = "c_b swings sideways"
         if ee and b and ee.success and b.success:
-            d = problems["push"].x_d - problems["push"].x_f
+            d = problems["push"].x_d - problems["push"].target
             across = {"b": _Across(b, d), "ee": _Across(ee, d)}
             ok = across["b"] >= SIDEWAYS and across["b"] >= 2 * across["ee"]
             reason = ""

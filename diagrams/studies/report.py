@@ -218,7 +218,7 @@ def _CostSection(out, quick, tasks, problems, step) -> list[str]:
             p.planning_scene.robot,
             results,
             task,
-            p.x_f,
+            p.target,
             p.x_d,
             COSTS,
             DISTANCES,
@@ -228,7 +228,7 @@ def _CostSection(out, quick, tasks, problems, step) -> list[str]:
     ee_rows = []
     for task in tasks:
         r = PlanAttempt(problems[task], SECTION_4)
-        d = problems[task].x_d - problems[task].x_f
+        d = problems[task].x_d - problems[task].target
         mean = np.mean(
             [r.displacements[b] for b in ("base", "shoulder", "elbow")], 0
         )

@@ -236,7 +236,7 @@ def test_plan_attempt_succeeds_or_says_why(arm, direction, length):
         d = np.array([0.0, 0.0, 1.0])
     x_d = x_f + length * d / np.linalg.norm(d)
     problem = AttemptProblem(
-        planning_scene=scene, x_f=x_f, x_d=x_d, q_reference=q,
+        planning_scene=scene, target=x_f, x_d=x_d, q_reference=q,
         initial_configurations=[q],
     )  # fmt: skip
     start = time.perf_counter()
