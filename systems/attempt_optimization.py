@@ -619,7 +619,14 @@ def _Canonical(ctx: _Context, q, x_f):
     it only if it moves a position of a candidate across a rounding
     boundary (odds about Σ_i |Δξ_0,i| / xi_0_resolution). It does not make
     the optimization less chaotic: two candidates a grid step apart may
-    still end far apart."""
+    still end far apart. Measured on the two Section 4 rows that moved
+    before (q_reference moved, benchmarks/attempt_starts.py --scale, seeds
+    1–5): nothing moves by more than 0.13 mm for changes of 1e-9 to 1e-6;
+    at 1e-5, c_q with d_dot on push_sideways lands on its other local
+    optimum (27.5 mm away, objective 0.2414 against 0.2382) for 3 seeds,
+    and at 1e-4 c_q with d_proj on lift on its other one (452 mm, 0.161
+    against −0.675) for 2: IK moves a candidate more than its input (6.5e-6
+    rad for a 1e-9 change), and the basins are that close."""
     g = ctx.options.xi_0_resolution
     if g == 0:
         return q

@@ -30,7 +30,8 @@ from incapability.systems.similarity import DISTANCES
 # rounded (seeds 1–5): c_q with d_proj on lift (SNOPT info 41 on a flat
 # optimum, 0.8–4.4 mm, and 454 mm for seed 5 where a stage-1 start fell
 # into another basin) and c_q with d_dot on push_sideways (0.2–1.06 mm;
-# once 28 mm between two local optima). Planned for several seeds.
+# once 28 mm between two local optima). Planned for several seeds. Both
+# still move for larger changes (1e-5 and 1e-4: see _Canonical).
 ONCE_UNSTABLE = (
     ("pr2_like", "lift", "q", "proj"),
     ("pr2_like", "push_sideways", "q", "dot"),
