@@ -34,7 +34,7 @@ import logging
 
 import numpy as np
 from pydrake.multibody.plant import MultibodyPlant
-from pydrake.systems.controllers import InverseDynamics, PidController
+from pydrake.systems.controllers import InverseDynamics
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import Adder, MatrixGain, Saturation
 
@@ -189,7 +189,19 @@ def MakeRobotController(
         )
 
     builder = DiagramBuilder()
-    pid = builder.AddNamedSystem("pd", PidController(K, np.zeros(n), D))
+    # The PD, K (q_d − q) + D (v_d − v), from stateless primitives: Drake's
+    # PidController keeps an integral state even with zero gain, and that
+    # one continuous state made the simulator integrate between the
+    # plant's steps (three evaluations of the desired state per step).
+    minus_estimated = builder.AddNamedSystem(
+        "minus_estimated_state", MatrixGain(-np.eye(2 * n))
+    )
+    error = builder.AddNamedSystem("state_error", Adder(2, 2 * n))
+    builder.Connect(minus_estimated.get_output_port(), error.get_input_port(1))
+    pd = builder.AddNamedSystem(
+        "pd", MatrixGain(np.hstack([np.diag(K), np.diag(D)]))
+    )
+    builder.Connect(error.get_output_port(), pd.get_input_port())
     feedforward = builder.AddNamedSystem(
         "inverse_dynamics",
         InverseDynamics(
@@ -226,7 +238,7 @@ def MakeRobotController(
     base_saturation = builder.AddNamedSystem(
         "base_saturation", Saturation(-limit, limit)
     )
-    builder.Connect(pid.get_output_port_control(), total.get_input_port(0))
+    builder.Connect(pd.get_output_port(), total.get_input_port(0))
     builder.Connect(
         feedforward.get_output_port_generalized_force(),
         total.get_input_port(1),
@@ -240,7 +252,7 @@ def MakeRobotController(
     builder.Connect(to_actuation.get_output_port(), saturation.get_input_port())
     builder.Connect(total.get_output_port(), to_base.get_input_port())
     builder.Connect(to_base.get_output_port(), base_saturation.get_input_port())
-    builder.ExportInput(pid.get_input_port_estimated_state(), "estimated_state")
+    builder.ExportInput(minus_estimated.get_input_port(), "estimated_state")
     builder.ConnectInput(
         "estimated_state", feedforward.get_input_port_estimated_state()
     )
@@ -251,7 +263,7 @@ def MakeRobotController(
         feedforward.get_input_port_desired_acceleration(),
         "desired_acceleration",
     )
-    builder.ExportInput(pid.get_input_port_desired_state(), "desired_state")
+    builder.ExportInput(error.get_input_port(0), "desired_state")
     to_actuators = builder.AddNamedSystem(
         "to_actuator_desired_state",
         MatrixGain(ActuatorStateSelector(robot_model)),
