@@ -5,7 +5,7 @@ import time
 
 import numpy as np
 from pydrake.common.value import Value
-from pydrake.systems.framework import LeafSystem
+from pydrake.systems.framework import EventStatus, LeafSystem
 
 from incapability.systems.attempt_optimization import AttemptOptions
 from incapability.systems.reaction_planning import AttemptPlan, PlanReaction
@@ -129,7 +129,9 @@ class ExpressiveAttemptPlanner(LeafSystem):
             and request > last.repetition
         )
         if not (first or replan):
-            return
+            # Nothing to plan: leaving the state unwritten keeps ``plan``
+            # cached.
+            return EventStatus.DidNothing()
         n = self._scene.plant.num_positions()
         q = self._robot_state_port.Eval(context)[:n]
         x_f = self._x_f_port.Eval(context)
@@ -166,6 +168,7 @@ class ExpressiveAttemptPlanner(LeafSystem):
         state.get_mutable_abstract_state(self._plans_index).set_value(
             plans + [plan]
         )
+        return EventStatus.Succeeded()
 
     def _CalcPlan(self, context, output):
         output.set_value(self.plans(context)[-1])

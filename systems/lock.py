@@ -25,7 +25,7 @@ import dataclasses as dc
 import math
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import BasicVector, EventStatus, LeafSystem
 
 from incapability.models import InputError
 
@@ -201,12 +201,15 @@ class Lock(LeafSystem):
             self._release_port.HasValue(context)
             and self._release_port.Eval(context)[0] > 0.5
         )
-        if engaged > 0.5 and (asked or not self.Engaged(context)):
-            released_at = self.ReleaseTime(context) or context.get_time()
-            engaged = 0.0
+        if not (engaged > 0.5 and (asked or not self.Engaged(context))):
+            # Unchanged: leaving the state unwritten keeps its dependents
+            # cached.
+            return EventStatus.DidNothing()
+        released_at = self.ReleaseTime(context) or context.get_time()
         discrete_state.get_mutable_vector(self._state_index).SetFromVector(
-            [engaged, released_at]
+            [0.0, released_at]
         )
+        return EventStatus.Succeeded()
 
     def _CalcActuation(self, context, output: BasicVector):
         if not self.Engaged(context):

@@ -2,7 +2,12 @@
 
 import numpy as np
 from pydrake.common.value import Value
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import (
+    BasicVector,
+    EventStatus,
+    LeafSystem,
+    ValueProducer,
+)
 from pydrake.trajectories import PiecewisePolynomial
 
 from incapability.systems.reaction_planning import AttemptPlan
@@ -77,17 +82,28 @@ class TaskSequencer(LeafSystem):
             period_sec=period, offset_sec=0.0, update=self._Update
         )
         state = {self.abstract_state_ticket(self._state_index)}
+        # [q; v; v̇] of the trajectory at the context's time, evaluated once
+        # per time and state for both outputs below.
+        self._desired_cache = self.DeclareCacheEntry(
+            description="desired",
+            value_producer=ValueProducer(
+                allocate=lambda: Value[object](np.zeros(3 * n)),
+                calc=self._CalcDesired,
+            ),
+            prerequisites_of_calc=state | {self.time_ticket()},
+        )
+        desired = {self._desired_cache.ticket()}
         self._desired_state_port = self.DeclareVectorOutputPort(
             name="desired_state",
             size=2 * n,
             calc=self._CalcDesiredState,
-            prerequisites_of_calc=state | {self.time_ticket()},
+            prerequisites_of_calc=desired,
         )
         self._desired_acceleration_port = self.DeclareVectorOutputPort(
             name="desired_acceleration",
             size=n,
             calc=self._CalcDesiredAcceleration,
-            prerequisites_of_calc=state | {self.time_ticket()},
+            prerequisites_of_calc=desired,
         )
         self._replan_request_port = self.DeclareVectorOutputPort(
             name="replan_request",
@@ -130,22 +146,28 @@ class TaskSequencer(LeafSystem):
     def sequencer_state(self, context) -> SequencerState:
         return context.get_abstract_state(self._state_index).get_value()
 
-    def _CalcDesiredState(self, context, output: BasicVector):
+    def _CalcDesired(self, context, abstract_value):
+        """[q; v; v̇] of the current trajectory at the context's time: q
+        clamped to the trajectory's span, v zero after its end, v̇ zero
+        outside it."""
         traj = self.sequencer_state(context).trajectory
-        t = min(max(context.get_time(), traj.start_time()), traj.end_time())
-        q = traj.value(t).ravel()
-        v = traj.EvalDerivative(t, 1).ravel()
-        if context.get_time() >= traj.end_time():
-            v = np.zeros_like(v)
-        output.SetFromVector(np.concatenate([q, v]))
+        time = context.get_time()
+        t = min(max(time, traj.start_time()), traj.end_time())
+        desired = np.zeros(3 * self._n)
+        desired[: self._n] = traj.value(t).ravel()
+        if time < traj.end_time():
+            desired[self._n : 2 * self._n] = traj.EvalDerivative(t, 1).ravel()
+            if time >= traj.start_time():
+                desired[2 * self._n :] = traj.EvalDerivative(t, 2).ravel()
+        abstract_value.set_value(desired)
+
+    def _CalcDesiredState(self, context, output: BasicVector):
+        desired = self._desired_cache.Eval(context)
+        output.SetFromVector(desired[: 2 * self._n])
 
     def _CalcDesiredAcceleration(self, context, output: BasicVector):
-        traj = self.sequencer_state(context).trajectory
-        t = context.get_time()
-        if t < traj.start_time() or t >= traj.end_time():
-            output.SetFromVector(np.zeros(self._n))
-        else:
-            output.SetFromVector(traj.EvalDerivative(t, 2).ravel())
+        desired = self._desired_cache.Eval(context)
+        output.SetFromVector(desired[2 * self._n :])
 
     def _CalcReplanRequest(self, context, output: BasicVector):
         output.SetAtIndex(0, self.sequencer_state(context).replan_request)
@@ -160,8 +182,11 @@ class TaskSequencer(LeafSystem):
             plan=self._plan_port.Eval(context),
             q=self._robot_state_port.Eval(context)[: self._n],
         )
-        state.get_mutable_abstract_state(self._state_index).set_value(
-            NextSequencerState(
-                self.sequencer_state(context), inputs, self._sequencing
-            )
-        )
+        current = self.sequencer_state(context)
+        following = NextSequencerState(current, inputs, self._sequencing)
+        if following is current:
+            # Nothing changed: leaving the state unwritten keeps the
+            # outputs that depend on it cached.
+            return EventStatus.DidNothing()
+        state.get_mutable_abstract_state(self._state_index).set_value(following)
+        return EventStatus.Succeeded()
