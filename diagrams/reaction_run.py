@@ -180,17 +180,30 @@ class ReactionRun:
         return float(np.linalg.norm(self.ee_positions[-1] - self.x_d))
 
 
-def ReactionDone(diagram: ReactionDiagram, context) -> bool:
-    """Whether the run can end: the sequencer holds (or has resumed and
-    finished the task) and ``settle_time`` has passed since."""
+# How often (simulated time, s) SimulateReaction looks at the sequencer
+# while the run's end is not yet in sight.
+CHECK_PERIOD = 0.1
+
+
+def ReactionDoneTime(diagram: ReactionDiagram, context) -> float | None:
+    """When the run can end if the sequencer stays in its current phase:
+    ``settle_time`` after the hold began (or the resumed task's end); None
+    while it neither holds nor has resumed."""
     sequencer = diagram.sequencer()
     s = sequencer.sequencer_state(sequencer.GetMyContextFromRoot(context))
     if s.kind not in (Phase.HOLD, Phase.RESUMED):
-        return False
+        return None
     done_at = (
         s.trajectory.end_time() if s.kind is Phase.RESUMED else s.log[-1].start
     )
-    return context.get_time() >= done_at + diagram.options.settle_time
+    return done_at + diagram.options.settle_time
+
+
+def ReactionDone(diagram: ReactionDiagram, context) -> bool:
+    """Whether the run can end: the sequencer holds (or has resumed and
+    finished the task) and ``settle_time`` has passed since."""
+    done_at = ReactionDoneTime(diagram, context)
+    return done_at is not None and context.get_time() >= done_at
 
 
 def SimulateReaction(
@@ -202,29 +215,60 @@ def SimulateReaction(
     """Runs ``diagram`` with a plain Simulator until the reaction is done
     (see ReactionDone) or ``options.max_duration``; returns its record.
 
+    The run ends at the first plant step at which ReactionDone holds, as a
+    monitor called after every step would end it, but the monitor is only
+    installed once the end is less than CHECK_PERIOD away: before, the
+    sequencer is looked at every CHECK_PERIOD of simulated time (no run can
+    end between two looks, since ``settle_time`` ≥ CHECK_PERIOD; a shorter
+    settle time keeps the monitor on throughout).
+
     Args:
-        should_stop: polled after every step; when it returns True the run
-            ends with KeyboardInterrupt (a Ctrl-C that lands inside a
-            solver could otherwise be taken for a solver failure).
+        should_stop: polled after every step near the end and every
+            CHECK_PERIOD before; when it returns True the run ends with
+            KeyboardInterrupt (a Ctrl-C that lands inside a solver could
+            otherwise be taken for a solver failure).
         realtime_rate: paces the run for live viewing (0: at full speed).
     """
     simulator = Simulator(diagram)
     simulator.set_target_realtime_rate(realtime_rate)
+    context = simulator.get_context()
+    max_duration = diagram.options.max_duration
+    check = min(CHECK_PERIOD, diagram.options.settle_time)
     stopped = []
 
-    def Monitor(context):
+    def Stop() -> bool:
         if should_stop is not None and should_stop():
             stopped.append(True)
-            return EventStatus.ReachedTermination(diagram, "interrupted")
-        if ReactionDone(diagram, context):
-            return EventStatus.ReachedTermination(diagram, "reaction done")
-        return EventStatus.Succeeded()
+        return bool(stopped)
 
-    simulator.set_monitor(Monitor)
+    def Monitor(expected_done_at):
+        def Check(context):
+            if Stop():
+                return EventStatus.ReachedTermination(diagram, "interrupted")
+            if ReactionDone(diagram, context):
+                return EventStatus.ReachedTermination(diagram, "reaction done")
+            if ReactionDoneTime(diagram, context) != expected_done_at:
+                return EventStatus.ReachedTermination(diagram, "look again")
+            return EventStatus.Succeeded()
+
+        return Check
+
     start = time.perf_counter()
     try:
         simulator.Initialize()
-        simulator.AdvanceTo(diagram.options.max_duration)
+        while not (Stop() or ReactionDone(diagram, context)):
+            t = context.get_time()
+            if t >= max_duration:
+                break
+            done_at = ReactionDoneTime(diagram, context)
+            if check < 1e-3 or (done_at is not None and done_at <= t + check):
+                # The end is near (or the settle time too short to look
+                # less often): look after every step.
+                simulator.set_monitor(Monitor(done_at))
+                simulator.AdvanceTo(max_duration)
+                simulator.clear_monitor()
+            else:
+                simulator.AdvanceTo(min(t + check, max_duration))
     except RuntimeError as e:
         if stopped:
             raise KeyboardInterrupt from None
