@@ -2,10 +2,12 @@
 weight (PR2's spring counterbalance), as a generalized force."""
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.controllers import InverseDynamics
+from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.primitives import MatrixGain
 
 
-class Counterbalance(LeafSystem):
+class Counterbalance(Diagram):
     """The counterbalance's generalized force τ_cb = −s ⊙ τ_g(q) on the
     robot's velocities (RobotModel.CounterbalanceForce): s is the share of
     each joint's gravity torque it carries (RobotConfig.counterbalance),
@@ -24,38 +26,42 @@ class Counterbalance(LeafSystem):
     ``state`` is the robot's [q; v]; ``generalized_force`` has one entry per
     robot velocity (0 where nothing is carried).
 
+    It is Drake's own systems, evaluated in C++ at every plant step:
+    InverseDynamics in gravity-compensation mode gives −τ_g(q), and a
+    diagonal gain s scales it.
+
     Args:
         robot_model: the robot's description bound to a plant of the robot
-            alone (MakeRobotOnlyModel).
+            alone (MakeRobotOnlyModel); it must outlive this system.
     """
 
     def __init__(self, *, robot_model):
-        LeafSystem.__init__(self)
-        self._robot_model = robot_model
+        Diagram.__init__(self)
         plant = robot_model.plant
-        self._context = plant.CreateDefaultContext()
-        self._num_positions = plant.num_positions()
-        self._state_input = self.DeclareVectorInputPort(
-            name="state",
-            size=plant.num_positions() + plant.num_velocities(),
+        builder = DiagramBuilder()
+        gravity = builder.AddNamedSystem(
+            "gravity_compensation",
+            InverseDynamics(
+                plant,
+                InverseDynamics.InverseDynamicsMode.kGravityCompensation,
+            ),
         )
-        self._force_output = self.DeclareVectorOutputPort(
-            name="generalized_force",
-            size=plant.num_velocities(),
-            calc=self._CalcForce,
-            prerequisites_of_calc={self._state_input.ticket()},
+        share = builder.AddNamedSystem(
+            "share", MatrixGain(np.diag(robot_model.counterbalance))
         )
+        builder.Connect(
+            gravity.get_output_port_generalized_force(),
+            share.get_input_port(),
+        )
+        builder.ExportInput(gravity.get_input_port_estimated_state(), "state")
+        builder.ExportOutput(share.get_output_port(), "generalized_force")
+        builder.BuildInto(self)
+        self._robot_model = robot_model
+        self._state_input = self.GetInputPort("state")
+        self._force_output = self.GetOutputPort("generalized_force")
 
     def get_state_input_port(self):
         return self._state_input
 
     def get_generalized_force_output_port(self):
         return self._force_output
-
-    def _CalcForce(self, context, output: BasicVector):
-        x = self._state_input.Eval(context)
-        plant = self._robot_model.plant
-        plant.SetPositions(self._context, x[: self._num_positions])
-        output.SetFromVector(
-            np.asarray(self._robot_model.CounterbalanceForce(self._context))
-        )
