@@ -25,7 +25,21 @@ import dataclasses as dc
 import math
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, EventStatus, LeafSystem
+from pydrake.common.value import Value
+from pydrake.systems.framework import (
+    BasicVector,
+    Diagram,
+    DiagramBuilder,
+    EventStatus,
+    InputPortIndex,
+    LeafSystem,
+)
+from pydrake.systems.primitives import (
+    ConstantVectorSource,
+    MatrixGain,
+    PortSwitch,
+    Saturation,
+)
 
 from incapability.models import InputError
 
@@ -101,7 +115,7 @@ def LockForce(q: float, v: float, parameters: LockParameters) -> float:
     return float(np.clip(tau, -p.holding, p.holding))
 
 
-class Lock(LeafSystem):
+class Lock(Diagram):
     """The latch of the task object's joint (see the module docstring).
 
     .. pydrake_system::
@@ -119,44 +133,66 @@ class Lock(LeafSystem):
     is the latch's force on the joint's actuator; ``engaged`` is 1 while it
     holds. The release time is kept in discrete state (NaN until released).
 
+    The force is evaluated at every plant step by Drake's own systems (a
+    gain [−K, −D] on the joint state, saturated at ±``holding``, through a
+    PortSwitch to zero once released); the switch's selector comes from
+    the LockLatch, evaluated only when its state changes (and, with a
+    give-way time, when the time does).
+
     Args:
         parameters: the latch.
         period: how often ``release`` is read, s.
     """
 
     def __init__(self, *, parameters: LockParameters, period: float = 0.01):
-        LeafSystem.__init__(self)
-        self._parameters = parameters
-        self._joint_state_port = self.DeclareVectorInputPort(
-            name="joint_state", size=2
+        Diagram.__init__(self)
+        if parameters.q_locked != 0.0:
+            raise InputError(
+                f"lock q_locked: expected 0 (the joint's zero), got "
+                f"{parameters.q_locked}"
+            )
+        builder = DiagramBuilder()
+        spring = builder.AddNamedSystem(
+            "spring_damper",
+            MatrixGain(
+                np.array([[-parameters.stiffness, -parameters.damping]])
+            ),
         )
-        self._release_port = self.DeclareVectorInputPort(name="release", size=1)
-        # [engaged, release time].
-        self._state_index = self.DeclareDiscreteState(
-            [1.0 if parameters.engaged else 0.0, math.nan]
+        saturation = builder.AddNamedSystem(
+            "saturation",
+            Saturation([-parameters.holding], [parameters.holding]),
         )
-        self.DeclarePeriodicDiscreteUpdateEvent(
-            period_sec=period, offset_sec=0.0, update=self._Update
+        builder.Connect(spring.get_output_port(), saturation.get_input_port())
+        released = builder.AddNamedSystem(
+            "released", ConstantVectorSource([0.0])
         )
-        self._actuation_port = self.DeclareVectorOutputPort(
-            name="actuation",
-            size=1,
-            calc=self._CalcActuation,
-            prerequisites_of_calc={
-                self.time_ticket(),
-                self.discrete_state_ticket(self._state_index),
-                self._joint_state_port.ticket(),
-            },
+        switch = builder.AddNamedSystem("switch", PortSwitch(1))
+        holding = switch.DeclareInputPort("engaged")
+        zero = switch.DeclareInputPort("released")
+        builder.Connect(saturation.get_output_port(), holding)
+        builder.Connect(released.get_output_port(), zero)
+        latch = builder.AddNamedSystem(
+            "latch",
+            LockLatch(
+                parameters=parameters,
+                period=period,
+                selections=(holding.get_index(), zero.get_index()),
+            ),
         )
-        self._engaged_port = self.DeclareVectorOutputPort(
-            name="engaged",
-            size=1,
-            calc=self._CalcEngaged,
-            prerequisites_of_calc={
-                self.time_ticket(),
-                self.discrete_state_ticket(self._state_index),
-            },
+        builder.Connect(
+            latch.get_selector_output_port(),
+            switch.get_port_selector_input_port(),
         )
+        builder.ExportInput(spring.get_input_port(), "joint_state")
+        builder.ExportInput(latch.get_release_input_port(), "release")
+        builder.ExportOutput(switch.get_output_port(), "actuation")
+        builder.ExportOutput(latch.get_engaged_output_port(), "engaged")
+        builder.BuildInto(self)
+        self._latch = latch
+        self._joint_state_port = self.GetInputPort("joint_state")
+        self._release_port = self.GetInputPort("release")
+        self._actuation_port = self.GetOutputPort("actuation")
+        self._engaged_port = self.GetOutputPort("engaged")
 
     def get_joint_state_input_port(self):
         return self._joint_state_port
@@ -166,6 +202,95 @@ class Lock(LeafSystem):
 
     def get_actuation_output_port(self):
         return self._actuation_port
+
+    def get_engaged_output_port(self):
+        return self._engaged_port
+
+    def parameters(self) -> LockParameters:
+        return self._latch.parameters()
+
+    def latch(self) -> "LockLatch":
+        return self._latch
+
+    def Engaged(self, context) -> bool:
+        """Whether the latch holds at the time of ``context`` (this
+        system's context)."""
+        return self._latch.Engaged(
+            self.GetSubsystemContext(self._latch, context)
+        )
+
+    def ReleaseTime(self, context) -> float | None:
+        """When the latch let go (None if it has not, or never held)."""
+        return self._latch.ReleaseTime(
+            self.GetSubsystemContext(self._latch, context)
+        )
+
+
+class LockLatch(LeafSystem):
+    """The latch's switch: whether it holds (Lock's part that decides;
+    Lock applies the force).
+
+    .. pydrake_system::
+
+        name: LockLatch
+        input_ports:
+        - release (optional)
+        output_ports:
+        - selector
+        - engaged
+
+    ``selector`` is the PortSwitch input to pass (``selections``: the
+    force's while the latch holds, zero's once released); ``engaged``
+    is 1 while it holds. State:
+    [engaged, release time (NaN until released)], updated every
+    ``period``.
+
+    Args:
+        parameters: the latch.
+        period: how often ``release`` is read, s.
+        selections: the selector's value while holding and once released.
+    """
+
+    def __init__(
+        self,
+        *,
+        parameters: LockParameters,
+        period: float = 0.01,
+        selections: tuple[InputPortIndex, InputPortIndex],
+    ):
+        LeafSystem.__init__(self)
+        self._selections = selections
+        self._parameters = parameters
+        self._release_port = self.DeclareVectorInputPort(name="release", size=1)
+        # [engaged, release time].
+        self._state_index = self.DeclareDiscreteState(
+            [1.0 if parameters.engaged else 0.0, math.nan]
+        )
+        self.DeclarePeriodicDiscreteUpdateEvent(
+            period_sec=period, offset_sec=0.0, update=self._Update
+        )
+        # Time matters only if the latch gives way by itself.
+        prerequisites = {self.discrete_state_ticket(self._state_index)}
+        if parameters.give_way_time is not None:
+            prerequisites.add(self.time_ticket())
+        self._selector_port = self.DeclareAbstractOutputPort(
+            name="selector",
+            alloc=lambda: Value(selections[0]),
+            calc=self._CalcSelector,
+            prerequisites_of_calc=prerequisites,
+        )
+        self._engaged_port = self.DeclareVectorOutputPort(
+            name="engaged",
+            size=1,
+            calc=self._CalcEngaged,
+            prerequisites_of_calc=prerequisites,
+        )
+
+    def get_release_input_port(self):
+        return self._release_port
+
+    def get_selector_output_port(self):
+        return self._selector_port
 
     def get_engaged_output_port(self):
         return self._engaged_port
@@ -194,9 +319,7 @@ class Lock(LeafSystem):
         return None
 
     def _Update(self, context, discrete_state):
-        engaged, released_at = context.get_discrete_state(
-            self._state_index
-        ).value()
+        engaged = context.get_discrete_state(self._state_index).GetAtIndex(0)
         asked = (
             self._release_port.HasValue(context)
             and self._release_port.Eval(context)[0] > 0.5
@@ -211,12 +334,8 @@ class Lock(LeafSystem):
         )
         return EventStatus.Succeeded()
 
-    def _CalcActuation(self, context, output: BasicVector):
-        if not self.Engaged(context):
-            output.SetAtIndex(0, 0.0)
-            return
-        q, v = self._joint_state_port.Eval(context)
-        output.SetAtIndex(0, LockForce(q, v, self._parameters))
+    def _CalcSelector(self, context, output):
+        output.set_value(self._selections[0 if self.Engaged(context) else 1])
 
     def _CalcEngaged(self, context, output: BasicVector):
         output.SetAtIndex(0, 1.0 if self.Engaged(context) else 0.0)
