@@ -1,0 +1,151 @@
+"""The reaction diagram's loop around the plant (issue 23): how often its
+Python systems are evaluated during an attempt, and what the sequencer
+plays when a re-plan fails inside a simulated run."""
+
+import dataclasses as dc
+import functools
+import inspect
+from collections import defaultdict
+
+import numpy as np
+import pytest
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import LeafSystem
+
+from incapability.diagrams.reaction import MakeReactionDiagram
+from incapability.models.scenario import LoadScenario
+from incapability.systems.reaction_planning import AttemptPlan, PlanReaction
+from incapability.systems.task_sequencing import Phase
+
+# The sequencer's desired state and acceleration, still evaluated in Python
+# at every plant step (once per step: one cache entry feeds both ports).
+PER_STEP = {
+    "TaskSequencer._CalcDesired",
+    "TaskSequencer._CalcDesiredState",
+    "TaskSequencer._CalcDesiredAcceleration",
+}
+
+
+def _PythonLeafSystems():
+    """Every LeafSystem subclass defined in incapability's modules."""
+    found, todo = [], list(LeafSystem.__subclasses__())
+    while todo:
+        cls = todo.pop()
+        todo += cls.__subclasses__()
+        if cls.__module__.startswith("incapability."):
+            found.append(cls)
+    return found
+
+
+def _FailingReplan(scene, **kwargs):
+    """PlanReaction for the first plan; every re-plan fails with no knots
+    (what a re-plan that finds nothing answers)."""
+    if kwargs["repetition"] == 1:
+        return PlanReaction(scene, **kwargs)
+    return AttemptPlan(
+        plan_id=kwargs["plan_id"],
+        repetition=kwargs["repetition"],
+        fallback=True,
+        status="injected re-plan failure",
+        x_f=np.asarray(kwargs["x_f"], dtype=float),
+    )
+
+
+def _Closed(diagram, knots) -> np.ndarray:
+    """Plan knots as the sequencer plays them (gripper closed)."""
+    return np.array([diagram.nominal.Closed(q) for q in knots])
+
+
+@dc.dataclass
+class _Run:
+    diagram: object
+    context: object
+    # (class.method) -> the times its calls were made at.
+    calls: dict
+    # The sequencer's phase log when the run was stopped.
+    phases: list
+    knots_after: np.ndarray
+
+
+@pytest.fixture(scope="module")
+def run():
+    """mobile_ur's push (its drawer has a Lock) until rewind_2 begins, with
+    every output calculation of the Python systems counted and every
+    re-plan failing."""
+    calls = defaultdict(list)
+
+    def Counted(name, calc):
+        @functools.wraps(calc)
+        def Wrapper(self, context, *args):
+            calls[name].append(context.get_time())
+            return calc(self, context, *args)
+
+        return Wrapper
+
+    with pytest.MonkeyPatch.context() as patch:
+        for cls in _PythonLeafSystems():
+            for name, calc in inspect.getmembers(cls, inspect.isfunction):
+                if name.startswith("_Calc"):
+                    patch.setattr(
+                        cls, name, Counted(f"{cls.__name__}.{name}", calc)
+                    )
+        diagram = MakeReactionDiagram(
+            LoadScenario("push", robot="mobile_ur"),
+            plan_function=_FailingReplan,
+        )
+    simulator = Simulator(diagram)
+    context = simulator.get_context()
+    sequencer = diagram.sequencer()
+    state = lambda: sequencer.sequencer_state(  # noqa: E731
+        sequencer.GetMyContextFromRoot(context)
+    )
+    knots_first = None
+    while not (state().kind is Phase.REWIND and state().repetition == 2):
+        assert context.get_time() < 15.0, f"stuck in {state().phase}"
+        simulator.AdvanceTo(context.get_time() + 0.05)
+        if knots_first is None and state().kind is Phase.ATTEMPT:
+            knots_first = state().knots
+    s = state()
+    planner = diagram.planner()
+    plans = planner.plans(planner.GetMyContextFromRoot(context))
+    assert [p.repetition for p in plans[1:]] == [1, 2]
+    assert plans[1].success and not plans[2].success
+    assert np.array_equal(knots_first, _Closed(diagram, plans[1].knots))
+    return _Run(diagram, context, dict(calls), s.log, s.knots)
+
+
+def _Window(run, name):
+    phase = next(p for p in run.phases if p.name == name)
+    return phase.start, phase.end
+
+
+@pytest.mark.slow
+def test_no_python_output_but_the_sequencers_at_the_plant_rate(run):
+    start, end = _Window(run, "attempt_1")
+    h = run.diagram.plant().time_step()
+    steps = (end - start) / h
+    counted = {
+        name: sum(start <= t < end for t in times)
+        for name, times in run.calls.items()
+    }
+    slow = {n: c for n, c in counted.items() if n not in PER_STEP}
+    # The detector, planner, object point and latch: at most once per
+    # 5 ms (the detector's period), 5 plant steps.
+    assert slow and max(slow.values()) <= steps / 5 + 2, slow
+    # The sequencer's: once per plant step, not the 3.2 of an integrator
+    # stepping between the plant's updates.
+    for name in PER_STEP:
+        assert counted[name] <= steps + 2, (name, counted[name], steps)
+
+
+@pytest.mark.slow
+def test_a_failed_replan_keeps_the_previous_knots(run):
+    # attempt_2 was played (its re-plan failed), with the first plan's
+    # knots: the sequencer still holds them.
+    names = [p.name for p in run.phases]
+    assert names[-3:] == ["rewind_1", "attempt_2", "rewind_2"]
+    planner = run.diagram.planner()
+    plans = planner.plans(planner.GetMyContextFromRoot(run.context))
+    expected = _Closed(run.diagram, plans[1].knots)
+    assert run.knots_after.shape == expected.shape
+    np.testing.assert_array_equal(run.knots_after, expected)
