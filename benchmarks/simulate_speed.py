@@ -7,7 +7,9 @@ planner's wall time for the first plan (PlanReaction, which includes ξ_0
 candidates, both stages and the transition); re-plans before repetitions 2
 and 3 are listed apart. A bare plant row gives the physics' own speed: the
 same plant (robot, scene, contact grasp, lock) stepping with no controller,
-detector or planner, for the same simulated time.
+detector or planner, for the same simulated time, measured right after
+each full run; full / bare is their ratio per run (issue 23's target:
+≥ 0.8), which a busy machine disturbs less than either factor.
 """
 
 import argparse
@@ -90,10 +92,10 @@ def main():
     )
     print(
         "| robot | task | variant | simulated s | real-time factor | bare "
-        "plant real-time factor | reaction latency ms (p95) | re-plan ms | "
-        "diagram build s |"
+        "plant real-time factor | full / bare (target ≥ 0.8) | reaction "
+        "latency ms (p95) | re-plan ms | diagram build s |"
     )
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for robot in args.robot:
         for task in args.tasks:
             for capable in (False, True):
@@ -108,6 +110,7 @@ def main():
                     f"{'capable' if capable else 'incapable'} | "
                     f"{m['sim_time']:.1f} | {_Cell(m['rtf'])} | "
                     f"{_Cell(m['bare'])} | "
+                    f"{_Cell(m['rtf'] / m['bare'])} | "
                     f"{_Cell(m['latency'], 1000, '{:.0f}')}{p95} | "
                     f"{_Cell(m['replans'], 1000, '{:.0f}')} | "
                     f"{_Cell(m['build'])} |"
