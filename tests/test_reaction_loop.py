@@ -1,6 +1,7 @@
 """The reaction diagram's loop around the plant (issue 23): how often its
-Python systems are evaluated during an attempt, and what the sequencer
-plays when a re-plan fails inside a simulated run."""
+Python systems are evaluated during an attempt, what the sequencer plays
+when a re-plan fails inside a simulated run, and when SimulateReaction
+ends a run."""
 
 import dataclasses as dc
 import functools
@@ -10,9 +11,13 @@ from collections import defaultdict
 import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
-from pydrake.systems.framework import LeafSystem
+from pydrake.systems.framework import EventStatus, LeafSystem
 
-from incapability.diagrams.reaction import MakeReactionDiagram
+from incapability.diagrams.reaction import (
+    MakeReactionDiagram,
+    ReactionOptions,
+)
+from incapability.diagrams.reaction_run import ReactionDone, SimulateReaction
 from incapability.models.scenario import LoadScenario
 from incapability.systems.reaction_planning import AttemptPlan, PlanReaction
 from incapability.systems.task_sequencing import Phase
@@ -149,3 +154,48 @@ def test_a_failed_replan_keeps_the_previous_knots(run):
     expected = _Closed(run.diagram, plans[1].knots)
     assert run.knots_after.shape == expected.shape
     np.testing.assert_array_equal(run.knots_after, expected)
+
+
+def _EndWithPerStepMonitor(diagram) -> float:
+    """When a run ends if ReactionDone is checked after every step (as
+    SimulateReaction did before it looked only every CHECK_PERIOD)."""
+    simulator = Simulator(diagram)
+
+    def Monitor(context):
+        if ReactionDone(diagram, context):
+            return EventStatus.ReachedTermination(diagram, "reaction done")
+        return EventStatus.Succeeded()
+
+    simulator.set_monitor(Monitor)
+    simulator.AdvanceTo(diagram.options.max_duration)
+    return simulator.get_context().get_time()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("settle_time", [1.0, 0.0505])
+def test_a_run_ends_at_the_step_a_per_step_monitor_ends_it(settle_time):
+    # The capable push of mobile_ur: the task succeeds and holds (4 s).
+    scenario = LoadScenario("push", robot="mobile_ur")
+    options = ReactionOptions(settle_time=settle_time)
+    run = SimulateReaction(
+        MakeReactionDiagram(scenario, capable=True, options=options)
+    )
+    expected = _EndWithPerStepMonitor(
+        MakeReactionDiagram(scenario, capable=True, options=options)
+    )
+    assert run.finished
+    assert run.sim_time == expected
+
+
+def test_should_stop_ends_a_run_with_keyboard_interrupt():
+    diagram = MakeReactionDiagram(LoadScenario("push", robot="mobile_ur"))
+    polls = []
+
+    def ShouldStop():
+        polls.append(True)
+        return len(polls) > 3
+
+    with pytest.raises(KeyboardInterrupt):
+        SimulateReaction(diagram, should_stop=ShouldStop)
+    # Polled every CHECK_PERIOD of simulated time: stopped at the fourth.
+    assert len(polls) == 4
