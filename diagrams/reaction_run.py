@@ -26,6 +26,7 @@ from incapability.diagrams.reaction import (
 )
 from incapability.models import InputError
 from incapability.models.robot import RobotConfig
+from incapability.systems.kinematics import PointsInBody, PoseVector
 from incapability.systems.reaction_planning import AttemptPlan
 from incapability.systems.task_sequencing import REACTING, Phase, PhaseRecord
 
@@ -327,19 +328,12 @@ def MakeReactionRun(
     data = states.data().T
     scratch = plant.CreateDefaultContext()
     body = plant.GetBodyByName(handles.object_body_name, handles.scene)
-    positions, ee, poses, inside = [], [], [], []
+    positions, ee, poses = [], [], []
     for x in data:
         plant.SetPositionsAndVelocities(scratch, x)
-        X_WB = body.EvalPoseInWorld(scratch)
-        p_WE = robot_model.ee_frame.CalcPoseInWorld(scratch).translation()
         positions.append(plant.GetPositions(scratch, handles.robot))
-        ee.append(p_WE)
-        poses.append(
-            np.concatenate(
-                [X_WB.rotation().ToQuaternion().wxyz(), X_WB.translation()]
-            )
-        )
-        inside.append(X_WB.inverse() @ p_WE)
+        ee.append(robot_model.ee_frame.CalcPoseInWorld(scratch).translation())
+        poses.append(PoseVector(body.EvalPoseInWorld(scratch)))
     sequencer = diagram.sequencer()
     s = sequencer.sequencer_state(sequencer.GetMyContextFromRoot(context))
     end = context.get_time()
@@ -364,7 +358,7 @@ def MakeReactionRun(
         ee_positions=np.array(ee),
         object_positions=object_points.data().T.copy(),
         object_poses=np.array(poses),
-        ee_in_object=np.array(inside),
+        ee_in_object=PointsInBody(ee, poses),
         diagnostic_names=list(detector.diagnostic_names()),
         diagnostics=diagnostics.data().T,
         stuck=stuck.data()[0] > 0.5,
