@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from reaction_runs import DEFAULT_RUNS
 
 import incapability.diagrams.outputs.io as io
 from incapability.diagrams.scene import MakePlanningScene
@@ -359,17 +360,13 @@ def test_same_command_same_log(tmp_path):
     assert logs[0] == logs[1]
 
 
-def _Start(log, name):
-    return next(p["start"] for p in log["phases"] if p["name"] == name)
-
-
-def _End(log, name):
-    return next(p["end"] for p in log["phases"] if p["name"] == name)
-
-
+# The default lift run, which test_reaction.py and the study's stimuli read
+# too: on their xdist worker it is simulated once (tests/reaction_runs.py).
+@pytest.mark.xdist_group(DEFAULT_RUNS)
 @pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
+    raises=AssertionError,
     reason="a known regression, bisected to issue 20's merge (d955a20): "
     "the cup's rigid hydroelastic property (models/scenes/lift.sdf) makes "
     "the grasp creep 1.2-1.4 mm per repetition instead of 0.3 mm with "
@@ -377,32 +374,25 @@ def _End(log, name):
     "before). Stiffer pads (1e8 Pa: 1.6 mm per repetition), more "
     "dissipation (50 s/m: 1.3) or a finer cup mesh (4 mm: 1.9) do not help; "
     "point contact needs the scene not to add the property to the cup. "
-    "Three repetitions stay within 5 mm (test_reaction).",
+    "Three repetitions stay within 5 mm (test_reaction); the ten-repetition "
+    "run is benchmarks/repetition_drift.py.",
 )
-def test_sixty_seconds_with_ten_repetitions():
-    from incapability.diagrams.outputs.reaction_log import ReactionRunToJson
-    from incapability.diagrams.reaction import ReactionOptions
-    from incapability.diagrams.reaction_run import RunReaction
-    from incapability.systems.task_sequencing import SequencerOptions
-
-    scenario = LoadScenario("lift")
-    # Ten repetitions, then hold until 60 s of simulated time.
-    options = ReactionOptions(
-        sequencer=SequencerOptions(repetitions=10),
-        settle_time=60.0,
-        max_duration=60.0,
-    )
-    log = ReactionRunToJson(RunReaction(scenario, options=options))
-    names = [p["name"] for p in log["phases"]]
-    assert names[-3:] == ["attempt_10", "rewind_10", "hold"]
-    assert log["sim_time"] == pytest.approx(60.0)
-    assert log["max_ee_drift_attempt"] <= 0.01
-    # During the attempts and rewinds, as for N = 3 (in the long hold that
-    # follows, SAP's regularized friction lets the pressed cup creep).
-    t = np.array(log["times"])
-    reacting = (t >= _Start(log, "attempt_1")) & (t <= _End(log, "rewind_10"))
-    objects = np.array(log["object_positions"])
-    moved = np.linalg.norm(objects[reacting] - objects[0], axis=1)
-    assert moved.max() < 0.005
-    assert [p["repetition"] for p in log["plans"]] == list(range(1, 11))
-    assert all(p["success"] for p in log["plans"])
+def test_lift_grasp_creeps_under_a_millimetre_per_repetition(reaction_runs):
+    """The ten-repetition bound (10 mm over ten, then a hold to 60 s),
+    read per repetition on the default three-repetition run: where the hand
+    is at the end of each rewind (back at x_f), it may have crept at most
+    1 mm per repetition since the attempts began."""
+    run = reaction_runs.Run(LoadScenario("lift"))
+    distance = np.linalg.norm(run.ee_positions - run.x_f, axis=1)
+    first = next(p for p in run.phases if p.name == "attempt_1")
+    start = distance[np.flatnonzero(run.times >= first.start)[0]]
+    ends = [
+        distance[np.flatnonzero(run.times <= p.end)[-1]]
+        for p in run.phases
+        if p.name.startswith("rewind_")
+    ]
+    if len(ends) != 3:
+        # Not the regression (raises=AssertionError): a failure.
+        pytest.fail(f"expected three rewinds, got {len(ends)}")
+    creep = (ends[-1] - start) / len(ends)
+    assert creep <= 0.001, f"{1e3 * creep:.2f} mm per repetition"
