@@ -349,14 +349,32 @@ def _Timeless(value):
     return value
 
 
+# The default pull_down run, which test_reaction.py and the study's stimuli
+# read too: on their xdist worker it is simulated once.
+@pytest.mark.xdist_group(DEFAULT_RUNS)
 @pytest.mark.slow
-def test_same_command_same_log(tmp_path):
-    logs = []
-    for i in range(2):
-        path = tmp_path / f"run{i}.json"
-        result = _Cli("simulate", "pull_down", "--log", str(path))
-        assert result.returncode == 0, result.stderr
-        logs.append(_Timeless(json.loads(path.read_text())))
+def test_same_command_same_log(tmp_path, reaction_runs):
+    """`simulate pull_down --log` in a new process writes the log that the
+    same run, simulated earlier in this test process (the session's
+    default run), writes through the same WriteJson: two processes, two
+    hash seeds, and one of them has run other simulations before."""
+    from incapability.diagrams.reaction import ReactionOptions
+    from incapability.diagrams.reaction_run import JudgeRun
+
+    path = tmp_path / "cli.json"
+    result = _Cli("simulate", "pull_down", "--log", str(path))
+    assert result.returncode == 0, result.stderr
+    scenario = LoadScenario("pull_down")
+    run = reaction_runs.Run(scenario)
+    here = dict(
+        reaction_runs.Log(scenario),
+        verdict=JudgeRun(run, ReactionOptions().verdict).ToJson(),
+    )
+    io.WriteJson(tmp_path / "here.json", here)
+    logs = [
+        _Timeless(json.loads((tmp_path / name).read_text()))
+        for name in ("cli.json", "here.json")
+    ]
     assert logs[0] == logs[1]
 
 
