@@ -9,7 +9,10 @@ import sys
 import av
 import numpy as np
 import pytest
+from reaction_runs import DEFAULT_RUNS
 
+import incapability.diagrams.studies.materials as materials
+from incapability.diagrams.cli.main import main
 from incapability.diagrams.outputs.reaction_log import LoadReactionRun
 from incapability.diagrams.studies.report import ObservedDisplacements
 
@@ -23,23 +26,36 @@ def _Run(*args, timeout=600):
     )
 
 
+# push's default run and its baseline, which test_reaction.py, the report
+# and the study's stimuli read too: on their xdist worker they are
+# simulated once.
+@pytest.mark.xdist_group(DEFAULT_RUNS)
 @pytest.mark.slow
-def test_study_make_writes_a_video_and_a_log_per_condition(tmp_path):
+def test_study_make_writes_a_video_and_a_log_per_condition(
+    tmp_path, monkeypatch, reaction_runs, capsys
+):
+    """The command line's ``main``, simulating through the session's
+    reaction runs (its code runs whole; a run the session has is not
+    simulated again)."""
+    monkeypatch.setattr(materials, "RunReaction", reaction_runs.Run)
     out = tmp_path / "study"
-    result = _Run(
-        "study",
-        "make",
-        "--tasks",
-        "push",
-        "--out",
-        str(out),
-        "--size",
-        "96x64",
-        "--fps",
-        "4",
+    code = main(
+        [
+            "study",
+            "make",
+            "--tasks",
+            "push",
+            "--out",
+            str(out),
+            "--size",
+            "96x64",
+            "--fps",
+            "4",
+        ]
     )
-    assert result.returncode == 0, result.stderr
-    assert "Participants needed for 80% power" in result.stdout
+    printed = capsys.readouterr()
+    assert code == 0, printed.err
+    assert "Participants needed for 80% power" in printed.out
     study = json.loads((out / "study.json").read_text())
     assert study["conditions"] == ["expressive", "repeated-failure"]
     assert study["aids"] is False
