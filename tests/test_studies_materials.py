@@ -33,3 +33,59 @@ def test_bad_input_is_refused_before_anything_is_written(
     with pytest.raises(InputError, match=words):
         mut.MakeStudyMaterials(tasks=tasks, conditions=conditions, out=out)
     assert not out.exists()
+
+
+def _Timeless(value):
+    """A log without its wall-clock times."""
+    if isinstance(value, dict):
+        return {
+            k: _Timeless(v)
+            for k, v in value.items()
+            if not (k.endswith("time_s") or k.endswith("_wall_s"))
+        }
+    if isinstance(value, list):
+        return [_Timeless(v) for v in value]
+    return value
+
+
+@pytest.mark.slow
+def test_worker_processes_make_the_same_study_as_this_one(tmp_path):
+    """``jobs`` = 2 (spawned workers, each simulating and rendering) and
+    ``jobs`` = 1 (this process) write the same logs and the same number of
+    video frames, and the workers leave no private folder behind. Runs cut
+    at 0.4 s of simulated time keep it cheap; the code path is the whole
+    one."""
+    import dataclasses as dc
+    import json
+
+    import av
+
+    from incapability.diagrams.reaction import ReactionOptions
+
+    options = dc.replace(ReactionOptions(), max_duration=0.4)
+    made = {}
+    for jobs in (1, 2):
+        out = tmp_path / f"jobs{jobs}"
+        mut.MakeStudyMaterials(
+            tasks=["push"],
+            conditions=["expressive", "repeated-failure"],
+            out=out,
+            options=options,
+            fps=5.0,
+            size=(64, 48),
+            jobs=jobs,
+        )
+        assert sorted(p.name for p in out.iterdir()) == [
+            "index.html",
+            "logs",
+            "study.json",
+            "videos",
+        ]
+        made[jobs] = {}
+        for c in ("expressive", "repeated-failure"):
+            log = json.loads((out / "logs" / f"push_{c}.json").read_text())
+            with av.open(str(out / "videos" / f"push_{c}.mp4")) as video:
+                frames = sum(1 for _ in video.decode(video=0))
+            made[jobs][c] = (_Timeless(log), frames)
+    assert made[1] == made[2]
+    assert made[1]["expressive"][1] >= 2
