@@ -1,6 +1,7 @@
 """Shared by the study's tests: a complete, valid answers CSV of one
 participant, written in Python from the study's own assignment (what the
-page would download after a participant answered everything)."""
+page would download after a participant answered everything); and the
+analysis's small set of answers (FIXTURE) as CSV rows."""
 
 import csv
 import io
@@ -83,3 +84,96 @@ def AnswersCsv(study, pid: str, *, value: int = 3) -> str:
     w.writeheader()
     w.writerows(rows)
     return out.getvalue()
+
+
+# The analysis's test answers: per condition, per participant, (rank of
+# the correct goal, rank of the true cause, rating of the correct goal,
+# perception item 0 of the participant's own robot, of the other robot).
+FIXTURE = {
+    "attempt": [
+        (1, 1, 5, 5, 2),
+        (1, 2, 4, 4, 2),
+        (1, 1, 5, 5, 3),
+        (2, 3, 3, 4, 4),
+    ],
+    "repeated_failure": [
+        (1, 3, 3, 2, 4),
+        (2, 4, 2, 1, 5),
+        (3, 2, 4, 3, 4),
+        (2, 3, 3, 2, 5),
+    ],
+}
+
+
+OTHER = {"attempt": "repeated_failure", "repeated_failure": "attempt"}
+
+
+def Rows() -> list[dict]:
+    """The FIXTURE's answers as the rows of answers CSVs."""
+    rows = []
+    for condition, people in FIXTURE.items():
+        for k, (goal, cause, rating, mine, theirs) in enumerate(people):
+            pid = f"{condition[0]}{k}"
+            base = dict(
+                pid=pid,
+                block=0,
+                task="lift",
+                condition=condition,
+                rated_condition=condition,
+                item="",
+                shown_position=1,
+                t_shown="2026-01-01T00:00:00Z",
+                t_answered="2026-01-01T00:01:00Z",
+            )
+            rows.append(
+                base | dict(question="video_ended", item_index="", value=1)
+            )
+            rows.append(
+                base | dict(question="goal_rank", item_index=0, value=goal)
+            )
+            rows.append(
+                base | dict(question="goal_rank", item_index=1, value=5 - goal)
+            )
+            rows.append(
+                base | dict(question="cause_rank", item_index=0, value=cause)
+            )
+            rows.append(
+                base | dict(question="goal_rating", item_index=0, value=rating)
+            )
+            rows.append(
+                base
+                | dict(question="goal_text", item_index="", value='a "b", c')
+            )
+            rows.append(
+                base | dict(question="perception", item_index=0, value=mine)
+            )
+            rows.append(
+                base
+                | dict(
+                    question="perception",
+                    item_index=0,
+                    value=theirs,
+                    rated_condition=OTHER[condition],
+                )
+            )
+    return rows
+
+
+def WriteRows(path, rows, columns=CSV_COLUMNS):
+    """``rows`` as an answers CSV at ``path``."""
+    with open(path, "w", newline="", encoding="utf-8") as f:
+        w = csv.DictWriter(f, fieldnames=list(columns), extrasaction="ignore")
+        w.writeheader()
+        w.writerows(rows)
+    return path
+
+
+def Analyzed(tmp_path, analysis):
+    """``analysis.AnalyzeResponses`` of the FIXTURE's answers, written as
+    two CSV files in ``tmp_path``."""
+    rows = Rows()
+    WriteRows(tmp_path / "a.csv", rows[: len(rows) // 2])
+    WriteRows(tmp_path / "b.csv", rows[len(rows) // 2 :])
+    return analysis.AnalyzeResponses(
+        tmp_path, conditions=["attempt", "repeated_failure"], seed=1
+    )

@@ -1,48 +1,17 @@
 """The Counterbalance system: the force carrying its share of gravity, and
 the controller leaving that share to it."""
 
-from pathlib import Path
-
 import numpy as np
 import pytest
+from robot_corpus import ONE_OF_EVERYTHING, LoadRobotText
 
-import incapability.models.robot as mut
 from incapability.diagrams.controller import MakeRobotController
 from incapability.systems.counterbalance import Counterbalance
 from incapability.systems.robot_model import MakeRobotOnlyModel
 
-REPO = Path(__file__).resolve().parents[1]
-
-
-CORPUS = REPO / "tests" / "robots"
-
-
-# Every physics field, on the corpus's pedestal arm (a floating root).
-ONE_OF_EVERYTHING = f"""
-name: physics
-model: {CORPUS / "pedestal_arm.sdf"}
-package_xmls: [{REPO / "models" / "package.xml"}]
-end_effector: {{frame: tool_frame}}
-base: {{type: none, mount: {{body: base_link, xyz: [0.5, 0, 0.1],
-        rpy: [0, 0, 1.5708]}}}}
-arm_joints: [r_shoulder_pan, r_shoulder_lift, r_upper_arm_roll, r_elbow_flex,
-             r_forearm_roll, r_wrist_flex, r_wrist_roll]
-torso_joint: torso_lift
-gripper: {{joints: [r_gripper_l_finger, r_gripper_r_finger], open: 0.04}}
-counterbalance: {{r_shoulder_lift: 0.5, torso_lift: 1.0}}
-effort_limits: {{r_shoulder_lift: 12.0}}
-velocity_limits: {{r_elbow_flex: 0.5}}
-"""
-
-
-def _Load(tmp_path, text):
-    path = tmp_path / "robot.yaml"
-    path.write_text(text)
-    return mut.LoadRobotConfig(str(path))
-
 
 def test_counterbalance_force_carries_its_share_of_gravity(tmp_path):
-    robot = MakeRobotOnlyModel(_Load(tmp_path, ONE_OF_EVERYTHING))
+    robot = MakeRobotOnlyModel(LoadRobotText(tmp_path, ONE_OF_EVERYTHING))
     plant = robot.plant
     dut = Counterbalance(robot_model=robot)
     context = dut.CreateDefaultContext()
@@ -90,7 +59,7 @@ def test_counterbalance_force_carries_its_share_of_gravity(tmp_path):
 
 
 def test_the_controller_leaves_the_counterbalance_share_to_it(tmp_path):
-    config = _Load(tmp_path, ONE_OF_EVERYTHING)
+    config = LoadRobotText(tmp_path, ONE_OF_EVERYTHING)
     # Strong enough that nothing saturates here.
     config.effort_limits = {"r_shoulder_lift": 100.0}
     robot = MakeRobotOnlyModel(config)

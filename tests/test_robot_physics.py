@@ -3,39 +3,12 @@ velocity limits, the mount): loaded, checked and bound to the model.
 (The Counterbalance system is tested in test_counterbalance.py, the
 statics in test_statics.py, the verdict in test_reaction_run.py.)"""
 
-from pathlib import Path
-
 import numpy as np
 import pytest
+from robot_corpus import ONE_OF_EVERYTHING, LoadRobotText
 
 import incapability.models.robot as mut
 from incapability.systems.robot_model import MakeRobotOnlyModel
-
-REPO = Path(__file__).resolve().parents[1]
-CORPUS = REPO / "tests" / "robots"
-
-# Every physics field, on the corpus's pedestal arm (a floating root).
-ONE_OF_EVERYTHING = f"""
-name: physics
-model: {CORPUS / "pedestal_arm.sdf"}
-package_xmls: [{REPO / "models" / "package.xml"}]
-end_effector: {{frame: tool_frame}}
-base: {{type: none, mount: {{body: base_link, xyz: [0.5, 0, 0.1],
-        rpy: [0, 0, 1.5708]}}}}
-arm_joints: [r_shoulder_pan, r_shoulder_lift, r_upper_arm_roll, r_elbow_flex,
-             r_forearm_roll, r_wrist_flex, r_wrist_roll]
-torso_joint: torso_lift
-gripper: {{joints: [r_gripper_l_finger, r_gripper_r_finger], open: 0.04}}
-counterbalance: {{r_shoulder_lift: 0.5, torso_lift: 1.0}}
-effort_limits: {{r_shoulder_lift: 12.0}}
-velocity_limits: {{r_elbow_flex: 0.5}}
-"""
-
-
-def _Load(tmp_path, text):
-    path = tmp_path / "robot.yaml"
-    path.write_text(text)
-    return mut.LoadRobotConfig(str(path))
 
 
 def test_defaults_have_no_counterbalance_and_no_overrides():
@@ -45,7 +18,7 @@ def test_defaults_have_no_counterbalance_and_no_overrides():
 
 
 def test_one_of_everything(tmp_path):
-    robot = MakeRobotOnlyModel(_Load(tmp_path, ONE_OF_EVERYTHING))
+    robot = MakeRobotOnlyModel(LoadRobotText(tmp_path, ONE_OF_EVERYTHING))
     plant = robot.plant
     lift = plant.GetJointByName("r_shoulder_lift")
     assert robot.EffortLimits()[lift.velocity_start()] == 12.0
@@ -77,7 +50,7 @@ def test_one_of_everything(tmp_path):
 def test_malformed_fields_are_named_on_load(tmp_path, old, new, field):
     assert old in ONE_OF_EVERYTHING
     with pytest.raises(mut.RobotConfigError) as e:
-        _Load(tmp_path, ONE_OF_EVERYTHING.replace(old, new))
+        LoadRobotText(tmp_path, ONE_OF_EVERYTHING.replace(old, new))
     assert "robot.yaml" in str(e.value) and f"'{field}" in str(e.value)
 
 
@@ -91,7 +64,7 @@ def test_malformed_fields_are_named_on_load(tmp_path, old, new, field):
     ],
 )
 def test_wrong_names_are_named_on_bind(tmp_path, old, new, field):
-    config = _Load(tmp_path, ONE_OF_EVERYTHING.replace(old, new))
+    config = LoadRobotText(tmp_path, ONE_OF_EVERYTHING.replace(old, new))
     with pytest.raises(mut.RobotConfigError) as e:
         MakeRobotOnlyModel(config)
     assert "robot.yaml" in str(e.value) and f"'{field}'" in str(e.value)

@@ -1,47 +1,16 @@
 """CalcStaticStrength: the statics at a configuration, checked by hand."""
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 from pydrake.multibody.tree import JacobianWrtVariable
+from robot_corpus import ONE_OF_EVERYTHING, LoadRobotText
 
-import incapability.models.robot as mut
 from incapability.systems.robot_model import MakeRobotOnlyModel
 from incapability.systems.statics import CalcStaticStrength
 
-REPO = Path(__file__).resolve().parents[1]
-
-
-CORPUS = REPO / "tests" / "robots"
-
-
-# Every physics field, on the corpus's pedestal arm (a floating root).
-ONE_OF_EVERYTHING = f"""
-name: physics
-model: {CORPUS / "pedestal_arm.sdf"}
-package_xmls: [{REPO / "models" / "package.xml"}]
-end_effector: {{frame: tool_frame}}
-base: {{type: none, mount: {{body: base_link, xyz: [0.5, 0, 0.1],
-        rpy: [0, 0, 1.5708]}}}}
-arm_joints: [r_shoulder_pan, r_shoulder_lift, r_upper_arm_roll, r_elbow_flex,
-             r_forearm_roll, r_wrist_flex, r_wrist_roll]
-torso_joint: torso_lift
-gripper: {{joints: [r_gripper_l_finger, r_gripper_r_finger], open: 0.04}}
-counterbalance: {{r_shoulder_lift: 0.5, torso_lift: 1.0}}
-effort_limits: {{r_shoulder_lift: 12.0}}
-velocity_limits: {{r_elbow_flex: 0.5}}
-"""
-
-
-def _Load(tmp_path, text):
-    path = tmp_path / "robot.yaml"
-    path.write_text(text)
-    return mut.LoadRobotConfig(str(path))
-
 
 def test_statics_by_hand_for_a_pushing_arm(tmp_path):
-    config = _Load(tmp_path, ONE_OF_EVERYTHING)
+    config = LoadRobotText(tmp_path, ONE_OF_EVERYTHING)
     config.counterbalance, config.effort_limits = {}, {}
     robot = MakeRobotOnlyModel(config)
     plant = robot.plant

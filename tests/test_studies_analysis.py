@@ -1,99 +1,16 @@
-import csv
-
 import pytest
 from scipy import stats
+from study_answers import FIXTURE, Analyzed, Rows, WriteRows
 
 import incapability.diagrams.studies.analysis as mut
 from incapability.diagrams.studies.questionnaire import CSV_COLUMNS
 from incapability.diagrams.studies.results import WriteResults
 from incapability.models import InputError
 
-# Per condition, per participant: (rank of the correct goal, rank of the
-# true cause, rating of the correct goal, perception item 0 of the
-# participant's own robot, of the other robot).
-FIXTURE = {
-    "attempt": [
-        (1, 1, 5, 5, 2),
-        (1, 2, 4, 4, 2),
-        (1, 1, 5, 5, 3),
-        (2, 3, 3, 4, 4),
-    ],
-    "repeated_failure": [
-        (1, 3, 3, 2, 4),
-        (2, 4, 2, 1, 5),
-        (3, 2, 4, 3, 4),
-        (2, 3, 3, 2, 5),
-    ],
-}
-OTHER = {"attempt": "repeated_failure", "repeated_failure": "attempt"}
-
-
-def _Rows():
-    rows = []
-    for condition, people in FIXTURE.items():
-        for k, (goal, cause, rating, mine, theirs) in enumerate(people):
-            pid = f"{condition[0]}{k}"
-            base = dict(
-                pid=pid,
-                block=0,
-                task="lift",
-                condition=condition,
-                rated_condition=condition,
-                item="",
-                shown_position=1,
-                t_shown="2026-01-01T00:00:00Z",
-                t_answered="2026-01-01T00:01:00Z",
-            )
-            rows.append(
-                base | dict(question="video_ended", item_index="", value=1)
-            )
-            rows.append(
-                base | dict(question="goal_rank", item_index=0, value=goal)
-            )
-            rows.append(
-                base | dict(question="goal_rank", item_index=1, value=5 - goal)
-            )
-            rows.append(
-                base | dict(question="cause_rank", item_index=0, value=cause)
-            )
-            rows.append(
-                base | dict(question="goal_rating", item_index=0, value=rating)
-            )
-            rows.append(
-                base
-                | dict(question="goal_text", item_index="", value='a "b", c')
-            )
-            rows.append(
-                base | dict(question="perception", item_index=0, value=mine)
-            )
-            rows.append(
-                base
-                | dict(
-                    question="perception",
-                    item_index=0,
-                    value=theirs,
-                    rated_condition=OTHER[condition],
-                )
-            )
-    return rows
-
-
-def _Write(path, rows, columns=CSV_COLUMNS):
-    with open(path, "w", newline="", encoding="utf-8") as f:
-        w = csv.DictWriter(f, fieldnames=list(columns), extrasaction="ignore")
-        w.writeheader()
-        w.writerows(rows)
-    return path
-
 
 @pytest.fixture
 def results(tmp_path):
-    rows = _Rows()
-    _Write(tmp_path / "a.csv", rows[: len(rows) // 2])
-    _Write(tmp_path / "b.csv", rows[len(rows) // 2 :])
-    return mut.AnalyzeResponses(
-        tmp_path, conditions=["attempt", "repeated_failure"], seed=1
-    )
+    return Analyzed(tmp_path, mut)
 
 
 def test_estimates_by_hand(results):
@@ -156,23 +73,23 @@ def test_bootstrap_is_seeded():
 
 
 def test_bad_files_name_file_and_line(tmp_path):
-    rows = _Rows()
-    path = _Write(
+    rows = Rows()
+    path = WriteRows(
         tmp_path / "x.csv", rows, [c for c in CSV_COLUMNS if c != "value"]
     )
     with pytest.raises(InputError, match=r"x\.csv:1: missing columns value"):
         mut.AnalyzeResponses(path)
     rows[3]["value"] = "seven"
-    path = _Write(tmp_path / "y.csv", rows)
+    path = WriteRows(tmp_path / "y.csv", rows)
     with pytest.raises(InputError, match=r"y\.csv:5: column 'value'"):
         mut.AnalyzeResponses(path)
     rows[3]["value"] = 1
     rows[4]["value"] = 7
-    path = _Write(tmp_path / "z.csv", rows)
+    path = WriteRows(tmp_path / "z.csv", rows)
     with pytest.raises(InputError, match=r"z\.csv:6: .*outside \[1, 5\]"):
         mut.AnalyzeResponses(path)
     # Not UTF-8: the shared reader names the file and the line.
-    text = _Write(tmp_path / "u.csv", rows[:3]).read_bytes()
+    text = WriteRows(tmp_path / "u.csv", rows[:3]).read_bytes()
     (tmp_path / "u.csv").write_bytes(text + b"p,0,lift,\xff\xfe\n")
     with pytest.raises(InputError, match=r"u\.csv: line 5: .* not UTF-8"):
         mut.AnalyzeResponses(tmp_path / "u.csv")
@@ -214,10 +131,10 @@ def _Cells(line):
 
 
 def test_same_table_and_figure_whichever_condition_comes_first(tmp_path):
-    rows = _Rows()
+    rows = Rows()
     for name, order in (("one", rows), ("two", _Swapped(rows))):
         (tmp_path / name).mkdir()
-        _Write(tmp_path / name / "a.csv", order)
+        WriteRows(tmp_path / name / "a.csv", order)
     outs = []
     for name in ("one", "two"):
         r = mut.AnalyzeResponses(tmp_path / name, seed=1, n_resamples=200)
@@ -253,7 +170,7 @@ def test_names_of_the_paper_conditions():
 
 
 def test_exclusions_are_applied_and_counted(tmp_path):
-    rows = _Rows()
+    rows = Rows()
     first = rows[0]["pid"]
     # One participant fails the attention check, another did not watch.
     rows.append(
@@ -266,7 +183,7 @@ def test_exclusions_are_applied_and_counted(tmp_path):
         for r in rows
         if not (r["pid"] == unwatched and r["question"] == "video_ended")
     ]
-    _Write(tmp_path / "a.csv", rows)
+    WriteRows(tmp_path / "a.csv", rows)
     r = mut.AnalyzeResponses(tmp_path, n_resamples=100)
     assert r.num_participants == 6
     assert list(r.excluded.values()) == [1, 1]
@@ -286,13 +203,13 @@ def test_keyword_coding_and_kappa(tmp_path):
     assert mut.CohensKappa([1, 0, 1, 0], [1, 0, 1, 0]) == 1.0
     # p_o = 3/4, p_e = 1/2: kappa = 1/2.
     assert mut.CohensKappa([1, 1, 0, 0], [1, 0, 0, 0]) == pytest.approx(0.5)
-    rows = _Rows()
+    rows = Rows()
     for row in rows:
         if row["question"] == "goal_text":
             row["value"] = (
                 "lift the cup" if row["condition"] == "attempt" else "push"
             )
-    _Write(tmp_path / "a.csv", rows)
+    WriteRows(tmp_path / "a.csv", rows)
     codes = tmp_path.parent / f"{tmp_path.name}_codes.csv"
     pids = sorted({r["pid"] for r in rows})
     codes.write_text(
