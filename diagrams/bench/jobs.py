@@ -17,6 +17,10 @@ from incapability.diagrams.studies.goal_observer import (
     Candidate,
     InferGoal,
 )
+from incapability.diagrams.studies.legibility_observer import (
+    Legibility,
+    SeenPath,
+)
 from incapability.models.scenario import LoadScenario
 
 # A capable run succeeds when the hand ends this close to x_d, m, ...
@@ -90,15 +94,20 @@ def RunPlanJob(job: dict) -> dict:
         plan_ee_drift_m=measure.max_ee_drift,
     )
     if result.success:
-        inference = InferGoal(
-            result.displacements,
-            ObserverCandidates(
-                job["builtin"] or "", scenario.attempt, scenario.displacement
-            ),
+        candidates = ObserverCandidates(
+            job["builtin"] or "", scenario.attempt, scenario.displacement
+        )
+        inference = InferGoal(result.displacements, candidates)
+        legible = Legibility(
+            SeenPath(problem.planning_scene.robot.PointPaths(result.knots)),
+            candidates,
+            reach=float(np.linalg.norm(scenario.displacement)),
         )
         row.update(
             observer_top1=bool(inference.ranks[0] == 1),
             observer_p=float(inference.probabilities[0]),
+            legibility_top1=bool(legible.ranks[0] == 1),
+            legibility_p=float(legible.probabilities[0]),
         )
     return {
         "row": row,
@@ -111,7 +120,10 @@ def RunReactionJob(job: dict) -> dict:
     from incapability.diagrams.outputs.reaction_log import ReactionRunToJson
     from incapability.diagrams.reaction import ReactionOptions
     from incapability.diagrams.reaction_run import FiniteOrNone, RunReaction
-    from incapability.diagrams.studies.report import ObservedDisplacements
+    from incapability.diagrams.studies.report import (
+        ObservedDisplacements,
+        ObservedLegibility,
+    )
     from incapability.systems.task_sequencing import Phase
 
     scenario = JobScenario(job)
@@ -158,17 +170,18 @@ def RunReactionJob(job: dict) -> dict:
             physics_ok=bool(moved < INCAPABLE_MAX_FRACTION * span),
         )
         if run.Windows(Phase.ATTEMPT):
-            inference = InferGoal(
-                list(ObservedDisplacements(run)),
-                ObserverCandidates(
-                    job["builtin"] or "",
-                    scenario.attempt,
-                    scenario.displacement,
-                ),
+            candidates = ObserverCandidates(
+                job["builtin"] or "",
+                scenario.attempt,
+                scenario.displacement,
             )
+            inference = InferGoal(list(ObservedDisplacements(run)), candidates)
             row.update(
                 observer_top1=bool(inference.ranks[0] == 1),
                 observer_p=float(inference.probabilities[0]),
+                legibility_p=ObservedLegibility(
+                    run, scenario.name, candidates=candidates
+                ),
             )
     # The log is the run's file format, written by the worker.
     return {"row": row, "log": ReactionRunToJson(run)}

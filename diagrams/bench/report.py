@@ -95,6 +95,11 @@ METRICS = {
         lambda rows: [r for r in _Plan(rows) if r["plan_success"]],
         lambda r: bool(r["observer_top1"]),
     ),
+    "legibility observer top-1, planned motion": (
+        "",
+        lambda rows: [r for r in _Plan(rows) if r["plan_success"]],
+        lambda r: bool(r["legibility_top1"]),
+    ),
     "observer top-1, attempts seen": (
         "",
         lambda rows: [

@@ -34,6 +34,10 @@ COLUMNS = {
     "observer_top1": "plan, incapable: the goal observer ranks the true "
     "goal first (plan: planned motion; incapable: the attempts seen)",
     "observer_p": "plan, incapable: the observer's P(true goal)",
+    "legibility_top1": "plan: the legibility observer (Dragan and "
+    "Srinivasa) ranks the true goal first for the planned path",
+    "legibility_p": "plan, incapable: the legibility observer's "
+    "P(true goal) (plan: the planned path; incapable: the attempts seen)",
     "detected": "reaction: the stuck detector fired",
     "latency_s": "reaction: detection time − start of the task phase, s",
     "hand_drift_m": "incapable: largest hand drift from x_f during the "
@@ -54,7 +58,13 @@ COLUMNS = {
 }
 VARIANTS = ("plan", "incapable", "capable")
 STATUSES = ("ok", "failed", "timeout", "crashed")
-_BOOL = ("plan_success", "observer_top1", "detected", "physics_ok")
+_BOOL = (
+    "plan_success",
+    "observer_top1",
+    "legibility_top1",
+    "detected",
+    "physics_ok",
+)
 _TEXT = (
     "task_id",
     "family",

@@ -73,11 +73,17 @@ def _Phases(run: ReactionRun, kind: Phase) -> list[tuple[float, float]]:
 
 
 def ObservedLegibility(
-    run: ReactionRun, task: str, kind: Phase = Phase.ATTEMPT
+    run: ReactionRun,
+    task: str,
+    kind: Phase = Phase.ATTEMPT,
+    *,
+    candidates: list | None = None,
 ):
     """The legibility observer's P(correct goal) (Dragan and Srinivasa's
     legibility of the seen path, legibility_observer.Legibility), averaged
-    over the phases of ``kind`` (attempt_k); None if there are none."""
+    over the phases of ``kind`` (attempt_k); None if there are none.
+    ``candidates``: the statements, the correct one first (default: the
+    study's for ``task``)."""
     t = run.times
     reach = float(np.linalg.norm(run.x_d - run.FailurePoint()))
     scores = []
@@ -86,7 +92,11 @@ def ObservedLegibility(
         if inside.sum() < 2:
             continue
         path = SeenPath(BodyPaths(run, run.positions[inside]))
-        inference = Legibility(path, CANDIDATES[task], reach=reach)
+        inference = Legibility(
+            path,
+            CANDIDATES[task] if candidates is None else candidates,
+            reach=reach,
+        )
         scores.append(float(inference.probabilities[0]))
     return float(np.mean(scores)) if scores else None
 
