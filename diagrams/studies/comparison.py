@@ -415,128 +415,135 @@ def Contrasts(rows, results, problems) -> list[Contrast]:
         def Row(task, cost, distance, kin=kin):
             return by.get((task, cost, distance, kin))
 
-        for task in ("push", "lift"):
-            proj, dot = Row(task, "ee", "proj"), Row(task, "ee", "dot")
-            claim = "d_dot over-exaggerates"
-            if not (proj and dot and proj.success and dot.success):
-                out.append(Contrast(claim, task, kin, None, "not planned"))
-                continue
-            ok = (
-                _Largest(dot) > 1.1 * _Largest(proj)
-                and dot.mean_alignment < proj.mean_alignment - 0.1
-            )
-            measured = (
-                f"d_dot {_Largest(dot):.3f} m at cos "
-                f"{dot.mean_alignment:+.2f}, d_proj {_Largest(proj):.3f} m "
-                f"at {proj.mean_alignment:+.2f}"
-            )
-            reason = ""
-            if not ok:
-                bounds = _Bounds(problems, results, task, "ee", "dot", kin)
-                reason = (
-                    "the motion is bounded by the arm with the hand at x_f "
-                    f"(positions at a bound at ξ_T under d_dot: {bounds}); "
-                    "d_dot's extra reward has nowhere to go"
-                )
-            out.append(Contrast(claim, task, kin, ok, measured, reason))
-        proj, l2 = Row("push", "ee", "proj"), Row("push", "ee", "l2")
-        claim = "d_l2 barely moves"
-        if proj and l2 and proj.success and l2.success:
-            ok = _Largest(l2) < BARELY
-            target = np.linalg.norm(
-                problems["push"].x_d - problems["push"].target
-            )
-            reason = (
-                ""
-                if ok
-                else (
-                    "d_l2 = ‖v − (x_d − x_f)‖² is smallest where each "
-                    f"body point moves by x_d − x_f itself ({target:.3f} m), "
-                    f"and the base can: it moves {l2.magnitude['base']:.3f} m"
-                    f" (positions at a bound: "
-                    f"{_Bounds(problems, results, 'push', 'ee', 'l2', kin)})"
-                )
-            )
-            out.append(
-                Contrast(
-                    claim,
-                    "push",
-                    kin,
-                    ok,
-                    f"d_l2 {_Largest(l2):.3f} m, d_proj {_Largest(proj):.3f} m",
-                    reason,
-                )
-            )
-        else:
-            out.append(Contrast(claim, "push", kin, None, "not planned"))
-        ee, b = Row("push", "ee", "proj"), Row("push", "b", "proj")
-        claim = "c_b swings sideways"
-        if ee and b and ee.success and b.success:
-            d = problems["push"].x_d - problems["push"].target
-            across = {"b": _Across(b, d), "ee": _Across(ee, d)}
-            ok = across["b"] >= SIDEWAYS and across["b"] >= 2 * across["ee"]
-            reason = ""
-            if not ok:
-                options = WithKinematics(
-                    dc.replace(SECTION_4, cost="b", distance="proj"), kin
-                )
-                targets = SimilarityTargets(
-                    problems["push"], options, results["push", "b", "proj", kin]
-                )
-                reason = (
-                    "c_b follows φ'_b(q_d) − φ'_b(ξ_0): "
-                    + ", ".join(
-                        f"{p} {np.linalg.norm(t):.3f} m (across "
-                        f"{_Across(t, d):.3f} m)"
-                        for p, t in targets.items()
-                    )
-                    + (
-                        "; with the base held in FK the arm's part of q_d "
-                        "is all it can follow"
-                        if kin == "fixed_base"
-                        else "; q_d (nearest IK at x_d) moves the body "
-                        "mostly forward"
-                    )
-                )
-            out.append(
-                Contrast(
-                    claim,
-                    "push",
-                    kin,
-                    ok,
-                    f"across x_d − x_f: c_b {across['b']:.3f} m, c_ee "
-                    f"{across['ee']:.3f} m",
-                    reason,
-                )
-            )
-        else:
-            out.append(Contrast(claim, "push", kin, None, "not planned"))
-        ee, q = Row("lift", "ee", "proj"), Row("lift", "q", "proj")
-        claim = "c_q moves the elbow down"
-        if ee and q and ee.success and q.success:
-            down, up = q.motion["elbow"][2], ee.motion["elbow"][2]
-            ok = down < -BARELY and up > BARELY
-            reason = (
-                ""
-                if ok
-                else (
-                    "positions at a bound under c_q: "
-                    + _Bounds(problems, results, "lift", "q", "proj", kin)
-                )
-            )
-            out.append(
-                Contrast(
-                    claim,
-                    "lift",
-                    kin,
-                    ok,
-                    f"elbow z: c_q {down:+.3f} m, c_ee {up:+.3f} m",
-                    reason,
-                )
-            )
-        else:
-            out.append(Contrast(claim, "lift", kin, None, "not planned"))
+        facts = (Row, results, problems, kin)
+        out += [_DotExaggerates(task, *facts) for task in ("push", "lift")]
+        out += [_L2BarelyMoves(*facts), _CbSideways(*facts)]
+        out += [_CqElbowDown(*facts)]
     return out
+
+
+def _DotExaggerates(task, Row, results, problems, kin) -> Contrast:
+    """d_dot moves the body farther than d_proj, off the goal's direction
+    (10 % more motion at a mean cos lower by 0.1)."""
+    proj, dot = Row(task, "ee", "proj"), Row(task, "ee", "dot")
+    claim = "d_dot over-exaggerates"
+    if not (proj and dot and proj.success and dot.success):
+        return Contrast(claim, task, kin, None, "not planned")
+    ok = (
+        _Largest(dot) > 1.1 * _Largest(proj)
+        and dot.mean_alignment < proj.mean_alignment - 0.1
+    )
+    measured = (
+        f"d_dot {_Largest(dot):.3f} m at cos "
+        f"{dot.mean_alignment:+.2f}, d_proj {_Largest(proj):.3f} m "
+        f"at {proj.mean_alignment:+.2f}"
+    )
+    reason = ""
+    if not ok:
+        bounds = _Bounds(problems, results, task, "ee", "dot", kin)
+        reason = (
+            "the motion is bounded by the arm with the hand at x_f "
+            f"(positions at a bound at ξ_T under d_dot: {bounds}); "
+            "d_dot's extra reward has nowhere to go"
+        )
+    return Contrast(claim, task, kin, ok, measured, reason)
+
+
+def _L2BarelyMoves(Row, results, problems, kin) -> Contrast:
+    """d_l2 barely moves on push (largest body-point motion under
+    BARELY)."""
+    proj, l2 = Row("push", "ee", "proj"), Row("push", "ee", "l2")
+    claim = "d_l2 barely moves"
+    if not (proj and l2 and proj.success and l2.success):
+        return Contrast(claim, "push", kin, None, "not planned")
+    ok = _Largest(l2) < BARELY
+    target = np.linalg.norm(problems["push"].x_d - problems["push"].target)
+    reason = (
+        ""
+        if ok
+        else (
+            "d_l2 = ‖v − (x_d − x_f)‖² is smallest where each "
+            f"body point moves by x_d − x_f itself ({target:.3f} m), "
+            f"and the base can: it moves {l2.magnitude['base']:.3f} m"
+            f" (positions at a bound: "
+            f"{_Bounds(problems, results, 'push', 'ee', 'l2', kin)})"
+        )
+    )
+    return Contrast(
+        claim,
+        "push",
+        kin,
+        ok,
+        f"d_l2 {_Largest(l2):.3f} m, d_proj {_Largest(proj):.3f} m",
+        reason,
+    )
+
+
+def _CbSideways(Row, results, problems, kin) -> Contrast:
+    """c_b swings sideways on push (a mean body-point motion across x_d −
+    x_f of at least SIDEWAYS and twice c_ee's)."""
+    ee, b = Row("push", "ee", "proj"), Row("push", "b", "proj")
+    claim = "c_b swings sideways"
+    if not (ee and b and ee.success and b.success):
+        return Contrast(claim, "push", kin, None, "not planned")
+    d = problems["push"].x_d - problems["push"].target
+    across = {"b": _Across(b, d), "ee": _Across(ee, d)}
+    ok = across["b"] >= SIDEWAYS and across["b"] >= 2 * across["ee"]
+    reason = ""
+    if not ok:
+        options = WithKinematics(
+            dc.replace(SECTION_4, cost="b", distance="proj"), kin
+        )
+        targets = SimilarityTargets(
+            problems["push"], options, results["push", "b", "proj", kin]
+        )
+        reason = (
+            "c_b follows φ'_b(q_d) − φ'_b(ξ_0): "
+            + ", ".join(
+                f"{p} {np.linalg.norm(t):.3f} m (across {_Across(t, d):.3f} m)"
+                for p, t in targets.items()
+            )
+            + (
+                "; with the base held in FK the arm's part of q_d "
+                "is all it can follow"
+                if kin == "fixed_base"
+                else "; q_d (nearest IK at x_d) moves the body mostly forward"
+            )
+        )
+    return Contrast(
+        claim,
+        "push",
+        kin,
+        ok,
+        f"across x_d − x_f: c_b {across['b']:.3f} m, c_ee {across['ee']:.3f} m",
+        reason,
+    )
+
+
+def _CqElbowDown(Row, results, problems, kin) -> Contrast:
+    """c_q moves the elbow down on lift (by BARELY) while c_ee raises it."""
+    ee, q = Row("lift", "ee", "proj"), Row("lift", "q", "proj")
+    claim = "c_q moves the elbow down"
+    if not (ee and q and ee.success and q.success):
+        return Contrast(claim, "lift", kin, None, "not planned")
+    down, up = q.motion["elbow"][2], ee.motion["elbow"][2]
+    ok = down < -BARELY and up > BARELY
+    reason = (
+        ""
+        if ok
+        else (
+            "positions at a bound under c_q: "
+            + _Bounds(problems, results, "lift", "q", "proj", kin)
+        )
+    )
+    return Contrast(
+        claim,
+        "lift",
+        kin,
+        ok,
+        f"elbow z: c_q {down:+.3f} m, c_ee {up:+.3f} m",
+        reason,
+    )
 
 
 def ContrastsToMarkdown(contrasts: list[Contrast]) -> str:
