@@ -174,34 +174,10 @@ def MakeRobotController(
     n = plant.num_velocities()
     effort = robot_model.EffortLimits()
     driven = np.isfinite(effort)
-    uncontrolled = [
-        j.name()
-        for j in robot_model.robot_joints
-        if not driven[j.velocity_start()]
-        and j.velocity_start() not in robot_model.base_velocities
-        and j.position_start() not in [c.follower for c in robot_model.couplers]
-    ]
-    if uncontrolled:
-        log.warning(
-            "robot %r: no actuator drives %s; they are passive",
-            config.name,
-            ", ".join(uncontrolled),
-        )
+    _WarnPassiveJoints(robot_model, driven)
 
     builder = DiagramBuilder()
-    # The PD, K (q_d − q) + D (v_d − v), from stateless primitives: Drake's
-    # PidController keeps an integral state even with zero gain, and that
-    # one continuous state made the simulator integrate between the
-    # plant's steps (three evaluations of the desired state per step).
-    minus_estimated = builder.AddNamedSystem(
-        "minus_estimated_state", MatrixGain(-np.eye(2 * n))
-    )
-    error = builder.AddNamedSystem("state_error", Adder(2, 2 * n))
-    builder.Connect(minus_estimated.get_output_port(), error.get_input_port(1))
-    pd = builder.AddNamedSystem(
-        "pd", MatrixGain(np.hstack([np.diag(K), np.diag(D)]))
-    )
-    builder.Connect(error.get_output_port(), pd.get_input_port())
+    minus_estimated, error, pd = _AddPd(builder, K, D)
     feedforward = builder.AddNamedSystem(
         "inverse_dynamics",
         InverseDynamics(
@@ -225,19 +201,7 @@ def MakeRobotController(
         ]
     )
     saturation = builder.AddNamedSystem("saturation", Saturation(-u_max, u_max))
-    # The base's drive, where no actuator is: S selects those velocities.
-    base = np.zeros(n, dtype=bool)
-    if robot_model.has_base():
-        base[robot_model.base_velocities] = ~driven[robot_model.base_velocities]
-    limit = np.zeros(n)
-    if base.any():
-        limit[robot_model.base_velocities] = config.base.effort
-    to_base = builder.AddNamedSystem(
-        "to_base_force", MatrixGain(np.diag(base.astype(float)))
-    )
-    base_saturation = builder.AddNamedSystem(
-        "base_saturation", Saturation(-limit, limit)
-    )
+    to_base, base_saturation = _AddBaseDrive(builder, robot_model, driven)
     builder.Connect(pd.get_output_port(), total.get_input_port(0))
     builder.Connect(
         feedforward.get_output_port_generalized_force(),
@@ -279,3 +243,60 @@ def MakeRobotController(
         "counterbalance_force",
     )
     return RobotController(plant, builder)
+
+
+def _WarnPassiveJoints(robot_model, driven: np.ndarray):
+    """Warns of the robot's joints that no actuator drives (but the base,
+    driven by generalized forces, and mimic followers)."""
+    followers = [c.follower for c in robot_model.couplers]
+    uncontrolled = [
+        j.name()
+        for j in robot_model.robot_joints
+        if not driven[j.velocity_start()]
+        and j.velocity_start() not in robot_model.base_velocities
+        and j.position_start() not in followers
+    ]
+    if uncontrolled:
+        log.warning(
+            "robot %r: no actuator drives %s; they are passive",
+            robot_model.config.name,
+            ", ".join(uncontrolled),
+        )
+
+
+def _AddPd(builder, K: np.ndarray, D: np.ndarray):
+    """The PD, K (q_d − q) + D (v_d − v), from stateless primitives:
+    (−x, then x_d + (−x), then [K D]); returns those three systems. Drake's
+    PidController keeps an integral state even with zero gain, and that one
+    continuous state made the simulator integrate between the plant's steps
+    (three evaluations of the desired state per step)."""
+    n = len(K)
+    minus_estimated = builder.AddNamedSystem(
+        "minus_estimated_state", MatrixGain(-np.eye(2 * n))
+    )
+    error = builder.AddNamedSystem("state_error", Adder(2, 2 * n))
+    builder.Connect(minus_estimated.get_output_port(), error.get_input_port(1))
+    pd = builder.AddNamedSystem(
+        "pd", MatrixGain(np.hstack([np.diag(K), np.diag(D)]))
+    )
+    builder.Connect(error.get_output_port(), pd.get_input_port())
+    return minus_estimated, error, pd
+
+
+def _AddBaseDrive(builder, robot_model, driven: np.ndarray):
+    """The base's drive where no actuator is: a selector of those
+    velocities, then a saturation at ``base.effort``; returns both."""
+    n = robot_model.plant.num_velocities()
+    base = np.zeros(n, dtype=bool)
+    if robot_model.has_base():
+        base[robot_model.base_velocities] = ~driven[robot_model.base_velocities]
+    limit = np.zeros(n)
+    if base.any():
+        limit[robot_model.base_velocities] = robot_model.config.base.effort
+    to_base = builder.AddNamedSystem(
+        "to_base_force", MatrixGain(np.diag(base.astype(float)))
+    )
+    base_saturation = builder.AddNamedSystem(
+        "base_saturation", Saturation(-limit, limit)
+    )
+    return to_base, base_saturation
