@@ -303,23 +303,7 @@ class RobotModel:
             name: self._Frame(f"body_points.{name}", name, spec)
             for name, spec in config.body_points.items()
         }
-        base = [self._Joint("base.joints", j) for j in config.base.joints]
-        if config.base.type == "planar":
-            if base[0].num_positions() != 3:
-                _Fail(
-                    config,
-                    "base.joints",
-                    f"{base[0].name()!r} is not a PlanarJoint",
-                )
-        elif config.base.type == "joints":
-            for j in base:
-                if j.num_positions() != 1:
-                    _Fail(
-                        config,
-                        "base.joints",
-                        f"{j.name()!r} has "
-                        f"{j.num_positions()} positions, expected 1",
-                    )
+        base = self._BaseJoints()
         self.base_positions = _Positions(base)
         self.base_velocities = _Velocities(base)
         arm = [self._OneDof("arm_joints", j) for j in config.arm_joints]
@@ -331,24 +315,8 @@ class RobotModel:
                 0
             ]
         )
-        fingers = [
-            self._OneDof("gripper.joints", j) for j in config.gripper.joints
-        ]
-        self.gripper_positions = _Positions(fingers)
-        self._joint_of_position = {
-            j.position_start(): j.index() for j in fingers
-        }
-        for field in ("open", "closed", "squeeze"):
-            value = getattr(config.gripper, field)
-            problem = self.GripperValueProblem(
-                value, command=field == "squeeze"
-            )
-            if problem:
-                _Fail(config, f"gripper.{field}", problem)
-        self.gripper_bodies = [
-            self._Body(f"gripper.bodies[{i}]", b)
-            for i, b in enumerate(config.gripper.bodies)
-        ]
+        self._BindGripper()
+        # The tables that name joints and bodies: each name must exist.
         for table in ("held_positions", "start_positions", "gains"):
             for name in getattr(config, table):
                 self._Joint(f"{table}.{name}", name)
@@ -378,15 +346,56 @@ class RobotModel:
         for name, share in config.counterbalance.items():
             joint = self._OneDof(f"counterbalance.{name}", name)
             self.counterbalance[joint.velocity_start()] = share
+        # Revolute joints without limits (URDF "continuous"), per position.
         self.continuous = np.zeros(plant.num_positions(), dtype=bool)
         for j in self.robot_joints:
-            if j.num_positions() == 1 and j.num_velocities() == 1:
-                if (
-                    not np.isfinite(j.position_lower_limits()[0])
-                    and not (np.isfinite(j.position_upper_limits()[0]))
-                    and j.type_name() == "revolute"
-                ):
-                    self.continuous[j.position_start()] = True
+            if _IsContinuous(j):
+                self.continuous[j.position_start()] = True
+
+    def _BaseJoints(self) -> list:
+        """The base's joints, checked against ``base.type``."""
+        config = self.config
+        base = [self._Joint("base.joints", j) for j in config.base.joints]
+        if config.base.type == "planar":
+            if base[0].num_positions() != 3:
+                _Fail(
+                    config,
+                    "base.joints",
+                    f"{base[0].name()!r} is not a PlanarJoint",
+                )
+        elif config.base.type == "joints":
+            for j in base:
+                if j.num_positions() != 1:
+                    _Fail(
+                        config,
+                        "base.joints",
+                        f"{j.name()!r} has "
+                        f"{j.num_positions()} positions, expected 1",
+                    )
+        return base
+
+    def _BindGripper(self):
+        """The gripper's driving joints and bodies; its open, closed and
+        squeeze values checked against the joints' limits."""
+        config = self.config
+        fingers = [
+            self._OneDof("gripper.joints", j) for j in config.gripper.joints
+        ]
+        self.gripper_positions = _Positions(fingers)
+        self._joint_of_position = {
+            j.position_start(): j.index() for j in fingers
+        }
+        for field in ("open", "closed", "squeeze"):
+            value = getattr(config.gripper, field)
+            problem = self.GripperValueProblem(
+                value, command=field == "squeeze"
+            )
+            if problem:
+                _Fail(config, f"gripper.{field}", problem)
+        self.gripper_bodies = [
+            self._Body(f"gripper.bodies[{i}]", b)
+            for i, b in enumerate(config.gripper.bodies)
+        ]
 
     def GripperValueProblem(self, value: float, *, command: bool) -> str:
         """Why ``value`` is not a valid gripper value ("" if it is): each
@@ -581,6 +590,16 @@ class RobotModel:
         c = self.continuous
         q[c] -= 2 * np.pi * np.round((q[c] - q_reference[c]) / (2 * np.pi))
         return q
+
+
+def _IsContinuous(joint) -> bool:
+    return (
+        joint.num_positions() == 1
+        and joint.num_velocities() == 1
+        and joint.type_name() == "revolute"
+        and not np.isfinite(joint.position_lower_limits()[0])
+        and not np.isfinite(joint.position_upper_limits()[0])
+    )
 
 
 def MakeRobotOnlyModel(config: RobotConfig) -> RobotModel:
