@@ -64,6 +64,36 @@ class AttemptPlan:
         return self
 
 
+def _WithResult(
+    plan: AttemptPlan, result, planning_scene, q_measured, min_distance
+) -> AttemptPlan:
+    """The plan with PlanAttempt's result: its knots and the transition from
+    the measured configuration to ξ_0 when it succeeded (and a transition
+    exists), else why not."""
+    if not result.success:
+        return dc.replace(plan, status=result.status)
+    transition = np.zeros((0, len(q_measured)))
+    if result.xi_0_source != "supplied_0":
+        transition = _Transition(
+            planning_scene,
+            np.asarray(q_measured),
+            result.xi_0,
+            plan.target,
+            0.5 * min_distance,
+        )
+    if transition is None:
+        return dc.replace(plan, status="no transition keeps the tool at x_f")
+    return dc.replace(
+        plan,
+        success=True,
+        # "success" or "weak" (the attempt hardly moves the body).
+        status=result.status,
+        transition=transition,
+        knots=result.knots,
+        xi_0_source=result.xi_0_source,
+    )
+
+
 def _Transition(planning_scene, q_from, q_to, x_f, min_distance, steps=6):
     """Knots from q_from to q_to with the tool at x_f at each (IK of the
     straight line), collision-free. Returns None if a knot is not."""
@@ -144,32 +174,10 @@ def PlanReaction(
         plan = dc.replace(
             plan, status=f"planner raised {type(e).__name__}: {e}"
         )
-    if result is not None and result.success:
-        transition = np.zeros((0, len(q_measured)))
-        if result.xi_0_source != "supplied_0":
-            transition = _Transition(
-                planning_scene,
-                np.asarray(q_measured),
-                result.xi_0,
-                target,
-                0.5 * options.min_distance,
-            )
-        if transition is None:
-            plan = dc.replace(
-                plan, status="no transition keeps the tool at x_f"
-            )
-        else:
-            plan = dc.replace(
-                plan,
-                success=True,
-                # "success" or "weak" (the attempt hardly moves the body).
-                status=result.status,
-                transition=transition,
-                knots=result.knots,
-                xi_0_source=result.xi_0_source,
-            )
-    elif result is not None:
-        plan = dc.replace(plan, status=result.status)
+    if result is not None:
+        plan = _WithResult(
+            plan, result, planning_scene, q_measured, options.min_distance
+        )
     if not plan.success:
         log.warning(
             "attempt planning failed (%s); falling back to repeated failure",

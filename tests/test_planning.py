@@ -18,7 +18,7 @@ from incapability.models.scenario import LoadScenario, ScenarioError
 def test_the_problem_is_the_scenarios_at_q_f(task):
     scenario = LoadScenario(task)
     problem = mut.MakeAttemptProblem(scenario)
-    np.testing.assert_array_equal(problem.x_f, scenario.x_f)
+    np.testing.assert_array_equal(problem.target, scenario.x_f)
     np.testing.assert_allclose(problem.x_d, scenario.x_d)
     assert problem.base_free == scenario.base_free
     assert problem.hand_freedom == scenario.hand_freedom.AsProblemField()

@@ -23,7 +23,7 @@ def lift():
 def _Plan(problem, **kwargs):
     kw = dict(
         q_measured=problem.q_reference,
-        x_f=problem.x_f,
+        x_f=problem.target,
         x_d=problem.x_d,
         base_free=False,
         options=AttemptOptions(),
@@ -46,9 +46,9 @@ def test_the_plan_presses_beyond_x_f_from_the_measured_configuration(lift):
     plan = _Plan(lift, press_distance=0.02)
     assert plan.success and not plan.fallback
     assert (plan.plan_id, plan.repetition) == (1, 1)
-    np.testing.assert_array_equal(plan.x_f, lift.x_f)
-    direction = (lift.x_d - lift.x_f) / np.linalg.norm(lift.x_d - lift.x_f)
-    np.testing.assert_allclose(plan.target, lift.x_f + 0.02 * direction)
+    np.testing.assert_array_equal(plan.x_f, lift.target)
+    direction = (lift.x_d - lift.target) / np.linalg.norm(lift.x_d - lift.target)
+    np.testing.assert_allclose(plan.target, lift.target + 0.02 * direction)
     # ξ_0 from the measured configuration, moved to press the target:
     # near it, so no transition.
     assert plan.xi_0_source == "supplied_0" and len(plan.transition) == 0
@@ -79,9 +79,9 @@ def test_a_transition_keeps_the_tool_at_x_f(lift):
     q_to = np.array(q_from)
     roll = scene.plant.GetJointByName("r_wrist_roll").position_start()
     q_to[roll] += 0.4
-    knots = mut._Transition(scene, q_from, q_to, lift.x_f, 0.0025)
+    knots = mut._Transition(scene, q_from, q_to, lift.target, 0.0025)
     assert knots.shape == (7, len(q_from))
     np.testing.assert_array_equal(knots[0], q_from)
     np.testing.assert_array_equal(knots[-1], q_to)
     for q in knots:
-        np.testing.assert_allclose(_Tool(lift, q), lift.x_f, atol=1e-3)
+        np.testing.assert_allclose(_Tool(lift, q), lift.target, atol=1e-3)
