@@ -169,6 +169,13 @@ def test_every_question_answerable_with_the_keyboard_alone(browser, page_path):
         if f["end"]:
             break
         if f["tag"] == "VIDEO" and f["ended"] == "0":
+            # A person presses Space on a video they can see: once it has
+            # loaded (Space on a video still loading started nothing, and
+            # the wait below timed out).
+            page.wait_for_function(
+                "() => document.activeElement.readyState >= 3",
+                timeout=60_000,
+            )
             page.keyboard.press("Space")
             # A tiny video, but a busy 2-core machine (two test workers and
             # their browsers) once needed over Playwright's default 30 s.
