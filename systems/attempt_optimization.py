@@ -383,6 +383,8 @@ class _Kinematics:
         self._plant = plant
         self._context = plant.CreateDefaultContext()
         self._frames = robot_model.frames()
+        self._world = plant.world_frame()
+        self._origin = np.zeros(3)
         self.ee_frame = robot_model.ee_frame
         self._fixed_base_fk = fixed_base_fk
         # Position indices of the base: x, y, yaw (empty for a fixed base).
@@ -414,9 +416,9 @@ class _Kinematics:
                     self._context,
                     JacobianWrtVariable.kQDot,
                     frame,
-                    np.zeros(3),
-                    self._plant.world_frame(),
-                    self._plant.world_frame(),
+                    self._origin,
+                    self._world,
+                    self._world,
                 )
                 if held:
                     J[:, self.base_indices] = 0.0
@@ -724,15 +726,25 @@ def _GoalConfiguration(ctx: _Context, xi_0):
     )
 
 
-def _NullSpaceStep(ctx: _Context, xi_0, direction):
-    """The step of norm ``initial_step`` from ξ_0 along ``direction``
-    (over the free positions) projected onto the null space of the tool's
-    position Jacobian at ξ_0, or None when the projection is below 1e-6 of
-    the direction's norm: normalizing what is left would turn rounding
-    noise into a start that depends on the 16th digit."""
+def _NullSpace(ctx: _Context, xi_0):
+    """The projector onto the null space of the tool's position Jacobian
+    at ξ_0, over the free positions (one per ξ_0: every start of _Starts
+    uses it)."""
     free = ctx.free
     J = ctx.kinematics.Points(xi_0, xi_0, ["ee"])["ee"][1][:, free]
-    N = np.eye(free.sum()) - np.linalg.pinv(J) @ J
+    return np.eye(free.sum()) - np.linalg.pinv(J) @ J
+
+
+def _NullSpaceStep(ctx: _Context, xi_0, direction, N=None):
+    """The step of norm ``initial_step`` from ξ_0 along ``direction``
+    (over the free positions) projected onto the null space of the tool's
+    position Jacobian at ξ_0 (``N``, _NullSpace's, if given), or None when
+    the projection is below 1e-6 of the direction's norm: normalizing what
+    is left would turn rounding noise into a start that depends on the
+    16th digit."""
+    free = ctx.free
+    if N is None:
+        N = _NullSpace(ctx, xi_0)
     d = np.asarray(direction, dtype=float)[free]
     step = N @ d
     norm = np.linalg.norm(step)
@@ -772,8 +784,9 @@ def _Starts(ctx: _Context, cost: SimilarityCost, xi_0, q_d):
             ("guess", np.asarray(ctx.problem.xi_T_guess, dtype=float))
         )
     steps = []
+    N = _NullSpace(ctx, xi_0)
     for name, d in directions:
-        step = _NullSpaceStep(ctx, xi_0, np.where(free, d, 0.0))
+        step = _NullSpaceStep(ctx, xi_0, np.where(free, d, 0.0), N)
         if step is None:
             continue
         if any(step @ s > 0.999 * (step @ step) for s in steps):
