@@ -8,9 +8,11 @@ primitive collision shapes, 300 ms for one with mesh collision geometry:
 issues 23 and 19). With ``--against REF`` (default ``main``) the same
 calls are timed with ``systems/attempt_optimization.py`` as it is at git
 revision REF, the two alternating run by run so that a busy machine slows
-both alike, and the table gives the ratio of the medians (this / REF)
-and both objectives. Only that module is taken from REF: the rest of the
-package (kinematics, similarity, scene) is the working tree's.
+both alike, and the table gives the ratio of the medians (this / REF),
+both objectives and the largest difference of their knots (0: the same
+bits). Only that module and ``systems/similarity.py`` (its
+costs) are taken from REF: the rest of the package (kinematics, scene)
+is the working tree's.
 ``--refine-all`` adds the paper's selection (every candidate refined).
 The paper reports about 0.5 s per solve with a fixed base and a few
 seconds with a moving base.
@@ -42,29 +44,44 @@ MESHED_FIXTURE = (
 )
 
 
-def ModuleAt(revision: str):
-    """systems/attempt_optimization.py as it is at git ``revision``,
-    imported as a module of its own."""
+def _Import(revision: str, file: str, name: str, replace=()):
+    """``file`` (a path in the repository) as it is at git ``revision``,
+    with each (old, new) of ``replace`` substituted, imported as the
+    module ``name``."""
     root = Path(__file__).resolve().parents[1]
     source = subprocess.run(
-        [
-            "git",
-            "-C",
-            str(root),
-            "show",
-            f"{revision}:systems/attempt_optimization.py",
-        ],
+        ["git", "-C", str(root), "show", f"{revision}:{file}"],
         capture_output=True,
         text=True,
         check=True,
     ).stdout
-    path = Path(tempfile.mkdtemp()) / "attempt_optimization_ref.py"
+    for old, new in replace:
+        source = source.replace(old, new)
+    path = Path(tempfile.mkdtemp()) / f"{name}.py"
     path.write_text(source)
-    spec = importlib.util.spec_from_file_location(path.stem, path)
+    spec = importlib.util.spec_from_file_location(name, path)
     module = importlib.util.module_from_spec(spec)
-    sys.modules[path.stem] = module
+    sys.modules[name] = module
     spec.loader.exec_module(module)
     return module
+
+
+def ModuleAt(revision: str):
+    """systems/attempt_optimization.py as it is at git ``revision``,
+    imported as a module of its own, with that revision's
+    systems/similarity.py (the costs it evaluates)."""
+    _Import(revision, "systems/similarity.py", "similarity_ref")
+    return _Import(
+        revision,
+        "systems/attempt_optimization.py",
+        "attempt_optimization_ref",
+        [
+            (
+                "from incapability.systems.similarity import",
+                "from similarity_ref import",
+            )
+        ],
+    )
 
 
 def CollisionShapes(planning_scene) -> str:
@@ -128,6 +145,16 @@ def _Cell(x):
     )
 
 
+def _KnotDifference(a, b) -> str:
+    """The largest difference of two results' knots ("0" if identical,
+    "shape" if they differ in shape)."""
+    if a.knots.shape != b.knots.shape:
+        return "shape"
+    if np.array_equal(a.knots, b.knots):
+        return "0"
+    return f"{np.max(np.abs(a.knots - b.knots)):.1e}"
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--runs", type=int, default=10)
@@ -171,7 +198,7 @@ def main():
         header += ["refine all: whole call"]
     header += ["objective"]
     if len(names) > 1:
-        header += [f"objective ({names[1]})"]
+        header += [f"objective ({names[1]})", "max |Δ knots| (this − ref)"]
     print("| " + " | ".join(header) + " |")
     print("|" + "---|" * len(header))
     for robot in args.robot:
@@ -201,7 +228,10 @@ def main():
                 cells += [_Cell(m["this all"][0])]
             cells += [f"{result.objective:.4f}"]
             if len(names) > 1:
-                cells += [f"{m[names[1]][2].objective:.4f}"]
+                cells += [
+                    f"{m[names[1]][2].objective:.4f}",
+                    _KnotDifference(result, m[names[1]][2]),
+                ]
             print("| " + " | ".join(cells) + " |", flush=True)
 
 
