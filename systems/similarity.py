@@ -212,6 +212,8 @@ class SimilarityCost:
         # The motion each body point's term asks for (world frame, m);
         # empty for c_q.
         self.targets = self._Targets(x_f, x_d)
+        # (q's bytes, Eval(q)) of the last call through __call__.
+        self._last = None
 
     @property
     def description(self) -> str:
@@ -232,9 +234,21 @@ class SimilarityCost:
     def __call__(self, x):
         """The cost as MathematicalProgram calls it (float or AutoDiff)."""
         if x.dtype == object:
-            value, grad = self.Eval(ExtractValue(x).ravel())
+            value, grad = self._EvalOnce(ExtractValue(x).ravel())
             return AutoDiffXd(value, grad @ ExtractGradient(x))
-        return self.Eval(np.asarray(x, dtype=float))[0]
+        return self._EvalOnce(np.asarray(x, dtype=float))[0]
+
+    def _EvalOnce(self, q):
+        """Eval(q), or the last call's result if q is the last call's q to
+        the bit: SNOPT evaluates the same point twice in a row in about
+        one call in ten (27 of 219 on lift, 59 of 575 on push_sideways
+        with the defaults), and Eval is a function of q alone."""
+        key = q.tobytes()
+        if self._last is not None and self._last[0] == key:
+            return self._last[1]
+        out = self.Eval(q)
+        self._last = (key, out)
+        return out
 
 
 class _BodyPointCost(SimilarityCost):
