@@ -54,6 +54,11 @@ def DistanceProj(v1: np.ndarray, v2: np.ndarray, k: float):
     """d = −a · |c|^(k−1) with a = v1·v2 and c = a / (n1 n2) = cos θ."""
     if v1.shape == (3,) and v2.shape == (3,):
         return _DistanceProj3(v1, v2, k)
+    return _DistanceProjArrays(v1, v2, k)
+
+
+def _DistanceProjArrays(v1: np.ndarray, v2: np.ndarray, k: float):
+    """DistanceProj of vectors of any length (c_q's), in numpy arrays."""
     n1 = np.sqrt(v1 @ v1 + _EPS**2)
     n2 = np.sqrt(v2 @ v2 + _EPS**2)
     a = float(v1 @ v2)
@@ -77,11 +82,12 @@ def DistanceProj(v1: np.ndarray, v2: np.ndarray, k: float):
 
 def _DistanceProj3(v1: np.ndarray, v2: np.ndarray, k: float):
     """DistanceProj of two 3-vectors (a body point's motion: c_ee, c_b) in
-    Python floats, the same operations in the same order, so the same
-    bits: numpy's 3-element dot equals x0·y0 + x1·y1 + x2·y2 and its
-    float64 power equals Python's (both checked on 3e5 random inputs), at
-    a fifth of the time of the array arithmetic (about 3 µs against 15:
-    SNOPT evaluates the cost a few hundred times per attempt)."""
+    Python floats, _DistanceProjArrays' operations in the same order, so
+    the same bits (tests/test_similarity.py): numpy's 3-element dot
+    equals x0·y0 + x1·y1 + x2·y2 and its float64 power equals Python's
+    (both checked on 3e5 random inputs). A fifth of the time of the array
+    arithmetic (about 3 µs against 15; SNOPT evaluates the cost a few
+    hundred times per attempt)."""
     x0, x1, x2 = v1.tolist()
     y0, y1, y2 = v2.tolist()
     n1 = math.sqrt(x0 * x0 + x1 * x1 + x2 * x2 + _EPS**2)

@@ -155,3 +155,75 @@ def test_each_cost_is_a_class_named_by_its_option():
     )
     assert mut.BodyPointCost.default_body_points == ("elbow", "shoulder")
     assert mut.ConfigurationCost.default_body_points == ()
+
+
+def test_proj_of_3_vectors_is_the_array_arithmetic_to_the_bit():
+    # _DistanceProj3 (floats) must give the bits of _DistanceProjArrays:
+    # the attempt optimization of c_q on lift changes its winning
+    # candidate under a 1e-16 change. Lengths from 1e-9 to 10, and the
+    # cases taken apart: v1 = 0 and v1 ⟂ v2 (c = 0).
+    rng = np.random.default_rng(3)
+    scales = [1e-9, 1e-6, 1e-3, 0.1, 1.0, 10.0]
+    pairs = [
+        (rng.normal(size=3) * rng.choice(scales), rng.normal(size=3))
+        for _ in range(2000)
+    ]
+    v2 = np.array([0.2, -0.1, 0.05])
+    pairs += [(np.zeros(3), v2), (np.cross(v2, [1.0, 2.0, 3.0]), v2)]
+    for i, (v1, v2) in enumerate(pairs):
+        k = (1.0, 3.0, 2.5, 9.0, 1.5)[i % 5]
+        d3, g3 = mut._DistanceProj3(v1, v2, k)
+        d, g = mut._DistanceProjArrays(v1, v2, k)
+        assert d3 == d and np.array_equal(g3, g), (v1, v2, k)
+
+
+@pytest.mark.parametrize("k", [1.0, 3.0, 2.5])
+def test_proj_gradient_of_longer_vectors_matches_finite_differences(k):
+    # c_q compares configurations: the array path, n ≠ 3.
+    rng = np.random.default_rng(11)
+    v1, v2 = rng.normal(size=7), rng.normal(size=7)
+    _, grad = mut.Distance("proj", v1, v2, k)
+    h = 1e-6
+    fd = [
+        (
+            mut.Distance("proj", v1 + h * e, v2, k)[0]
+            - mut.Distance("proj", v1 - h * e, v2, k)[0]
+        )
+        / (2 * h)
+        for e in np.eye(7)
+    ]
+    np.testing.assert_allclose(grad, fd, atol=1e-6)
+
+
+class _CountingCost(mut.ConfigurationCost):
+    """c_q that counts its evaluations."""
+
+    def Eval(self, q):
+        self.evaluations = getattr(self, "evaluations", 0) + 1
+        return super().Eval(q)
+
+
+def test_the_cost_evaluates_a_repeated_point_once():
+    class _NoKinematics:
+        def Points(self, q, xi_0, names, *, jacobians=True):
+            return {}
+
+    xi_0, q_d = np.zeros(4), np.array([0.1, 0.2, 0.0, -0.1])
+    cost = _CountingCost(
+        kinematics=_NoKinematics(),
+        distance=mut.MakeDistance("proj"),
+        points=(),
+        xi_0=xi_0,
+        q_d=q_d,
+        x_f=np.zeros(3),
+        x_d=np.ones(3),
+    )
+    q = np.array([0.05, 0.1, 0.01, 0.0])
+    first = cost(q)
+    assert cost(q.copy()) == first == cost.Eval(q)[0]
+    assert cost.evaluations == 2  # The direct Eval, not the repeat.
+    # One ulp away is another point.
+    other = q.copy()
+    other[2] = np.nextafter(other[2], 1.0)
+    assert cost(other) == cost.Eval(other)[0]
+    assert cost.evaluations == 4
