@@ -124,10 +124,12 @@ class AttemptOptions:
     # within the collision constraint's influence distance over the
     # attempt's joint bounds (_PairSpreads, systems/collision_pairs.py).
     # The pairs left out contribute nothing to the constraint either way,
-    # so the plan is the same; off by default: Drake's broadphase already
-    # skips pairs beyond the influence distance, and the selection (one
-    # distance query per candidate pair) cost more than it saved
-    # (README, "Speed").
+    # so the plan is the same up to rounding (not to the bit: 4 of the 15
+    # default plans of pr2_like, mobile_ur and the meshed PR2 moved by up
+    # to 2.4e-7 rad, same objectives); off by default: Drake's broadphase
+    # already skips pairs beyond the influence distance, and the selection
+    # (one distance query per candidate pair) cost more than it saved
+    # (README, "Speed"; median 1.04× the time, 0.99–1.51×).
     restrict_collision_pairs: bool = False
     # How far the base may turn from ξ_0, rad.
     max_base_yaw: float = 0.35
