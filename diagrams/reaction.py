@@ -27,7 +27,6 @@ whose ``repetition`` is k, success or not; the sequencer waits in
 """
 
 import dataclasses as dc
-import math
 
 import numpy as np
 from pydrake.geometry import MeshcatVisualizer, MeshcatVisualizerParams, Role
@@ -49,26 +48,22 @@ from incapability.models.yaml_input import (
     CheckValues,
     LoadTyped,
     LoadYamlText,
+    Range,
 )
 from incapability.systems.attempt_optimization import (
-    COSTS,
-    SOLVERS,
     AttemptOptions,
 )
 from incapability.systems.expressive_attempt_planner import (
     ExpressiveAttemptPlanner,
 )
 from incapability.systems.object_point import ObjectPoint
-from incapability.systems.similarity import DISTANCES
 from incapability.systems.stuck_detection import DetectorConfig, SensorNoise
 from incapability.systems.stuck_object_detector import StuckObjectDetector
 from incapability.systems.task_sequencer import TaskSequencer
 from incapability.systems.task_sequencing import (
-    BASELINES,
     NominalTask,
     SequencerOptions,
 )
-from incapability.systems.timing import SPEED_NAMES
 
 
 @dc.dataclass
@@ -76,11 +71,11 @@ class VerdictConfig:
     """Tolerances of the run's verdict (reaction_run.JudgeRun), m."""
 
     # The hand reached x_f if it came this close to it.
-    reach_tolerance: float = 0.02
+    reach_tolerance: float = dc.field(default=0.02, metadata=Range(1e-4, 1.0))
     # A detected x_f this far from the scenario's is "far".
-    x_f_tolerance: float = 0.05
+    x_f_tolerance: float = dc.field(default=0.05, metadata=Range(1e-4, 1.0))
     # A capable run must end with the hand this close to x_d.
-    goal_tolerance: float = 0.03
+    goal_tolerance: float = dc.field(default=0.03, metadata=Range(1e-4, 1.0))
 
 
 @dc.dataclass
@@ -101,27 +96,33 @@ class ReactionOptions:
     # The simulated plant: time step, contact model, contact solver.
     plant: MultibodyPlantConfig = dc.field(default_factory=DefaultPlantConfig)
     # The seed of every random draw of the run (sensor noise, IK seeds).
-    random_seed: int = 0
+    random_seed: int = dc.field(default=0, metadata=Range(0, 2**31 - 1))
     # How far beyond x_f the attempt keeps pressing toward x_d, m.
-    press_distance: float = 0.015
+    press_distance: float = dc.field(default=0.015, metadata=Range(0.0, 0.2))
     # The same for an open-hand push (no grasp), m: the open hand rests on
     # its fingertips, and a deeper press rocks and slides them on the face
     # (AttemptPressDistance).
-    push_press_distance: float = 0.005
+    push_press_distance: float = dc.field(
+        default=0.005, metadata=Range(0.0, 0.2)
+    )
     # How far an open-hand push's attempt may turn the hand, rad (at most
     # attempt.orientation_tolerance): the turn is about the tool point, 2 cm
     # behind the fingertips, so it moves them on the face. 0.01 halves the
     # drift but slows the re-planned attempts (AttemptOptionsFor); the
     # default holds the turn as every task does.
-    push_orientation_tolerance: float = 0.1
+    push_orientation_tolerance: float = dc.field(
+        default=0.1, metadata=Range(0.0, 3.2)
+    )
     # When the object's lock gives way by itself, s (None: never).
-    give_way_time: float | None = None
+    give_way_time: float | None = dc.field(
+        default=None, metadata=Range(0.0, 1e4)
+    )
     # How long to simulate after the reaction (or the task) is done, s.
-    settle_time: float = 1.0
+    settle_time: float = dc.field(default=1.0, metadata=Range(0.0, 60.0))
     # Longest simulated time, s.
-    max_duration: float = 40.0
+    max_duration: float = dc.field(default=40.0, metadata=Range(0.1, 3600.0))
     # Period of the logged signals, s (50 Hz).
-    log_period: float = 0.02
+    log_period: float = dc.field(default=0.02, metadata=Range(1e-3, 1.0))
     # When the run did what its variant was built to do (simulate's verdict
     # and exit status).
     verdict: VerdictConfig = dc.field(default_factory=VerdictConfig)
@@ -576,58 +577,22 @@ def LoadReactionOptions(filename: str) -> ReactionOptions:
     return options
 
 
-# Ranges of ReactionOptions' numbers (dotted paths); any other number must
-# be finite and in OPTION_BOUNDS["*"]. Wider than any sensible run, narrow
+# The ranges and choices of ReactionOptions' fields are declared beside
+# each field (models/yaml_input.Range and OneOf, in ReactionOptions,
+# VerdictConfig, SequencerOptions, SpeedSettings, DetectorConfig,
+# SensorNoise and AttemptOptions) and checked by one walk (CheckValues).
+# These are for what cannot carry metadata (pydrake's MultibodyPlantConfig)
+# and, under "*", every other number: wider than any sensible run, narrow
 # enough that a typo (a time step of 1 s, 10^6 repetitions, 10^4 knots)
 # is refused before it runs for hours or exhausts memory.
 OPTION_BOUNDS = {
     "*": (0.0, 1e6),
-    "random_seed": (0, 2**31 - 1),
-    "press_distance": (0.0, 0.2),
-    "push_press_distance": (0.0, 0.2),
-    "push_orientation_tolerance": (0.0, 3.2),
-    "give_way_time": (0.0, 1e4),
-    "settle_time": (0.0, 60.0),
-    "max_duration": (0.1, 3600.0),
-    "log_period": (1e-3, 1.0),
-    "verdict.reach_tolerance": (1e-4, 1.0),
-    "verdict.x_f_tolerance": (1e-4, 1.0),
-    "verdict.goal_tolerance": (1e-4, 1.0),
     "plant.time_step": (1e-5, 0.01),
     "plant.penetration_allowance": (1e-6, 0.1),
     "plant.stiction_tolerance": (1e-7, 0.1),
     "plant.sap_near_rigid_threshold": (0.0, 1e3),
-    "sequencer.repetitions": (1, 100),
-    "sequencer.grasp_time": (0.0, 60.0),
-    "sequencer.min_duration": (1e-3, 60.0),
-    "sequencer.speeds.slow": (1e-3, 1.0),
-    "sequencer.speeds.moderate": (1e-3, 1.0),
-    "sequencer.speeds.fast": (1e-3, 1.0),
-    "detector.period": (1e-4, 1.0),
-    "detector.dwell_time": (0.0, 60.0),
-    "noise.seed": (0, 2**31 - 1),
-    "attempt.k": (1.0, 20.0),
-    "attempt.lam": (1e-6, 1e6),
-    "attempt.alpha": (-1e6, 1e6),
-    "attempt.num_steps": (1, 199),
-    "attempt.num_seeds": (1, 64),
-    "attempt.position_tolerance": (1e-6, 1e-3),
-    "attempt.orientation_tolerance": (1e-4, math.pi),
-    "attempt.min_distance": (-0.1, 1.0),
-    "attempt.max_base_yaw": (0.0, math.pi),
-    "attempt.max_base_travel": (0.0, 5.0),
-    "attempt.initial_step": (1e-4, 3.0),
-    "attempt.max_iterations": (1, 10000),
-    "attempt.seed_spread": (0.0, 10.0),
-    "attempt.random_seed": (0, 2**31 - 1),
 }
 OPTION_CHOICES = {
-    "sequencer.attempt_speed": SPEED_NAMES,
-    "sequencer.rewind_speed": SPEED_NAMES,
-    "sequencer.baseline": BASELINES,
-    "attempt.cost": COSTS,
-    "attempt.distance": DISTANCES,
-    "attempt.solver": SOLVERS,
     "plant.contact_model": (
         "point",
         "hydroelastic",
@@ -646,7 +611,8 @@ OPTION_CHOICES = {
 
 def ValidateReactionOptions(options: ReactionOptions, where="options"):
     """Raises InputError naming the first field of ``options`` that is not
-    finite, out of OPTION_BOUNDS, or not one of OPTION_CHOICES."""
+    finite, out of its range (its field's Range, or OPTION_BOUNDS), or not
+    one of its choices (its field's OneOf, or OPTION_CHOICES)."""
     CheckValues(
         options,
         where,

@@ -162,35 +162,60 @@ def _Fields(obj):
     return [f.name for f in getattr(type(obj), "__fields__", ())]
 
 
+def Range(lo, hi) -> dict:
+    """A dataclass field's metadata: the closed range CheckValues allows
+    its number in (``dc.field(default=…, metadata=Range(lo, hi))``), so
+    that a bound is declared beside its field."""
+    return {"range": (lo, hi)}
+
+
+def OneOf(values) -> dict:
+    """A dataclass field's metadata: the strings CheckValues allows."""
+    return {"choices": tuple(values)}
+
+
 def CheckValues(obj, where: str, *, bounds: dict, choices: dict, error):
     """Raises ``error`` naming the first field of a loaded configuration
     (nested dataclasses, and pydrake configs with ``__fields__``) whose
-    number is not finite or is outside ``bounds[path]`` (else the default
-    ``bounds["*"]``), or whose string is not in ``choices[path]``. Paths are
-    dotted field names (``plant.time_step``)."""
+    number is not finite or is outside its range, or whose string is not
+    one of its choices. A dataclass field's range and choices are its
+    metadata (Range, OneOf); ``bounds[path]`` and ``choices[path]`` give
+    them for what cannot carry metadata (pydrake's configs, dict entries),
+    and ``bounds["*"]`` every other number's. Paths are dotted field names
+    (``plant.time_step``)."""
 
-    def Visit(value, path):
+    def Visit(value, path, meta):
         if isinstance(value, bool) or value is None:
             return
         if isinstance(value, (int, float)):
-            lo, hi = bounds.get(path, bounds["*"])
+            lo, hi = bounds.get(path) or meta.get("range") or bounds["*"]
             if not (math.isfinite(value) and lo <= value <= hi):
                 raise error(
                     f"{where}: field '{path}': expected a finite number in "
                     f"[{lo:g}, {hi:g}], got {value!r}"
                 )
         elif isinstance(value, str):
-            if path in choices and value not in choices[path]:
+            allowed = choices.get(path) or meta.get("choices")
+            if allowed is not None and value not in allowed:
                 raise error(
                     f"{where}: field '{path}': expected one of "
-                    f"{', '.join(map(repr, choices[path]))}, got {value!r}"
+                    f"{', '.join(map(repr, allowed))}, got {value!r}"
                 )
         elif isinstance(value, (list, tuple)):
             for item in value:
-                Visit(item, path)
+                Visit(item, path, meta)
         else:
+            metadata = (
+                {f.name: f.metadata for f in dc.fields(value)}
+                if dc.is_dataclass(value)
+                else {}
+            )
             for name in _Fields(value):
                 prefix = f"{path}." if path else ""
-                Visit(getattr(value, name), f"{prefix}{name}")
+                Visit(
+                    getattr(value, name),
+                    f"{prefix}{name}",
+                    metadata.get(name, {}),
+                )
 
-    Visit(obj, "")
+    Visit(obj, "", {})

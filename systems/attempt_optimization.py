@@ -49,6 +49,7 @@ Choices beyond the paper, each an option:
 
 import dataclasses as dc
 import logging
+import math
 import time
 
 import numpy as np
@@ -68,6 +69,7 @@ from pydrake.solvers import (
 )
 
 from incapability.models import InputError
+from incapability.models.yaml_input import OneOf, Range
 from incapability.systems.collision_pairs import FilterPairs, SelectPairs
 from incapability.systems.kinematics import IkProblem, SolveIk
 from incapability.systems.similarity import (
@@ -93,33 +95,37 @@ class AttemptOptions:
     """Hyperparameters of the attempt; defaults are the paper's (Sec. 4)."""
 
     # Similarity cost: "ee" (c_ee), "b" (c_b) or "q" (c_q).
-    cost: str = "ee"
+    cost: str = dc.field(default="ee", metadata=OneOf(COSTS))
     # Distance metric: "proj", "dot" or "l2".
-    distance: str = "proj"
+    distance: str = dc.field(default="proj", metadata=OneOf(DISTANCES))
     # Exponent k of d_proj.
-    k: float = 3.0
+    k: float = dc.field(default=3.0, metadata=Range(1.0, 20.0))
     # Smoothness weight: the objective has (1/λ) Σ ||ξ_{t+1} − ξ_t||².
-    lam: float = 20.0
+    lam: float = dc.field(default=20.0, metadata=Range(1e-6, 1e6))
     # Bias α added to the cost (paper footnote 2).
-    alpha: float = 0.3
+    alpha: float = dc.field(default=0.3, metadata=Range(-1e6, 1e6))
     # Number of time steps T (the attempt has T + 1 knots).
-    num_steps: int = 10
+    num_steps: int = dc.field(default=10, metadata=Range(1, 199))
     # Number of IK seeds for ξ_0 candidates at x_f.
-    num_seeds: int = 4
+    num_seeds: int = dc.field(default=4, metadata=Range(1, 64))
     # Body points B; None uses the paper's for the cost.
     body_points: tuple[str, ...] | None = None
     # Compute non-base body points with the base at ξ_0 (paper fn. 3).
     fixed_base_fk: bool = False
     # Tool position tolerance at every knot, m (≤ 1 mm).
-    position_tolerance: float = 5e-4
+    position_tolerance: float = dc.field(
+        default=5e-4, metadata=Range(1e-6, 1e-3)
+    )
     # Largest rotation of the tool from its orientation at ξ_0, rad; None
     # constrains the position only (the paper's Eq. 1). A grasping robot
     # needs it: a turning hand levers a grasped cup across the table. The
     # same default for `plan` and the reaction, so that what is planned is
     # what is simulated.
-    orientation_tolerance: float | None = 0.1
+    orientation_tolerance: float | None = dc.field(
+        default=0.1, metadata=Range(1e-4, math.pi)
+    )
     # Minimum signed distance between unfiltered geometries, m.
-    min_distance: float = 0.005
+    min_distance: float = dc.field(default=0.005, metadata=Range(-0.1, 1.0))
     # Filter, for the knot constraints, the geometry pairs that cannot come
     # within the collision constraint's influence distance over the
     # attempt's joint bounds (_PairSpreads, systems/collision_pairs.py).
@@ -132,14 +138,14 @@ class AttemptOptions:
     # (README, "Speed"; median 1.04× the time, 0.99–1.51×).
     restrict_collision_pairs: bool = False
     # How far the base may turn from ξ_0, rad.
-    max_base_yaw: float = 0.35
+    max_base_yaw: float = dc.field(default=0.35, metadata=Range(0.0, math.pi))
     # How far the base may travel from ξ_0 along x and along y, m.
-    max_base_travel: float = 0.25
+    max_base_travel: float = dc.field(default=0.25, metadata=Range(0.0, 5.0))
     # How far a continuous joint (no limits) may turn from ξ_0, rad.
     max_roll: float = np.pi
     # Size of the stage-1 starts' steps along the tool's null space, rad
     # (norm).
-    initial_step: float = 0.2
+    initial_step: float = dc.field(default=0.2, metadata=Range(1e-4, 3.0))
     # Seeded random null-space directions among the stage-1 starts, besides
     # the reward's and q_d's (see _Starts).
     stage1_random_starts: int = 2
@@ -147,13 +153,13 @@ class AttemptOptions:
     # mrad); False solves every start and keeps the best ξ_T that two reach.
     stage1_stop_on_agreement: bool = True
     # "snopt" or "ipopt".
-    solver: str = "snopt"
+    solver: str = dc.field(default="snopt", metadata=OneOf(SOLVERS))
     # Major iteration limit of each solve.
-    max_iterations: int = 300
+    max_iterations: int = dc.field(default=300, metadata=Range(1, 10000))
     # Standard deviation of the IK seeds around q_reference, rad.
-    seed_spread: float = 0.5
+    seed_spread: float = dc.field(default=0.5, metadata=Range(0.0, 10.0))
     # Seed of the random IK seeds (deterministic for a given seed).
-    random_seed: int = 0
+    random_seed: int = dc.field(default=0, metadata=Range(0, 2**31 - 1))
     # Refine every candidate's trajectory and keep the lowest objective
     # (the paper's selection); by default candidates are ranked by their
     # stage-1 objective and the first one that refines wins.

@@ -36,13 +36,15 @@ import math
 
 import numpy as np
 
+from incapability.models.yaml_input import Range
+
 
 @dc.dataclass
 class DetectorConfig:
     """Thresholds of the stuck-object detector."""
 
     # How long the conditions must hold, s.
-    dwell_time: float = 0.1
+    dwell_time: float = dc.field(default=0.1, metadata=Range(0.0, 60.0))
     # Smallest commanded-minus-actual end-effector lead toward x_d, m.
     min_lead: float = 0.01
     # Smallest contact force between gripper and object, N.
@@ -69,7 +71,7 @@ class DetectorConfig:
     # back is not pushed: a capable motion that ended short of x_d).
     min_push_force: float = 5.0
     # Update period of the detector, s.
-    period: float = 0.005
+    period: float = dc.field(default=0.005, metadata=Range(1e-4, 1.0))
     # Time constant of the first-order low-pass filter on the measured
     # positions and speed, s; 0 for none. It keeps sensor noise from
     # breaking the "not moving" test.
@@ -88,7 +90,7 @@ class SensorNoise:
     force_std: float = 0.0
     # Seed of the noise; the noise at an update depends only on the seed
     # and the update's index, so runs are repeatable.
-    seed: int = 0
+    seed: int = dc.field(default=0, metadata=Range(0, 2**31 - 1))
 
 
 @dc.dataclass

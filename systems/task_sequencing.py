@@ -16,8 +16,14 @@ from pydrake.trajectories import PiecewisePolynomial
 
 from incapability.models import InputError
 from incapability.models.robot import FollowMimics
+from incapability.models.yaml_input import OneOf, Range
 from incapability.systems.reaction_planning import AttemptPlan
-from incapability.systems.timing import Hold, SpeedSettings, TimeScaledPath
+from incapability.systems.timing import (
+    SPEED_NAMES,
+    Hold,
+    SpeedSettings,
+    TimeScaledPath,
+)
 
 BASELINES = ("repeated-failure",)
 
@@ -27,21 +33,23 @@ class SequencerOptions:
     """Timing and repetition of the reaction."""
 
     # Number of attempt–rewind repetitions N.
-    repetitions: int = 3
+    repetitions: int = dc.field(default=3, metadata=Range(1, 100))
     # Speed of the attempt (paper: fast).
-    attempt_speed: str = "fast"
+    attempt_speed: str = dc.field(default="fast", metadata=OneOf(SPEED_NAMES))
     # Speed of the rewind (paper: moderate).
-    rewind_speed: str = "moderate"
+    rewind_speed: str = dc.field(
+        default="moderate", metadata=OneOf(SPEED_NAMES)
+    )
     # The named speeds.
     speeds: SpeedSettings = dc.field(default_factory=SpeedSettings)
     # None (the expressive attempt) or "repeated-failure".
-    baseline: str | None = None
+    baseline: str | None = dc.field(default=None, metadata=OneOf(BASELINES))
     # Re-plan from the measured state before each repetition.
     replan: bool = True
     # Time to close the gripper at x_f, s.
-    grasp_time: float = 0.5
+    grasp_time: float = dc.field(default=0.5, metadata=Range(0.0, 60.0))
     # Shortest motion segment, s.
-    min_duration: float = 0.2
+    min_duration: float = dc.field(default=0.2, metadata=Range(1e-3, 60.0))
 
 
 @dc.dataclass

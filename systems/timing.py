@@ -13,6 +13,7 @@ import numpy as np
 from pydrake.trajectories import PiecewisePolynomial
 
 from incapability.models import InputError
+from incapability.models.yaml_input import Range
 
 SPEED_NAMES = ("slow", "moderate", "fast")
 
@@ -22,11 +23,11 @@ class SpeedSettings:
     """Named speeds as fractions of the joint velocity limits."""
 
     # The paper's Slow.
-    slow: float = 0.075
+    slow: float = dc.field(default=0.075, metadata=Range(1e-3, 1.0))
     # The paper's Moderate (rewinds, approach and task).
-    moderate: float = 0.15
+    moderate: float = dc.field(default=0.15, metadata=Range(1e-3, 1.0))
     # The paper's Fast (attempts): 2 × moderate (the issue asks ≥ 1.5 ×).
-    fast: float = 0.3
+    fast: float = dc.field(default=0.3, metadata=Range(1e-3, 1.0))
 
     def fraction(self, name: str) -> float:
         if name not in SPEED_NAMES:

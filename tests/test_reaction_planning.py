@@ -47,7 +47,9 @@ def test_the_plan_presses_beyond_x_f_from_the_measured_configuration(lift):
     assert plan.success and not plan.fallback
     assert (plan.plan_id, plan.repetition) == (1, 1)
     np.testing.assert_array_equal(plan.x_f, lift.target)
-    direction = (lift.x_d - lift.target) / np.linalg.norm(lift.x_d - lift.target)
+    direction = (lift.x_d - lift.target) / np.linalg.norm(
+        lift.x_d - lift.target
+    )
     np.testing.assert_allclose(plan.target, lift.target + 0.02 * direction)
     # ξ_0 from the measured configuration, moved to press the target:
     # near it, so no transition.

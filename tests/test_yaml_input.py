@@ -142,3 +142,42 @@ def test_check_values_names_the_first_field_out_of_bounds(obj, message):
         _Check(obj)
     assert str(e.value).startswith("f.yaml: ")
     assert message in str(e.value)
+
+
+def test_a_fields_range_and_choices_are_its_metadata():
+    """CheckValues reads a dataclass field's Range and OneOf (declared
+    beside the field), nested at any depth; a path in ``bounds`` wins, and
+    ``bounds["*"]`` is every other number's."""
+    import dataclasses as dc
+
+    from incapability.models import InputError
+    from incapability.models.yaml_input import CheckValues, OneOf, Range
+
+    @dc.dataclass
+    class Inner:
+        gain: float = dc.field(default=1.0, metadata=Range(0.5, 2.0))
+        mode: str = dc.field(default="a", metadata=OneOf(("a", "b")))
+        free: float = 7.0
+
+    @dc.dataclass
+    class Outer:
+        inner: Inner = dc.field(default_factory=Inner)
+
+    def Check(value, bounds=None):
+        CheckValues(
+            value,
+            "opts.yaml",
+            bounds={"*": (0.0, 10.0), **(bounds or {})},
+            choices={},
+            error=InputError,
+        )
+
+    Check(Outer())
+    with pytest.raises(InputError, match=r"'inner.gain'.*\[0.5, 2\], got 3"):
+        Check(Outer(Inner(gain=3.0)))
+    with pytest.raises(InputError, match=r"'inner.mode'.*'a', 'b', got 'c'"):
+        Check(Outer(Inner(mode="c")))
+    with pytest.raises(InputError, match=r"'inner.free'.*\[0, 10\]"):
+        Check(Outer(Inner(free=11.0)))
+    # The table's path overrides the field's own range.
+    Check(Outer(Inner(gain=3.0)), bounds={"inner.gain": (0.0, 5.0)})
