@@ -1208,6 +1208,35 @@ def PlanAttempt(
     ValidateAttempt(problem, options)
     start = time.perf_counter()
     ctx = _MakeContext(problem, options)
+    stage1, tried, reasons = _RunStage1(ctx)
+    best, best_s1, succeeded, refined = _RunStage2(ctx, stage1, reasons)
+    counts = dict(
+        solve_time_s=time.perf_counter() - start,
+        seeds_tried=tried,
+        seeds_stage1=len(stage1),
+        seeds_refined=refined,
+    )
+    if best is None:
+        why = (
+            "x_f unreachable: no collision-free configuration puts the tool "
+            f"frame at {list(np.round(problem.target, 4))}"
+            if tried == 0
+            else "no candidate solved: " + "; ".join(reasons)
+        )
+        return AttemptResult(
+            success=False,
+            status=why,
+            knots=np.zeros((0, ctx.plant.num_positions())),
+            solver=options.solver,
+            **counts,
+        )
+    return _Succeeded(ctx, best, best_s1, succeeded, counts)
+
+
+def _RunStage1(ctx) -> tuple[list, int, list[str]]:
+    """Stage 1 for every ξ_0 candidate whose x_d is reachable: (the
+    solved stage-1 results, the candidates tried, why the others were
+    dropped)."""
     stage1, reasons = [], []
     tried = 0
     for source, xi_0 in _Candidates(ctx):
@@ -1221,17 +1250,25 @@ def PlanAttempt(
             reasons.append(f"{source}: {solved.status}")
             continue
         stage1.append(solved)
-    # Refine in the order of the stage-1 bound (stable: candidates keep
-    # their order on a tie); unless refining all, stop at the first
-    # candidate whose bound is not below the best full objective so far:
-    # its trajectory cannot beat it. Stopping at the first success instead
-    # made the winner depend on which of two nearly equal bounds came first.
-    stage1.sort(key=lambda s1: s1.objective)
+    return stage1, tried, reasons
+
+
+def _RunStage2(ctx, stage1: list, reasons: list[str]):
+    """Stage 2 of the stage-1 results in the order of their bound:
+    (best stage 2, its stage 1, how many succeeded, how many were refined);
+    ``reasons`` gets the failures.
+
+    Stable: candidates keep their order on a tie. Unless refining all, it
+    stops at the first candidate whose bound is not below the best full
+    objective so far: its trajectory cannot beat it. Stopping at the first
+    success instead made the winner depend on which of two nearly equal
+    bounds came first."""
+    stage1 = sorted(stage1, key=lambda s1: s1.objective)
     best, best_s1, succeeded, refined = None, None, 0, 0
     for s1 in stage1:
         if (
             best is not None
-            and not options.refine_all_candidates
+            and not ctx.options.refine_all_candidates
             and s1.objective >= best.objective + _TIE
         ):
             break
@@ -1243,30 +1280,18 @@ def PlanAttempt(
         succeeded += 1
         if best is None or solved.objective < best.objective - _TIE:
             best, best_s1 = solved, s1
-    elapsed = time.perf_counter() - start
-    if best is None:
-        why = (
-            "x_f unreachable: no collision-free configuration puts the tool "
-            f"frame at {list(np.round(problem.target, 4))}"
-            if tried == 0
-            else "no candidate solved: " + "; ".join(reasons)
-        )
-        return AttemptResult(
-            success=False,
-            status=why,
-            knots=np.zeros((0, ctx.plant.num_positions())),
-            solver=options.solver,
-            solve_time_s=elapsed,
-            seeds_tried=tried,
-            seeds_stage1=len(stage1),
-            seeds_refined=refined,
-        )
+    return best, best_s1, succeeded, refined
+
+
+def _Succeeded(ctx, best, best_s1, succeeded: int, counts: dict):
+    """The AttemptResult of the winning stage 2: its knots, the body
+    points' displacements and whether the attempt is weak."""
     knots = best.knots
     points = ctx.kinematics
     names = points.names
     p0 = points.Points(knots[0], knots[0], names, jacobians=False)
     pT = points.Points(knots[-1], knots[-1], names, jacobians=False)
-    x_f = np.asarray(problem.target, dtype=float)
+    x_f = np.asarray(ctx.problem.target, dtype=float)
     displacements = {b: pT[b][0] - p0[b][0] for b in names}
     largest, weakness = _Weakness(ctx, displacements, knots[0])
     return AttemptResult(
@@ -1274,8 +1299,6 @@ def PlanAttempt(
         status="weak" if weakness else "success",
         max_body_motion=largest,
         weakness=weakness,
-        seeds_stage1=len(stage1),
-        seeds_refined=refined,
         knots=knots,
         xi_0=knots[0],
         q_d=best_s1.q_d,
@@ -1287,10 +1310,9 @@ def PlanAttempt(
         stage1_start=best_s1.start,
         solver=best.solver,
         solver_status=best.status,
-        solve_time_s=elapsed,
         single_solve_time_s=best.time,
-        seeds_tried=tried,
         seeds_succeeded=succeeded,
+        **counts,
     )
 
 
