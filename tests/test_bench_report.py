@@ -3,11 +3,9 @@
 import math
 
 import pytest
+from bench_rows import Row
 
 from incapability.diagrams.bench.report import Rates, Wilson
-from incapability.diagrams.bench.results import (
-    COLUMNS,
-)
 
 
 def test_wilson_interval_by_hand():
@@ -26,11 +24,9 @@ def test_wilson_interval_by_hand():
 
 def test_rates_count_failed_jobs_against_them():
     rows = [
-        _Row(task_id="a", plan_success=True, observer_top1=True),
-        _Row(task_id="b", status="crashed", reason="boom"),
-        _Row(
-            task_id="c", variant="incapable", detected=True, hand_drift_m=0.01
-        ),
+        Row(task_id="a", plan_success=True, observer_top1=True),
+        Row(task_id="b", status="crashed", reason="boom"),
+        Row(task_id="c", variant="incapable", detected=True, hand_drift_m=0.01),
     ]
     rates = {r.name: r for r in Rates(rows)}
     assert (
@@ -39,21 +35,3 @@ def test_rates_count_failed_jobs_against_them():
     ) == (1, 2)
     assert rates["hand drift ≤ 5 mm"].k == 0
     assert rates["incapable detected"].Text().startswith("1/1 = 100.0 %")
-
-
-def _Row(**cells):
-    row = dict.fromkeys(COLUMNS)
-    row.update(
-        task_id="t",
-        family="f",
-        direction="up",
-        variant="plan",
-        status="ok",
-        reason="",
-        plan_status="",
-        plan_json="",
-        log_json="",
-        command="",
-    )
-    row.update(cells)
-    return row

@@ -1,6 +1,7 @@
 """The bench's result table and the observer's candidates (no physics)."""
 
 import pytest
+from bench_rows import Row
 
 from incapability.diagrams.bench.results import (
     COLUMNS,
@@ -11,28 +12,10 @@ from incapability.diagrams.bench.results import (
 from incapability.models import InputError
 
 
-def _Row(**cells):
-    row = dict.fromkeys(COLUMNS)
-    row.update(
-        task_id="t",
-        family="f",
-        direction="up",
-        variant="plan",
-        status="ok",
-        reason="",
-        plan_status="",
-        plan_json="",
-        log_json="",
-        command="",
-    )
-    row.update(cells)
-    return row
-
-
 def test_csv_round_trip(tmp_path):
     rows = [
-        _Row(task_id="b", plan_success=True, mean_cos=0.5, observer_top1=True),
-        _Row(task_id="a", variant="incapable", detected=False, latency_s=None),
+        Row(task_id="b", plan_success=True, mean_cos=0.5, observer_top1=True),
+        Row(task_id="a", variant="incapable", detected=False, latency_s=None),
     ]
     path = tmp_path / "results.csv"
     path.write_text(RowsToCsv(rows))
@@ -44,9 +27,9 @@ def test_csv_round_trip(tmp_path):
 
 def test_corrupt_cells_name_the_line_and_column(tmp_path):
     path = tmp_path / "results.csv"
-    path.write_text(RowsToCsv([_Row(mean_cos=0.1)]).replace("0.1", "zero"))
+    path.write_text(RowsToCsv([Row(mean_cos=0.1)]).replace("0.1", "zero"))
     with pytest.raises(InputError, match="line 2: column 'mean_cos'"):
         LoadResultsCsv(path)
-    path.write_text(RowsToCsv([_Row(variant="lunch")]))
+    path.write_text(RowsToCsv([Row(variant="lunch")]))
     with pytest.raises(InputError, match="column 'variant'"):
         LoadResultsCsv(path)

@@ -4,6 +4,7 @@ simulated or written. (Making the materials, ten simulated runs, is
 tested in tests/integration/test_study_stimuli.py.)"""
 
 import pytest
+from log_compare import Timeless
 
 import incapability.diagrams.studies.materials as mut
 from incapability.models import InputError
@@ -33,19 +34,6 @@ def test_bad_input_is_refused_before_anything_is_written(
     with pytest.raises(InputError, match=words):
         mut.MakeStudyMaterials(tasks=tasks, conditions=conditions, out=out)
     assert not out.exists()
-
-
-def _Timeless(value):
-    """A log without its wall-clock times."""
-    if isinstance(value, dict):
-        return {
-            k: _Timeless(v)
-            for k, v in value.items()
-            if not (k.endswith("time_s") or k.endswith("_wall_s"))
-        }
-    if isinstance(value, list):
-        return [_Timeless(v) for v in value]
-    return value
 
 
 @pytest.mark.slow
@@ -86,6 +74,6 @@ def test_worker_processes_make_the_same_study_as_this_one(tmp_path):
             log = json.loads((out / "logs" / f"push_{c}.json").read_text())
             with av.open(str(out / "videos" / f"push_{c}.mp4")) as video:
                 frames = sum(1 for _ in video.decode(video=0))
-            made[jobs][c] = (_Timeless(log), frames)
+            made[jobs][c] = (Timeless(log), frames)
     assert made[1] == made[2]
     assert made[1]["expressive"][1] >= 2

@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from log_compare import Timeless
 from reaction_runs import DEFAULT_RUNS
 
 import incapability.diagrams.outputs.io as io
@@ -335,20 +336,6 @@ def test_ctrl_c_during_simulate_exits_cleanly(tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
-def _Timeless(value):
-    """The log without wall-clock durations (keys ending in time_s or
-    _wall_s)."""
-    if isinstance(value, dict):
-        return {
-            k: _Timeless(v)
-            for k, v in value.items()
-            if not (k.endswith("time_s") or k.endswith("_wall_s"))
-        }
-    if isinstance(value, list):
-        return [_Timeless(v) for v in value]
-    return value
-
-
 # The default pull_down run, which test_reaction.py and the study's stimuli
 # read too: on their xdist worker it is simulated once.
 @pytest.mark.xdist_group(DEFAULT_RUNS)
@@ -372,7 +359,7 @@ def test_same_command_same_log(tmp_path, reaction_runs):
     )
     io.WriteJson(tmp_path / "here.json", here)
     logs = [
-        _Timeless(json.loads((tmp_path / name).read_text()))
+        Timeless(json.loads((tmp_path / name).read_text()))
         for name in ("cli.json", "here.json")
     ]
     assert logs[0] == logs[1]
