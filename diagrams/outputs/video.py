@@ -172,6 +172,7 @@ class SceneRenderer:
     """
 
     def __init__(self, *, scenario: Scenario):
+        self.scenario = scenario
         builder = DiagramBuilder()
         plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
         handles = AddRobotAndScene(plant, scenario)

@@ -149,10 +149,9 @@ def _MadeInProcess(stimuli, out, progress):
             renderers[key] = SceneRenderer(
                 scenario=LoadScenario(stimulus.task, robot=stimulus.robot)
             )
-        name = LoadScenario(stimulus.task, robot=stimulus.robot).name
         yield MakeStimulus(
             stimulus,
-            _VideoPath(out, name, stimulus.condition),
+            _VideoPath(out, renderers[key].scenario.name, stimulus.condition),
             renderers[key],
             progress,
         )
