@@ -1,11 +1,15 @@
 """The reaction diagram: the robot tries the task in physics, notices that
 it is stuck, plans an expressive attempt and performs it (paper Fig. 2).
 
-    sequencer ──desired_state──► controller ──actuation──► plant ◄── lock
+    sequencer ──player─────────► controller ──actuation──► plant ◄── lock
         ▲  ▲                                                 │         ▲
      plan  stuck ◄── detector ◄── contact_results, state ────┤  release │
         │              │ x_f                                 │  (input)
      planner ◄─────────┴──────────── robot state ◄───────────┘
+
+The sequencer's trajectory reaches the controller through its player, C++
+TrajectorySources it hands each new trajectory (TaskSequencer.AddPlayer):
+between phase changes no Python runs on the plant's 1 ms step.
 
 Everything is a System of this one Diagram: the grasp is contact and
 friction, the "stuck" object is held by its Lock, and the Diagram's default
@@ -506,10 +510,12 @@ def _Connect(builder, plant, handles, controller, sequencer, detector, planner):
     robot_state = plant.get_state_output_port(handles.robot)
     desired = sequencer.get_desired_state_output_port()
     stuck = detector.get_stuck_output_port()
-    builder.Connect(desired, controller.get_desired_state_input_port())
+    # The controller reads the sequencer's trajectory from its C++ player
+    # (no Python on the plant's step); the detector its Python port.
+    played_state, played_acceleration = sequencer.AddPlayer(builder)
+    builder.Connect(played_state, controller.get_desired_state_input_port())
     builder.Connect(
-        sequencer.get_desired_acceleration_output_port(),
-        controller.get_desired_acceleration_input_port(),
+        played_acceleration, controller.get_desired_acceleration_input_port()
     )
     builder.Connect(robot_state, sequencer.get_robot_state_input_port())
     builder.Connect(robot_state, planner.get_robot_state_input_port())

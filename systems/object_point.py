@@ -14,8 +14,17 @@ def ObjectPointMotion(X_WB: RigidTransform, V_WB: SpatialVelocity, p_BO):
     p_BO = np.asarray(p_BO, dtype=float)
     p_WO = X_WB @ p_BO
     p_BO_W = X_WB.rotation() @ p_BO
-    v_WO = V_WB.translational() + np.cross(V_WB.rotational(), p_BO_W)
+    v_WO = V_WB.translational() + Cross(V_WB.rotational(), p_BO_W)
     return p_WO, v_WO
+
+
+def Cross(a, b) -> np.ndarray:
+    """a × b of two 3-vectors: np.cross's operations in its order (so the
+    same floats), without its axis handling, which cost a tenth of a
+    reaction run's Python time at the detector's 200 Hz."""
+    a0, a1, a2 = a
+    b0, b1, b2 = b
+    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
 
 
 class ObjectPoint(LeafSystem):

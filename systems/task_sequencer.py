@@ -1,12 +1,20 @@
 """TaskSequencer: the trajectory source that plays the task and reaction."""
 
+import copy
+
 import numpy as np
 from pydrake.common.value import Value
 from pydrake.systems.framework import (
     BasicVector,
     EventStatus,
+    InputPortIndex,
     LeafSystem,
     ValueProducer,
+)
+from pydrake.systems.primitives import (
+    Demultiplexer,
+    PortSwitch,
+    TrajectorySource,
 )
 from pydrake.trajectories import PiecewisePolynomial
 
@@ -39,6 +47,7 @@ class TaskSequencer(LeafSystem):
         - desired_acceleration
         - replan_request
         - phase
+        - player_selector
 
     The current trajectory (a PiecewisePolynomial in absolute time) and the
     phase live in abstract state, switched by a periodic unrestricted
@@ -46,6 +55,10 @@ class TaskSequencer(LeafSystem):
     time. ``phase`` is the phase name; ``replan_request`` the repetition the
     sequencer needs a plan for (the handshake is described in
     diagrams/reaction.py).
+
+    ``AddPlayer`` gives the same two signals without Python on the plant's
+    step: C++ TrajectorySources that the sequencer hands each new
+    trajectory in the update that starts it (see AddPlayer).
 
     Args:
         nominal: the task's configurations.
@@ -117,6 +130,25 @@ class TaskSequencer(LeafSystem):
             calc=self._CalcPhase,
             prerequisites_of_calc=state,
         )
+        # The player (AddPlayer): two TrajectorySources, one holding the
+        # context's trajectory and passed by a PortSwitch, the other free
+        # for the next one. A new trajectory goes to the free source, so
+        # that no value the passed one cached at this time is reused.
+        initial = self._sequencing.InitialState().trajectory
+        self._sources = [
+            TrajectorySource(_Played(initial), output_derivative_order=2)
+            for _ in range(2)
+        ]
+        # What each source holds (_Key: a context's state may hold a copy).
+        self._held = [_Key(initial), _Key(initial)]
+        self._slots = (InputPortIndex(1), InputPortIndex(2))
+        self._selector_port = self.DeclareAbstractOutputPort(
+            name="player_selector",
+            alloc=lambda: Value(self._slots[0]),
+            calc=self._CalcSelector,
+            prerequisites_of_calc=state,
+        )
+        self.DeclareInitializationUnrestrictedUpdateEvent(self._Initialize)
 
     def get_plan_input_port(self):
         return self._plan_port
@@ -138,6 +170,36 @@ class TaskSequencer(LeafSystem):
 
     def get_phase_output_port(self):
         return self._phase_port
+
+    def get_player_selector_output_port(self):
+        return self._selector_port
+
+    def AddPlayer(self, builder):
+        """Adds the C++ player of the sequencer's trajectory to ``builder``
+        (which holds the sequencer); returns its (desired_state,
+        desired_acceleration) output ports, equal to the sequencer's own
+        at every time and state, evaluated without Python.
+
+        The sequencer hands each new trajectory to the player in the
+        update that starts it (and at initialization), so the player
+        follows the context that was last updated or initialized: simulate
+        one context of a diagram at a time. Call once."""
+        n = self._n
+        switch = builder.AddNamedSystem("player_switch", PortSwitch(3 * n))
+        for i, source in enumerate(self._sources):
+            builder.AddNamedSystem(f"player_source_{i}", source)
+            port = switch.DeclareInputPort(f"source_{i}")
+            if port.get_index() != self._slots[i]:
+                raise RuntimeError("AddPlayer: PortSwitch numbering changed")
+            builder.Connect(source.get_output_port(), port)
+        builder.Connect(
+            self._selector_port, switch.get_port_selector_input_port()
+        )
+        split = builder.AddNamedSystem(
+            "player_split", Demultiplexer([2 * n, n])
+        )
+        builder.Connect(switch.get_output_port(), split.get_input_port())
+        return split.get_output_port(0), split.get_output_port(1)
 
     def initial_trajectory(self) -> PiecewisePolynomial:
         """The approach (q_s → q_pre → q_f, then the gripper closes)."""
@@ -175,6 +237,27 @@ class TaskSequencer(LeafSystem):
     def _CalcPhase(self, context, output):
         output.set_value(self.sequencer_state(context).phase)
 
+    def _CalcSelector(self, context, output):
+        key = _Key(self.sequencer_state(context).trajectory)
+        if key not in self._held:
+            # A context not initialized by a Simulator (or not the one
+            # last updated): hand its trajectory over now.
+            self._Install(self.sequencer_state(context).trajectory, keep=None)
+        output.set_value(self._slots[self._held.index(key)])
+
+    def _Install(self, traj, keep):
+        """Hands ``traj`` to the source that does not hold ``keep`` (a
+        _Key, or None)."""
+        slot = 1 if self._held[0] == keep else 0
+        self._sources[slot].UpdateTrajectory(_Played(traj))
+        self._held[slot] = _Key(traj)
+
+    def _Initialize(self, context, state):
+        traj = self.sequencer_state(context).trajectory
+        if _Key(traj) not in self._held:
+            self._Install(traj, keep=None)
+        return EventStatus.DidNothing()
+
     def _Update(self, context, state):
         inputs = SequencerInputs(
             time=context.get_time(),
@@ -188,5 +271,36 @@ class TaskSequencer(LeafSystem):
             # Nothing changed: leaving the state unwritten keeps the
             # outputs that depend on it cached.
             return EventStatus.DidNothing()
+        if following.trajectory is not current.trajectory:
+            self._Install(following.trajectory, keep=_Key(current.trajectory))
         state.get_mutable_abstract_state(self._state_index).set_value(following)
         return EventStatus.Succeeded()
+
+
+def _Key(traj: PiecewisePolynomial) -> tuple:
+    """What tells one of a run's trajectories from another: its breaks and
+    its first and last values (each starts at the update that made it)."""
+    return (
+        tuple(traj.get_segment_times()),
+        traj.value(traj.start_time()).tobytes(),
+        traj.value(traj.end_time()).tobytes(),
+    )
+
+
+# How long the player holds a trajectory's last value after its end, s.
+_FOREVER = 1e9
+
+
+def _Played(traj: PiecewisePolynomial) -> PiecewisePolynomial:
+    """``traj`` as the sequencer's outputs read it: after its end, its last
+    value with zero derivatives (a constant segment appended; the
+    trajectory's own segments are copied unchanged)."""
+    played = copy.copy(traj)
+    end = traj.end_time()
+    last = traj.value(end)
+    played.ConcatenateInTime(
+        PiecewisePolynomial.ZeroOrderHold(
+            [end, end + _FOREVER], np.hstack([last, last])
+        )
+    )
+    return played

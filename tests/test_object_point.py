@@ -72,3 +72,11 @@ def test_ports_connect_to_a_plant_in_a_diagram():
     )
     point = dut.get_point_output_port().Eval(dut.GetMyContextFromRoot(context))
     assert point == pytest.approx([1.0, 0.0, 0.1])
+
+
+def test_cross_gives_numpys_floats():
+    rng = np.random.default_rng(0)
+    for scale in (1e-12, 1.0, 1e9):
+        for _ in range(200):
+            a, b = scale * rng.normal(size=(2, 3))
+            np.testing.assert_array_equal(mut.Cross(a, b), np.cross(a, b))

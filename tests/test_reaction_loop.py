@@ -22,14 +22,6 @@ from incapability.models.scenario import LoadScenario
 from incapability.systems.reaction_planning import AttemptPlan, PlanReaction
 from incapability.systems.task_sequencing import Phase
 
-# The sequencer's desired state and acceleration, still evaluated in Python
-# at every plant step (once per step: one cache entry feeds both ports).
-PER_STEP = {
-    "TaskSequencer._CalcDesired",
-    "TaskSequencer._CalcDesiredState",
-    "TaskSequencer._CalcDesiredAcceleration",
-}
-
 
 def _PythonLeafSystems():
     """Every LeafSystem subclass defined in incapability's modules."""
@@ -125,7 +117,7 @@ def _Window(run, name):
 
 
 @pytest.mark.slow
-def test_no_python_output_but_the_sequencers_at_the_plant_rate(run):
+def test_no_python_output_at_the_plant_rate(run):
     start, end = _Window(run, "attempt_1")
     h = run.diagram.plant().time_step()
     steps = (end - start) / h
@@ -133,14 +125,12 @@ def test_no_python_output_but_the_sequencers_at_the_plant_rate(run):
         name: sum(start <= t < end for t in times)
         for name, times in run.calls.items()
     }
-    slow = {n: c for n, c in counted.items() if n not in PER_STEP}
-    # The detector, planner, object point and latch: at most once per
-    # 5 ms (the detector's period), 5 plant steps.
-    assert slow and max(slow.values()) <= steps / 5 + 2, slow
-    # The sequencer's: once per plant step, not the 3.2 of an integrator
-    # stepping between the plant's updates.
-    for name in PER_STEP:
-        assert counted[name] <= steps + 2, (name, counted[name], steps)
+    # Every Python output (the sequencer's, read by the detector and the
+    # loggers; the detector, planner, object point and latch): at most
+    # once per 5 ms (the detector's period), 5 plant steps. The controller
+    # reads the sequencer's trajectory from its C++ player.
+    assert "TaskSequencer._CalcDesiredState" in counted, sorted(counted)
+    assert max(counted.values()) <= steps / 5 + 2, counted
 
 
 @pytest.mark.slow

@@ -3,6 +3,8 @@
 import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder, EventStatus, LeafSystem
+from pydrake.systems.primitives import LogVectorOutput, Multiplexer
 from toy_task import N, ToyNominal
 
 import incapability.systems.task_sequencer as mut
@@ -107,6 +109,89 @@ def test_stuck_attempt_rewind_three_times_then_hold(replan):
     assert h.dut.GetOutputPort("replan_request").Eval(h.context)[0] == (
         3 if replan else 0
     )
+
+
+class _Probe(LeafSystem):
+    """Records, in a 1 ms discrete update (after the sequencer's
+    unrestricted update at the same time, where a plant's step reads its
+    actuation), the sequencer's Python outputs and its player's."""
+
+    def __init__(self):
+        LeafSystem.__init__(self)
+        self.python = self.DeclareVectorInputPort("python", 3 * N)
+        self.player = self.DeclareVectorInputPort("player", 3 * N)
+        self.rows = []
+        self.DeclareDiscreteState(1)
+        self.DeclarePeriodicDiscreteUpdateEvent(1e-3, 0.0, self._Record)
+
+    def _Record(self, context, state):
+        self.rows.append(
+            (
+                context.get_time(),
+                self.python.Eval(context).copy(),
+                self.player.Eval(context).copy(),
+            )
+        )
+        return EventStatus.DidNothing()
+
+
+def test_the_player_plays_what_the_sequencer_outputs_at_every_step():
+    """The C++ player (AddPlayer) gives the sequencer's desired state and
+    acceleration exactly, at every plant step through every phase switch,
+    even when a logger has read its output at that time before the switch
+    (a player that cached its old trajectory's value would fail this)."""
+    builder = DiagramBuilder()
+    dut = builder.AddSystem(
+        mut.TaskSequencer(
+            nominal=ToyNominal(),
+            velocity_limits=LIMITS,
+            options=SequencerOptions(replan=False),
+        )
+    )
+    state, acceleration = dut.AddPlayer(builder)
+    probe = builder.AddSystem(_Probe())
+    python = builder.AddSystem(Multiplexer([2 * N, N]))
+    builder.Connect(
+        dut.get_desired_state_output_port(), python.get_input_port(0)
+    )
+    builder.Connect(
+        dut.get_desired_acceleration_output_port(), python.get_input_port(1)
+    )
+    player = builder.AddSystem(Multiplexer([2 * N, N]))
+    builder.Connect(state, player.get_input_port(0))
+    builder.Connect(acceleration, player.get_input_port(1))
+    builder.Connect(python.get_output_port(), probe.python)
+    builder.Connect(player.get_output_port(), probe.player)
+    LogVectorOutput(player.get_output_port(), builder, 1e-3)
+    for name in ("stuck", "plan", "robot_state"):
+        builder.ExportInput(dut.GetInputPort(name), name)
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    context = simulator.get_mutable_context()
+    q_stuck = np.array([0.6, 0.0, 0.01, 0.01])
+
+    def Set(stuck, plan, q):
+        diagram.GetInputPort("stuck").FixValue(context, [float(stuck)])
+        diagram.GetInputPort("plan").FixValue(context, plan)
+        diagram.GetInputPort("robot_state").FixValue(
+            context, np.r_[q, np.zeros(N)]
+        )
+
+    Set(False, AttemptPlan(), ToyNominal().q_s)
+    approach_end = dut.initial_trajectory().end_time()
+    simulator.AdvanceTo(approach_end + 0.1)
+    Set(True, _Plan(), q_stuck)
+    simulator.AdvanceTo(approach_end + 25.0)
+    log = dut.sequencer_state(dut.GetMyContextFromRoot(context)).log
+    assert [p.name for p in log][-2:] == ["rewind_3", "hold"]
+    switches = {round(p.start, 6) for p in log}
+    assert len(probe.rows) > 1000
+    checked = set()
+    for t, expected, played in probe.rows:
+        np.testing.assert_array_equal(played, expected, err_msg=f"t = {t}")
+        checked.add(round(t, 6))
+    # Every phase switch was looked at, where a stale value would show.
+    assert switches <= checked
 
 
 def test_fallback_plays_the_repeated_failure_motion():
