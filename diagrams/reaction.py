@@ -125,8 +125,9 @@ class ReactionOptions:
     settle_time: float = dc.field(default=1.0, metadata=Range(0.0, 60.0))
     # Longest simulated time, s.
     max_duration: float = dc.field(default=40.0, metadata=Range(0.1, 3600.0))
-    # Period of the logged signals, s (50 Hz).
-    log_period: float = dc.field(default=0.02, metadata=Range(1e-3, 1.0))
+    # Period of the logged signals, s (100 Hz: a run's record, and the
+    # plots, recordings and videos made from it; the loggers are C++).
+    log_period: float = dc.field(default=0.01, metadata=Range(1e-3, 1.0))
     # When the run did what its variant was built to do (simulate's verdict
     # and exit status).
     verdict: VerdictConfig = dc.field(default_factory=VerdictConfig)
