@@ -247,6 +247,35 @@ class NominalTaskResult:
     slip: float = 0.0
 
 
+# How far the hand may turn from its orientation at q_f when it slides a
+# grasped object (GoalOrientation), rad.
+SLIDE_ORIENTATION_TOLERANCE = 1e-3
+
+
+def GoalOrientation(
+    planning_scene, context, scenario: Scenario, q_f: np.ndarray
+) -> dict:
+    """The orientation constraint of the tool at x_d (IkProblem's
+    ``R_WT`` and ``orientation_tolerance``): ``rpy_d`` when given; else,
+    when the hand grasps an object on a prismatic joint, the tool's own
+    orientation at q_f within SLIDE_ORIENTATION_TOLERANCE (a slide does
+    not turn what it slides, and a hand that turns against its grip is
+    held back by the pads' friction); else free."""
+    if scenario.rpy_d:
+        return {"R_WT": RollPitchYaw(scenario.rpy_d).ToRotationMatrix()}
+    grasped = scenario.gripper_command != scenario.gripper_open
+    if not grasped or scenario.task_object.joint != "prismatic":
+        return {}
+    plant = planning_scene.plant
+    plant_context = plant.GetMyMutableContextFromRoot(context)
+    plant.SetPositions(plant_context, q_f)
+    ee_frame = planning_scene.robot.ee_frame
+    return {
+        "R_WT": ee_frame.CalcPoseInWorld(plant_context).rotation(),
+        "orientation_tolerance": SLIDE_ORIENTATION_TOLERANCE,
+    }
+
+
 def MakeNominalTask(planning_scene, scenario: Scenario) -> NominalTask:
     """q_s, q_pre (tool at x_f + approach_offset), q_f and q_goal (tool at
     x_d nearest q_f, the base moving if the task allows)."""
@@ -264,13 +293,9 @@ def MakeNominalTask(planning_scene, scenario: Scenario) -> NominalTask:
         "displacement": IkProblem(
             p_WT=scenario.x_d,
             q_nominal=q_f,
-            R_WT=(
-                RollPitchYaw(scenario.rpy_d).ToRotationMatrix()
-                if scenario.rpy_d
-                else None
-            ),
             free=robot_model.FreeMask(base=scenario.base_free),
             min_distance=None,
+            **GoalOrientation(planning_scene, context, scenario, q_f),
         ),
     }
     results = {}
