@@ -247,20 +247,35 @@ class NominalTaskResult:
     slip: float = 0.0
 
 
-# How far the hand may turn from its orientation at q_f when it slides a
-# grasped object (GoalOrientation), rad.
+# How far the tool at x_d may turn from its orientation at q_f when the
+# hand slides a grasped object (GoalOrientation), rad. At the IK's default
+# 0.02 rad, q_f and q_goal may each sit at the bound, 0.04 rad apart:
+# panel_slide_0013 (seed 0) then ended its command 7.0 mm short of x_d,
+# 1.7 mm at 1e-3.
 SLIDE_ORIENTATION_TOLERANCE = 1e-3
 
 
 def GoalOrientation(
     planning_scene, context, scenario: Scenario, q_f: np.ndarray
 ) -> dict:
-    """The orientation constraint of the tool at x_d (IkProblem's
-    ``R_WT`` and ``orientation_tolerance``): ``rpy_d`` when given; else,
-    when the hand grasps an object on a prismatic joint, the tool's own
-    orientation at q_f within SLIDE_ORIENTATION_TOLERANCE (a slide does
-    not turn what it slides, and a hand that turns against its grip is
-    held back by the pads' friction); else free."""
+    """The orientation constraint of the tool at x_d, as IkProblem's
+    ``R_WT`` (and ``orientation_tolerance``): ``rpy_d`` when the scenario
+    gives it; else, when the hand grasps an object on a prismatic joint,
+    R_WT(q_f) within SLIDE_ORIENTATION_TOLERANCE; else none (free).
+
+    A slide translates what it slides, so a grasped handle keeps its
+    orientation, and a goal that turns the hand against it is resisted by
+    the grip's friction: the arm's joint stiffness is loaded until the
+    pads creep, which SAP's regularized friction lets them do slowly.
+    With the orientation free, the goal of a generated sliding panel
+    (panel_slide_0013, seed 0) turned the hand 0.156 rad about the bar;
+    when the command arrived the grip held 3.4 N·m about the bar, the
+    wrist was bent 0.087 rad (3.4 / 40 N·m/rad) and the tool stood 24 mm
+    short of x_d, closing with a time constant near 6 s (issue 20).
+
+    Args:
+        context: a context of ``planning_scene.diagram`` (scratch space).
+    """
     if scenario.rpy_d:
         return {"R_WT": RollPitchYaw(scenario.rpy_d).ToRotationMatrix()}
     grasped = scenario.gripper_command != scenario.gripper_open
@@ -278,7 +293,8 @@ def GoalOrientation(
 
 def MakeNominalTask(planning_scene, scenario: Scenario) -> NominalTask:
     """q_s, q_pre (tool at x_f + approach_offset), q_f and q_goal (tool at
-    x_d nearest q_f, the base moving if the task allows)."""
+    x_d nearest q_f, in the orientation GoalOrientation gives, the base
+    moving if the task allows)."""
     robot_model = planning_scene.robot
     configurations = SolveTaskConfigurations(planning_scene, scenario)
     q_f = configurations.q_f

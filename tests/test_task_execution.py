@@ -2,9 +2,13 @@
 
 import numpy as np
 import pytest
+from pydrake.math import RollPitchYaw
 
 import incapability.diagrams.scene as scene
-from incapability.diagrams.task_execution import SimulateNominalTask
+from incapability.diagrams.task_execution import (
+    GoalOrientation,
+    SimulateNominalTask,
+)
 from incapability.models.scenario import BuiltinTaskNames, LoadScenario
 
 TASKS = BuiltinTaskNames()
@@ -81,3 +85,30 @@ def test_lift_is_beyond_the_arms_strength():
     assert (
         scenario.capable.mass * 9.81 < strength < scenario.incapable.mass * 9.81
     )
+
+
+@pytest.mark.parametrize(
+    "task, expected",
+    [
+        ("push", "free"),
+        ("pull", "free"),
+        ("pull_down", "rpy_d"),
+        ("lift", "free"),
+    ],
+)
+def test_goal_orientation(task, expected):
+    """Only a grasped object on a prismatic joint keeps the hand's
+    orientation at x_d (tests/integration/test_generated_slides.py): a
+    push (no grasp), a door on its hinge and a free cup leave it free; a
+    given rpy_d is kept."""
+    scenario = LoadScenario(task)
+    planning_scene = scene.MakePlanningScene(scenario)
+    context = planning_scene.diagram.CreateDefaultContext()
+    q_f = scene.SolveTaskConfigurations(planning_scene, scenario).q_f
+    dut = GoalOrientation(planning_scene, context, scenario, q_f)
+    if expected == "free":
+        assert dut == {}
+    else:
+        R = RollPitchYaw(scenario.rpy_d).ToRotationMatrix()
+        np.testing.assert_array_equal(dut["R_WT"].matrix(), R.matrix())
+        assert "orientation_tolerance" not in dut
