@@ -215,7 +215,9 @@ class Scenario:
         default_factory=lambda: [0.0, 0.0, 0.2]
     )
     # Gripper orientation at x_d had the task succeeded, roll-pitch-yaw of
-    # R_WTool, rad (a lever turns the hand with it); empty leaves it free.
+    # R_WTool, rad (a lever turns the hand with it); empty: the hand keeps
+    # its orientation at x_f when it grasps an object on a prismatic joint
+    # (task_execution.GoalOrientation), else free.
     rpy_d: list[float] = dc.field(default_factory=list)
     # Whether the base may move (base_x, base_y, base_yaw).
     base_free: bool = False
