@@ -364,3 +364,128 @@ def test_mp4_plays_in_chromium(renderer, scenario, tmp_path):
             " document.getElementById('v').videoHeight]"
         )
     assert (w, h) == SIZE
+
+
+def _AnnotatedByHand(renderer, scenario, run, *, size, fps, baseline=None):
+    """The frames as Annotate draws them on each rendered frame (the
+    drawing the cached layers stand for): markers on each pane, then the
+    title, captions and legend on the whole frame."""
+    from incapability.diagrams.outputs import vocabulary
+
+    runs = [run] if baseline is None else [run, baseline]
+    w, h = size
+    widths = [w] if baseline is None else [w // 2, w - w // 2]
+    X_WC = mut.LookAt(*mut.CameraPose(scenario, wide=baseline is not None))
+    t0 = min(r.times[0] for r in runs)
+    t1 = max(r.times[-1] for r in runs)
+    times = t0 + np.arange(mut.FrameCount(t1 - t0, fps)) / fps
+    resampled = [mut.ResampleRun(r, times=times) for r in runs]
+    captions = [
+        vocabulary.PhaseCaptions(r.phases, scenario, baseline=bool(r.baseline))
+        for r in runs
+    ]
+    labels = (
+        [""]
+        if baseline is None
+        else [vocabulary.LABELS["attempt"], vocabulary.LABELS["baseline"]]
+    )
+    frames = []
+    for i, t in enumerate(times):
+        panes = []
+        for r, f, width in zip(runs, resampled, widths, strict=True):
+            image = renderer.Render(
+                q=f.positions[i],
+                object_pose=None
+                if f.object_poses is None
+                else f.object_poses[i],
+                size=(width, h),
+                X_WC=X_WC,
+            )
+            markers = mut._Markers(r, mut.CameraInfo(width, h, mut.FOV_Y), X_WC)
+            panes.append(mut.Annotate(image, caption=None, markers=markers))
+        frames.append(
+            mut.Annotate(
+                np.concatenate(panes, axis=1),
+                caption=None,
+                markers=[],
+                title=[
+                    vocabulary.Title(scenario),
+                    vocabulary.Subtitle(scenario),
+                ],
+                legend=vocabulary.Legend(
+                    goal=True, ghost=False, body_arrows=False
+                ),
+                panes=mut._PaneTexts(captions, labels, widths, t),
+            )
+        )
+    return frames
+
+
+@pytest.mark.parametrize("side_by_side", [False, True])
+def test_cached_annotations_are_exactly_the_drawn_ones(
+    renderer, scenario, side_by_side
+):
+    """The title, captions, legend and markers set into each frame as
+    layers are, pixel for pixel, what Annotate draws on that frame."""
+    log = _PhasesLog(renderer)
+    moving = _Log(renderer, joint_move=_ArmMove(renderer), duration=3.0)
+    baseline = moving if side_by_side else None
+    size = (330, 186)  # not a multiple of 16; side by side: 165 + 165
+    kw = dict(scenario=scenario, fps=2.0, size=size, renderer=renderer)
+    ours = list(mut.RunVideoFrames(run=log, baseline_run=baseline, **kw))
+    drawn = _AnnotatedByHand(
+        renderer, scenario, log, size=size, fps=2.0, baseline=baseline
+    )
+    assert len(ours) == len(drawn) == mut.FrameCount(6.0, 2.0)
+    for k, (a, b) in enumerate(zip(ours, drawn, strict=True)):
+        assert np.array_equal(a, b), k
+
+
+def test_a_drawing_that_blends_is_no_layer():
+    shape = (20, 30, 3)
+
+    def Box(image):
+        image = image.copy()
+        image[2:5, 3:9] = (20, 20, 20)
+        return image
+
+    layer = mut._LayerOf(Box, shape)
+    assert layer.top == 2 and layer.mask.shape == (3, 30)
+    assert layer.mask.sum() == 18 and (layer.values == 20).all()
+    image = np.full((20, 30, 4), 200, np.uint8)
+    layer.Apply(image)
+    assert np.array_equal(image[:, :, :3], Box(np.full(shape, 200, np.uint8)))
+    assert (image[:, :, 3] == 200).all()
+    # Half of what is under it: no layer (drawn on each frame instead).
+    assert mut._LayerOf(lambda im: im // 2 + 10, shape) is None
+
+
+@pytest.mark.parametrize("width", [330, 320, 64])
+def test_rgba_frames_encode_as_their_rgb_does(width):
+    """libswscale's RGBA ("rgb0") to yuv420p is its RGB24 one, so frames
+    handed over with VTK's alpha channel give the same video."""
+    rng = np.random.default_rng(width)
+    rgb = rng.integers(0, 256, (50, width, 3), dtype=np.uint8)
+    rgba = np.concatenate([rgb, np.full((50, width, 1), 7, np.uint8)], axis=2)
+    a = av.VideoFrame.from_ndarray(rgb, format="rgb24")
+    b = mut._VideoFrame(rgba)
+    assert np.array_equal(
+        a.reformat(format="yuv420p").to_ndarray(),
+        b.reformat(format="yuv420p").to_ndarray(),
+    )
+    with pytest.raises(InputError, match=r"\(h, w, 3\) or \(h, w, 4\)"):
+        mut._VideoFrame(rgb[:, :, 0])
+
+
+def test_bad_worker_counts(renderer, scenario, tmp_path):
+    log = _Log(renderer, joint_move=np.zeros(renderer.num_robot_positions))
+    for workers in (0, -2):
+        with pytest.raises(InputError, match="workers: expected at least 1"):
+            mut.RenderRunVideo(
+                run=log,
+                scenario=scenario,
+                out=tmp_path / "x.mp4",
+                size=SIZE,
+                workers=workers,
+            )
+    assert not list(tmp_path.iterdir())

@@ -235,12 +235,11 @@ class SceneRenderer:
         self._SetJoint(value)
         return self._plant.EvalBodyPoseInWorld(self._plant_context, self._body)
 
-    def Render(
+    def RenderRgba(
         self, *, q, object_pose, size, X_WC: RigidTransform
     ) -> np.ndarray:
-        """An (h, w, 3) uint8 image of robot positions ``q`` (the robot's
-        position order) with the object at ``object_pose`` (None: the
-        scene's pose)."""
+        """As ``Render``, the (h, w, 4) RGBA image as VTK drew it (alpha
+        255), without the copy that drops the alpha channel."""
         q = np.asarray(q, float)
         if q.size != self.num_robot_positions:
             raise InputError(
@@ -264,7 +263,19 @@ class SceneRenderer:
         image = query.RenderColorImage(
             camera, self._scene_graph.world_frame_id(), X_WC
         )
-        return np.array(image.data[:, :, :3], dtype=np.uint8)
+        # The image's own pixels (no copy); the array keeps it alive.
+        return image.mutable_data
+
+    def Render(
+        self, *, q, object_pose, size, X_WC: RigidTransform
+    ) -> np.ndarray:
+        """An (h, w, 3) uint8 image of robot positions ``q`` (the robot's
+        position order) with the object at ``object_pose`` (None: the
+        scene's pose)."""
+        rgba = self.RenderRgba(
+            q=q, object_pose=object_pose, size=size, X_WC=X_WC
+        )
+        return np.array(rgba[:, :, :3], dtype=np.uint8)
 
 
 def _Font(height: int, scale: float = 1.0):
@@ -400,6 +411,204 @@ def _PaneTexts(captions, labels, widths, t) -> list:
     return texts
 
 
+@dc.dataclass
+class _Layer:
+    """What an annotation draws, as the pixels it sets: rows ``top`` to
+    ``top + len(mask)`` of a frame, where ``mask`` is true the pixel
+    becomes ``values`` (one RGB row per true entry)."""
+
+    top: int
+    mask: np.ndarray
+    values: np.ndarray
+
+    def Apply(self, image: np.ndarray, left: int = 0):
+        """Sets the layer's pixels of ``image`` ((h, w, 3 or 4), in
+        place), the layer's column 0 at ``left``."""
+        rows = slice(self.top, self.top + len(self.mask))
+        cols = slice(left, left + self.mask.shape[1])
+        image[rows, cols, :3][self.mask] = self.values
+
+
+# Uniform backgrounds an annotation is drawn on to find the pixels it sets.
+_BACKGROUNDS = (0, 255, 97)
+
+
+def _LayerOf(draw, shape) -> _Layer | None:
+    """The pixels that ``draw`` (an (h, w, 3) image -> the annotated image)
+    sets whatever the image under them: drawn on black, white and grey, a
+    pixel that changed on any of them must come out the same on all three.
+    None when some pixel is blended with what is under it (then the
+    annotation is drawn on each frame instead). The dark boxes and discs
+    are opaque and the white text is drawn on its box, so in practice
+    every annotation is a layer; the tests check it against ``Annotate``
+    on rendered frames."""
+    drawn = [
+        np.asarray(draw(np.full(shape, b, np.uint8))) for b in _BACKGROUNDS
+    ]
+    touched = np.zeros(shape[:2], bool)
+    for b, image in zip(_BACKGROUNDS, drawn, strict=True):
+        touched |= (image != b).any(axis=-1)
+    same = np.ones(shape[:2], bool)
+    for image in drawn[1:]:
+        same &= (image == drawn[0]).all(axis=-1)
+    if (touched & ~same).any():
+        return None
+    rows = np.flatnonzero(touched.any(axis=1))
+    if not len(rows):
+        return _Layer(0, np.zeros((0, shape[1]), bool), drawn[0][:0, 0])
+    top, bottom = int(rows[0]), int(rows[-1]) + 1
+    mask = touched[top:bottom]
+    return _Layer(top, mask, drawn[0][top:bottom][mask])
+
+
+class _VideoPlan:
+    """The frames of one video (module doc): their times, each run
+    resampled at them, the camera, and the annotations of each frame, drawn
+    once per distinct text as layers (``_LayerOf``) and set into the
+    rendered frames.
+
+    ``Frame(renderer, i)`` is frame i as an (h, w, 4) RGBA array. Every
+    process that renders frames of the video (``video_workers``) builds
+    the same plan from the same arguments."""
+
+    def __init__(
+        self,
+        *,
+        run: ReactionRun,
+        scenario: Scenario,
+        fps: float,
+        size,
+        caption: bool,
+        markers: bool,
+        title: bool | None,
+        baseline_run: ReactionRun | None,
+    ):
+        w, h = int(size[0]), int(size[1])
+        self.size = (w, h)
+        title = caption if title is None else title
+        runs = [run] if baseline_run is None else [run, baseline_run]
+        self._labels = (
+            [""]
+            if baseline_run is None
+            else [LABELS["attempt"], LABELS["baseline"]]
+        )
+        for k, r in enumerate(runs):
+            _Check(r, where=f"run {k + 1}")
+        self._widths = [w] if len(runs) == 1 else [w // 2, w - w // 2]
+        self._X_WC = LookAt(*CameraPose(scenario, wide=len(runs) > 1))
+        t0 = min(float(r.times[0]) for r in runs)
+        t1 = max(float(r.times[-1]) for r in runs)
+        self.times = t0 + np.arange(FrameCount(t1 - t0, fps)) / fps
+        self._frames = [ResampleRun(r, times=self.times) for r in runs]
+        self._captions = (
+            [
+                PhaseCaptions(r.phases, scenario, baseline=bool(r.baseline))
+                for r in runs
+            ]
+            if caption
+            else None
+        )
+        self._title = (
+            [
+                Title(scenario),
+                Subtitle(scenario, capable=run.variant == "capable"),
+            ]
+            if title
+            else None
+        )
+        self._legend = (
+            Legend(goal=True, ghost=False, body_arrows=False)
+            if markers
+            else None
+        )
+        self._marks = [
+            _Markers(r, CameraInfo(width, h, FOV_Y), self._X_WC)
+            if markers
+            else []
+            for r, width in zip(runs, self._widths, strict=True)
+        ]
+        self._marker_layers = [
+            self._Cached(
+                lambda image, m=m: Annotate(image, caption=None, markers=m),
+                (h, width, 3),
+            )
+            for m, width in zip(self._marks, self._widths, strict=True)
+        ]
+        self._text_layers = {}
+
+    def __len__(self) -> int:
+        return len(self.times)
+
+    @staticmethod
+    def _Cached(draw, shape):
+        """A layer of ``draw``, or ``draw`` itself when it blends."""
+        layer = _LayerOf(draw, shape)
+        return draw if layer is None else layer
+
+    def _Text(self, i: int):
+        """The title, captions and legend of frame i, as a layer (cached
+        per caption text) or a function drawing them; None: no text."""
+        if not (self._captions or self._title or self._legend):
+            return None
+        panes = _PaneTexts(
+            self._captions, self._labels, self._widths, self.times[i]
+        )
+        key = tuple(text for _, _, text in panes)
+        if key not in self._text_layers:
+
+            def Draw(image):
+                return Annotate(
+                    image,
+                    caption=None,
+                    markers=[],
+                    title=self._title,
+                    legend=self._legend,
+                    panes=panes,
+                )
+
+            w, h = self.size
+            self._text_layers[key] = self._Cached(Draw, (h, w, 3))
+        return self._text_layers[key]
+
+    def Frame(self, renderer: SceneRenderer, i: int) -> np.ndarray:
+        """Frame i, (h, w, 4) uint8 RGBA (alpha 255)."""
+        w, h = self.size
+        panes = []
+        for f, width, m, layer in zip(
+            self._frames,
+            self._widths,
+            self._marks,
+            self._marker_layers,
+            strict=True,
+        ):
+            image = renderer.RenderRgba(
+                q=f.positions[i],
+                object_pose=None
+                if f.object_poses is None
+                else f.object_poses[i],
+                size=(width, h),
+                X_WC=self._X_WC,
+            )
+            if m:
+                image = _Drawn(layer, image)
+            panes.append(image)
+        frame = np.concatenate(panes, axis=1) if len(panes) > 1 else panes[0]
+        text = self._Text(i)
+        return frame if text is None else _Drawn(text, frame)
+
+
+def _Drawn(layer, image: np.ndarray) -> np.ndarray:
+    """``image`` (RGBA) with a layer set into it in place, or with a
+    drawing function's result (on its RGB) in a new RGBA array."""
+    if isinstance(layer, _Layer):
+        layer.Apply(image)
+        return image
+    rgba = np.empty(image.shape, np.uint8)
+    rgba[:, :, :3] = layer(np.ascontiguousarray(image[:, :, :3]))
+    rgba[:, :, 3] = 255
+    return rgba
+
+
 def RunVideoFrames(
     *,
     run: ReactionRun,
@@ -414,73 +623,48 @@ def RunVideoFrames(
 ):
     """Yields the frames of the video, (h, w, 3) uint8 (module doc).
     ``title`` None: a title line exactly when there are captions."""
-    w, h = int(size[0]), int(size[1])
-    title = caption if title is None else title
-    runs = [run] if baseline_run is None else [run, baseline_run]
-    labels = (
-        [""]
-        if baseline_run is None
-        else [LABELS["attempt"], LABELS["baseline"]]
+    plan = _VideoPlan(
+        run=run,
+        scenario=scenario,
+        fps=fps,
+        size=size,
+        caption=caption,
+        markers=markers,
+        title=title,
+        baseline_run=baseline_run,
     )
-    for k, r in enumerate(runs):
-        _Check(r, where=f"run {k + 1}")
     renderer = renderer or SceneRenderer(scenario=scenario)
-    widths = [w] if len(runs) == 1 else [w // 2, w - w // 2]
-    X_WC = LookAt(*CameraPose(scenario, wide=len(runs) > 1))
-    t0 = min(float(r.times[0]) for r in runs)
-    t1 = max(float(r.times[-1]) for r in runs)
-    times = t0 + np.arange(FrameCount(t1 - t0, fps)) / fps
-    frames = [ResampleRun(r, times=times) for r in runs]
-    captions = (
-        [
-            PhaseCaptions(r.phases, scenario, baseline=bool(r.baseline))
-            for r in runs
-        ]
-        if caption
-        else None
-    )
-    title_lines = (
-        [Title(scenario), Subtitle(scenario, capable=run.variant == "capable")]
-        if title
-        else None
-    )
-    legend = (
-        Legend(goal=True, ghost=False, body_arrows=False) if markers else None
-    )
-    marks = [
-        _Markers(r, CameraInfo(width, h, FOV_Y), X_WC) if markers else []
-        for r, width in zip(runs, widths, strict=True)
-    ]
-    for i, t in enumerate(times):
-        panes = []
-        for f, width, m in zip(frames, widths, marks, strict=True):
-            image = renderer.Render(
-                q=f.positions[i],
-                object_pose=None
-                if f.object_poses is None
-                else f.object_poses[i],
-                size=(width, h),
-                X_WC=X_WC,
-            )
-            if m:
-                image = Annotate(image, caption=None, markers=m)
-            panes.append(image)
-        frame = np.concatenate(panes, axis=1) if len(panes) > 1 else panes[0]
-        if caption or title_lines or legend:
-            frame = Annotate(
-                frame,
-                caption=None,
-                markers=[],
-                title=title_lines,
-                legend=legend,
-                panes=_PaneTexts(captions, labels, widths, t),
-            )
-        yield frame
+    for i in range(len(plan)):
+        yield np.array(plan.Frame(renderer, i)[:, :, :3])
+
+
+def _VideoFrame(image):
+    """A PyAV frame of an (h, w, 3) RGB or (h, w, 4) RGBA uint8 array (its
+    alpha ignored: "rgb0", which libswscale converts to yuv420p exactly as
+    it does the same pixels in "rgb24"), or ``image`` if it is one."""
+    import av
+
+    if isinstance(image, av.VideoFrame):
+        return image
+    image = np.asarray(image)
+    if image.ndim != 3 or image.shape[2] not in (3, 4):
+        raise InputError(
+            f"a video frame must be (h, w, 3) or (h, w, 4), got {image.shape}"
+        )
+    if image.shape[2] == 3:
+        return av.VideoFrame.from_ndarray(image, format="rgb24")
+    h, w = image.shape[:2]
+    frame = av.VideoFrame(w, h, "rgb0")
+    plane = frame.planes[0]
+    rows = np.frombuffer(plane, np.uint8).reshape(h, -1)
+    rows[:, : 4 * w] = image.reshape(h, 4 * w)
+    return frame
 
 
 def EncodeVideo(frames, *, out, fps: float, size) -> Path:
-    """Encodes ``frames`` into ``out`` (.mp4: H.264 yuv420p; .gif) through
-    a temporary file beside it; returns the path."""
+    """Encodes ``frames`` ((h, w, 3) RGB or (h, w, 4) RGBA uint8 arrays, or
+    PyAV frames) into ``out`` (.mp4: H.264 yuv420p; .gif) through a
+    temporary file beside it; returns the path."""
     import av
 
     out = Path(out).resolve()
@@ -510,8 +694,7 @@ def EncodeVideo(frames, *, out, fps: float, size) -> Path:
         count = 0
         try:
             for image in frames:
-                frame = av.VideoFrame.from_ndarray(image, format="rgb24")
-                for packet in stream.encode(frame):
+                for packet in stream.encode(_VideoFrame(image)):
                     container.mux(packet)
                 count += 1
             for packet in stream.encode():
@@ -520,6 +703,11 @@ def EncodeVideo(frames, *, out, fps: float, size) -> Path:
             container.close()
     _LOG.info("wrote %s (%d frames)", out, count)
     return out
+
+
+def EncoderPixelFormat(out) -> str:
+    """The pixel format the encoder of ``out`` takes (by its suffix)."""
+    return "rgb8" if Path(out).suffix.lower() == ".gif" else "yuv420p"
 
 
 def RenderRunVideo(
@@ -534,18 +722,22 @@ def RenderRunVideo(
     title: bool | None = None,
     baseline_run: ReactionRun | None = None,
     renderer: SceneRenderer | None = None,
+    workers=None,
 ) -> Path:
     """Renders ``run`` (and ``baseline_run`` beside it) into
     ``out`` (.mp4 or .gif); see the module doc. ``title`` None: a title
     line exactly when there are captions (a study stimulus without
     captions has none). ``renderer`` reuses a SceneRenderer of the same
-    scenario across videos."""
+    scenario across videos. ``workers``: a ``video_workers.RenderWorkers``
+    whose processes render the frames (the same frames, in order, to the
+    same encoder: the same file), or their number for this video alone
+    (None or 1: rendered in this process)."""
     w, h = int(size[0]), int(size[1])
     if w < 16 or h < 16 or w % 2 or h % 2:
         raise InputError(f"video size {w}x{h}: expected even numbers ≥ 16")
     if not (np.isfinite(fps) and fps > 0):
         raise InputError(f"video fps {fps}: expected a positive number")
-    frames = RunVideoFrames(
+    job = dict(
         run=run,
         scenario=scenario,
         fps=fps,
@@ -554,6 +746,21 @@ def RenderRunVideo(
         markers=markers,
         title=title,
         baseline_run=baseline_run,
-        renderer=renderer,
     )
+    if workers is None or isinstance(workers, int):
+        count = 1 if workers is None else workers
+        if isinstance(count, bool) or count < 1:
+            raise InputError(f"workers: expected at least 1, got {workers!r}")
+        if count > 1:
+            from incapability.diagrams.outputs.video_workers import (
+                RenderWorkers,
+            )
+
+            with RenderWorkers(workers=count) as pool:
+                return RenderRunVideo(**job, out=out, workers=pool)
+        plan = _VideoPlan(**job)
+        renderer = renderer or SceneRenderer(scenario=scenario)
+        frames = (plan.Frame(renderer, i) for i in range(len(plan)))
+    else:
+        frames = workers.Frames(job, pixel_format=EncoderPixelFormat(out))
     return EncodeVideo(frames, out=out, fps=fps, size=(w, h))
