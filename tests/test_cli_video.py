@@ -35,3 +35,10 @@ def test_the_frame_rate_is_bounded(fps, capsys):
     with pytest.raises(SystemExit) as e:
         main(["video", "lift", "--out", "x.mp4", "--fps", fps])
     assert e.value.code == 2 and "--fps" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("workers", ["0", "-1", "1.5", "17"])
+def test_the_worker_count_is_bounded(workers, capsys):
+    with pytest.raises(SystemExit) as e:
+        main(["video", "lift", "--out", "x.mp4", "--workers", workers])
+    assert e.value.code == 2 and "--workers" in capsys.readouterr().err

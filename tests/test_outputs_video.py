@@ -450,12 +450,15 @@ def test_a_drawing_that_blends_is_no_layer():
         return image
 
     layer = mut._LayerOf(Box, shape)
-    assert layer.top == 2 and layer.mask.shape == (3, 30)
-    assert layer.mask.sum() == 18 and (layer.values == 20).all()
-    image = np.full((20, 30, 4), 200, np.uint8)
-    layer.Apply(image)
-    assert np.array_equal(image[:, :, :3], Box(np.full(shape, 200, np.uint8)))
-    assert (image[:, :, 3] == 200).all()
+    assert len(layer.pixels) == 18 and (layer.values == 20).all()
+    for channels in (3, 4):
+        image = np.full((20, 30, channels), 200, np.uint8)
+        layer.Apply(image)
+        box = Box(np.full(shape, 200, np.uint8))
+        assert np.array_equal(image[:, :, :3], box)
+    assert np.array_equal(image[:, :, 3] == 255, (box == 20).all(axis=-1))
+    with pytest.raises(ValueError, match="a layer of"):
+        layer.Apply(np.zeros((20, 31, 4), np.uint8))
     # Half of what is under it: no layer (drawn on each frame instead).
     assert mut._LayerOf(lambda im: im // 2 + 10, shape) is None
 

@@ -119,6 +119,22 @@ def test_three_workers_split_unevenly(renderer, scenario, tmp_path):
     assert parallel.read_bytes() == serial.read_bytes()
 
 
+def test_prepared_workers_render_the_same_video(renderer, scenario, tmp_path):
+    run = _Run(renderer, duration=0.5)
+    kw = dict(run=run, scenario=scenario, fps=FPS, size=(64, 36))
+    with mut.RenderWorkers(workers=2) as pool:
+        pool.Prepare(scenario)
+        parallel = video.RenderRunVideo(
+            **kw, out=tmp_path / "b.mp4", workers=pool
+        )
+    serial = video.RenderRunVideo(
+        **kw, out=tmp_path / "a.mp4", renderer=renderer
+    )
+    assert parallel.read_bytes() == serial.read_bytes()
+    with pytest.raises(InputError, match="closed"):
+        pool.Prepare(scenario)
+
+
 def test_a_workers_error_is_raised_and_nothing_written(
     renderer, scenario, workers, tmp_path
 ):

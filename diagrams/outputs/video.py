@@ -240,6 +240,12 @@ class SceneRenderer:
     ) -> np.ndarray:
         """As ``Render``, the (h, w, 4) RGBA image as VTK drew it (alpha
         255), without the copy that drops the alpha channel."""
+        self.Pose(q=q, object_pose=object_pose)
+        return self.RenderPosed(size=size, X_WC=X_WC)
+
+    def Pose(self, *, q, object_pose):
+        """Puts the robot at positions ``q`` and the object at
+        ``object_pose`` (None: the scene's pose)."""
         q = np.asarray(q, float)
         if q.size != self.num_robot_positions:
             raise InputError(
@@ -250,6 +256,9 @@ class SceneRenderer:
         self._plant.SetPositions(self._plant_context, self._robot, q)
         if object_pose is not None:
             self._SetObject(object_pose)
+
+    def RenderPosed(self, *, size, X_WC: RigidTransform) -> np.ndarray:
+        """The (h, w, 4) RGBA image of the scene as last posed."""
         camera = ColorRenderCamera(
             RenderCameraCore(
                 RENDERER,
@@ -413,20 +422,34 @@ def _PaneTexts(captions, labels, widths, t) -> list:
 
 @dc.dataclass
 class _Layer:
-    """What an annotation draws, as the pixels it sets: rows ``top`` to
-    ``top + len(mask)`` of a frame, where ``mask`` is true the pixel
-    becomes ``values`` (one RGB row per true entry)."""
+    """What an annotation draws, as the pixels it sets: the pixels
+    ``pixels`` (indices into the frame's rows × columns, row-major) of a
+    frame of ``shape`` (h, w) become ``values`` (one RGB row each)."""
 
-    top: int
-    mask: np.ndarray
+    shape: tuple[int, int]
+    pixels: np.ndarray
     values: np.ndarray
 
-    def Apply(self, image: np.ndarray, left: int = 0):
-        """Sets the layer's pixels of ``image`` ((h, w, 3 or 4), in
-        place), the layer's column 0 at ``left``."""
-        rows = slice(self.top, self.top + len(self.mask))
-        cols = slice(left, left + self.mask.shape[1])
-        image[rows, cols, :3][self.mask] = self.values
+    def __post_init__(self):
+        # The values as RGBA words (alpha 255), for setting an RGBA frame
+        # one 32-bit word per pixel.
+        rgba = np.empty((len(self.values), 4), np.uint8)
+        rgba[:, :3] = self.values
+        rgba[:, 3] = 255
+        self._words = rgba.view(np.uint32).reshape(-1)
+
+    def Apply(self, image: np.ndarray):
+        """Sets the layer's pixels of ``image`` (a C-contiguous (h, w, 3 or
+        4) uint8 array of the layer's shape), in place; an RGBA image's
+        alpha becomes 255 there (VTK's frames are opaque throughout)."""
+        if image.shape[:2] != self.shape or not image.flags.c_contiguous:
+            raise ValueError(
+                f"a layer of {self.shape} set into an image of {image.shape}"
+            )
+        if image.shape[2] == 4:
+            image.view(np.uint32).reshape(-1)[self.pixels] = self._words
+        else:
+            image.reshape(-1, 3)[self.pixels] = self.values
 
 
 # Uniform backgrounds an annotation is drawn on to find the pixels it sets.
@@ -453,12 +476,10 @@ def _LayerOf(draw, shape) -> _Layer | None:
         same &= (image == drawn[0]).all(axis=-1)
     if (touched & ~same).any():
         return None
-    rows = np.flatnonzero(touched.any(axis=1))
-    if not len(rows):
-        return _Layer(0, np.zeros((0, shape[1]), bool), drawn[0][:0, 0])
-    top, bottom = int(rows[0]), int(rows[-1]) + 1
-    mask = touched[top:bottom]
-    return _Layer(top, mask, drawn[0][top:bottom][mask])
+    pixels = np.flatnonzero(touched)
+    return _Layer(
+        tuple(shape[:2]), pixels, drawn[0].reshape(-1, 3)[pixels].copy()
+    )
 
 
 class _VideoPlan:

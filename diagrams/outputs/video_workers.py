@@ -59,7 +59,7 @@ def _Worker(connection, lp_threads: int | None):
     once written, and the slot is used again when the encoder frees it."""
     if lp_threads is not None:
         os.environ["LP_NUM_THREADS"] = str(lp_threads)
-    from incapability.diagrams.outputs.video import SceneRenderer, _VideoPlan
+    from incapability.diagrams.outputs.video import _VideoPlan
 
     renderer, scene = None, None
     while True:
@@ -69,15 +69,20 @@ def _Worker(connection, lp_threads: int | None):
             return
         if message[0] == "stop":
             return
+        if message[0] == "prepare":
+            try:
+                renderer, scene = _Renderer(message[1], renderer, scene)
+            except Exception:
+                # Raised again, and reported, by the job that needs it.
+                renderer, scene = None, None
+            continue
         if message[0] != "job":
             # A "free" or "cancel" of a job that had already ended.
             continue
         _, job, pixel_format, name, first, step = message
         memory = None
         try:
-            if scene != pickle.dumps(job["scenario"]):
-                renderer = SceneRenderer(scenario=job["scenario"])
-                scene = pickle.dumps(job["scenario"])
+            renderer, scene = _Renderer(job["scenario"], renderer, scene)
             plan = _VideoPlan(**job)
             # The encoder's process owns it and unlinks it (a spawned
             # process shares its resource tracker).
@@ -104,6 +109,17 @@ def _Worker(connection, lp_threads: int | None):
             if memory is not None:
                 slots = None
                 memory.close()
+
+
+def _Renderer(scenario, renderer, scene: bytes | None):
+    """A SceneRenderer of ``scenario``: ``renderer`` if it is of that
+    scenario (``scene``, its pickle), a new one otherwise."""
+    from incapability.diagrams.outputs.video import SceneRenderer
+
+    wanted = pickle.dumps(scenario)
+    if renderer is None or scene != wanted:
+        renderer = SceneRenderer(scenario=scenario)
+    return renderer, wanted
 
 
 class _Cancelled(Exception):
@@ -190,6 +206,14 @@ class RenderWorkers:
                 process.join()
             connection.close()
         self._connections, self._processes = [], []
+
+    def Prepare(self, scenario):
+        """Has each worker build its renderer of ``scenario`` now (e.g.
+        while this process simulates the run), not at the first video."""
+        if not self._processes:
+            raise InputError("these render workers are closed")
+        for j in range(self.workers):
+            self._Send(j, ("prepare", scenario))
 
     def Frames(self, job: dict, *, pixel_format: str):
         """Yields the frames of the video ``job`` (``video._VideoPlan``'s
