@@ -146,6 +146,7 @@ def _Profile(clip, scenario, renderer, frames: int):
         "H.264 encode (libx264 veryfast)": 0.0,
     }
     names = list(stages)
+    cpu = dict.fromkeys(stages, 0.0)
     with tempfile.TemporaryDirectory() as tmp:
         container = av.open(str(Path(tmp) / "p.mp4"), mode="w")
         stream = container.add_stream("libx264", rate=30)
@@ -155,13 +156,16 @@ def _Profile(clip, scenario, renderer, frames: int):
         n = min(frames, len(plan))
         for i in range(n):
             marks, text = plan._marker_layers[0], plan._Text(i)
-            t = [time.perf_counter()]
+            t, c = [time.perf_counter()], [time.process_time()]
             renderer.Pose(q=f.positions[i], object_pose=f.object_poses[i])
             t.append(time.perf_counter())
+            c.append(time.process_time())
             rgba = renderer.RenderPosed(size=plan.size, X_WC=plan._X_WC)
             t.append(time.perf_counter())
+            c.append(time.process_time())
             rgb = np.array(rgba[:, :, :3])
             t.append(time.perf_counter())
+            c.append(time.process_time())
             video.Annotate(
                 video.Annotate(rgb, caption=None, markers=plan._marks[0]),
                 caption=None,
@@ -173,36 +177,49 @@ def _Profile(clip, scenario, renderer, frames: int):
                 ),
             )
             t.append(time.perf_counter())
+            c.append(time.process_time())
             video._Drawn(text, video._Drawn(marks, rgba))
             t.append(time.perf_counter())
+            c.append(time.process_time())
             frame = video._VideoFrame(rgba)
             t.append(time.perf_counter())
+            c.append(time.process_time())
             yuv = frame.reformat(format="yuv420p")
             t.append(time.perf_counter())
+            c.append(time.process_time())
             for packet in stream.encode(yuv):
                 container.mux(packet)
             t.append(time.perf_counter())
+            c.append(time.process_time())
             for k, name in enumerate(names):
                 stages[name] += t[k + 1] - t[k]
-        start = time.perf_counter()
+                cpu[name] += c[k + 1] - c[k]
+        start, own = time.perf_counter(), time.process_time()
         for packet in stream.encode():
             container.mux(packet)
         stages[names[-1]] += time.perf_counter() - start
+        cpu[names[-1]] += time.process_time() - own
         container.close()
     now = sum(v for k, v in stages.items() if not k.startswith("before"))
     before = (
         sum(v for k, v in stages.items() if not k.startswith("now"))
         - stages["RGBA into a PyAV frame"]
     )
-    print(f"Per frame, {n} serial frames at 1280x720 (load {_Load():.2f}):")
+    print(
+        f"Per frame, {n} serial frames at 1280x720 (load {_Load():.2f}; "
+        "CPU: this process's, all its threads):"
+    )
     print()
-    print("| stage | ms per frame | share of now |")
-    print("|---|---|---|")
+    print("| stage | ms per frame | CPU ms per frame | share of now |")
+    print("|---|---|---|---|")
     for name, value in stages.items():
         share = "" if name.startswith("before") else f"{value / now:.0%}"
-        print(f"| {name} | {1000 * value / n:.1f} | {share} |")
-    print(f"| total now | {1000 * now / n:.1f} | 100% |")
-    print(f"| total before | {1000 * before / n:.1f} | |")
+        print(
+            f"| {name} | {1000 * value / n:.1f} | "
+            f"{1000 * cpu[name] / n:.1f} | {share} |"
+        )
+    print(f"| total now | {1000 * now / n:.1f} | | 100% |")
+    print(f"| total before | {1000 * before / n:.1f} | | |")
     print()
 
 

@@ -182,6 +182,38 @@ def test_stopping_early_cancels_the_job(renderer, scenario, workers):
     assert np.array_equal(first, plan.Frame(renderer, 0)[:, :, :3])
 
 
+def test_an_encoder_that_fails_midway_ends_the_workers_job(
+    renderer, scenario, workers, tmp_path, monkeypatch
+):
+    encode = video.EncodeVideo
+
+    def Failing(frames, **kw):
+        for k, _ in enumerate(frames):
+            if k == 2:
+                raise OSError("disk full")
+        return encode(frames, **kw)
+
+    kw = dict(scenario=scenario, fps=FPS, size=SIZE, workers=workers)
+    monkeypatch.setattr(video, "EncodeVideo", Failing)
+    with pytest.raises(OSError, match="disk full") as failed:
+        video.RenderRunVideo(run=_Run(renderer), out=tmp_path / "a.mp4", **kw)
+    monkeypatch.setattr(video, "EncodeVideo", encode)
+    # (The traceback, kept, keeps the frames' generator from being
+    # collected: only closing it ends the job.)
+    assert failed.tb is not None
+    # Nothing of that job is left in the workers: the next video is whole.
+    run = _Run(renderer, duration=0.5)
+    path = video.RenderRunVideo(run=run, out=tmp_path / "b.mp4", **kw)
+    serial = video.RenderRunVideo(
+        **{**kw, "workers": None},
+        run=run,
+        out=tmp_path / "c.mp4",
+        renderer=renderer,
+    )
+    assert path.read_bytes() == serial.read_bytes()
+    del failed
+
+
 @pytest.mark.parametrize(
     "kw, words",
     [

@@ -27,8 +27,17 @@ last frame.
 
 Output by the file's suffix: ``.mp4`` (H.264, yuv420p, plays in browsers)
 or ``.gif``, written through a temporary file and renamed.
+
+Speed (``benchmarks/video_speed.py --profile``): VTK's software render is
+about nine tenths of a frame's time. The title, captions, legend and
+markers are drawn once per distinct text and set into each rendered frame
+as the pixels they set (``_LayerOf``: the same pixels as drawing them on
+the frame), and VTK's RGBA frame goes to the encoder without a copy to
+RGB. With ``workers`` the frames are rendered in worker processes
+(``video_workers``) and reach the one encoder in order: the same file.
 """
 
+import contextlib
 import dataclasses as dc
 import logging
 from fractions import Fraction
@@ -784,4 +793,6 @@ def RenderRunVideo(
         frames = (plan.Frame(renderer, i) for i in range(len(plan)))
     else:
         frames = workers.Frames(job, pixel_format=EncoderPixelFormat(out))
-    return EncodeVideo(frames, out=out, fps=fps, size=(w, h))
+    # Closed however the encoding ends, so that the workers' job ends too.
+    with contextlib.closing(frames):
+        return EncodeVideo(frames, out=out, fps=fps, size=(w, h))

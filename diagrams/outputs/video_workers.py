@@ -23,6 +23,7 @@ the scene), so a command that renders several videos makes one.
 import multiprocessing
 import os
 import pickle
+import signal
 import time
 import traceback
 from multiprocessing import shared_memory
@@ -57,6 +58,8 @@ def _Worker(connection, lp_threads: int | None):
     """A worker's loop: a job is (plan arguments, pixel format, shared
     memory name, first frame, step); each frame is announced with its slot
     once written, and the slot is used again when the encoder frees it."""
+    # Ctrl-C is the encoder's process's to handle (it ends the workers).
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     if lp_threads is not None:
         os.environ["LP_NUM_THREADS"] = str(lp_threads)
     from incapability.diagrams.outputs.video import _VideoPlan
