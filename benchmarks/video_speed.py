@@ -10,6 +10,8 @@ processes are started once, before timing (like the serial path's
 SceneRenderer), and their start is printed apart. CPU ms per frame is
 this process's CPU time plus the workers' (all threads) over the frames:
 on c free cores no path can exceed c * 1000 / (CPU ms per frame) frames/s.
+A CPU-bound control (spinning processes, 1 against ``--workers``) shows
+how much of a second core the machine had to give in the same run.
 
 ``--profile``: where a serial frame's time goes (render, annotation,
 conversion, encode), per frame.
@@ -115,6 +117,29 @@ def _Load() -> float:
 
 def _Spread(values) -> str:
     return f"{np.median(values):.1f} | {min(values):.1f} | {max(values):.1f}"
+
+
+def _Spin(seconds: float) -> int:
+    """Loop iterations of pure Python in ``seconds`` of wall time."""
+    count, end = 0, time.perf_counter() + seconds
+    while time.perf_counter() < end:
+        count += 1
+    return count
+
+
+def _Control(workers: int, seconds: float = 1.5) -> float:
+    """How many times one process's work ``workers`` spinning processes
+    do in the same wall time (on idle cores: ``workers``; a busy machine
+    shows here)."""
+    import multiprocessing
+
+    one = _Spin(seconds)
+    context = multiprocessing.get_context("spawn")
+    with context.Pool(workers) as pool:
+        # Started before timing: the pool's processes are up.
+        pool.map(_Spin, [0.01] * workers)
+        many = sum(pool.map(_Spin, [seconds] * workers))
+    return many / one
 
 
 def _Profile(clip, scenario, renderer, frames: int):
@@ -289,6 +314,7 @@ def main():
         same = files["serial"] == files["workers"]
         size = len(files["serial"])
     ratio = np.divide(rates["workers"], rates["serial"])
+    control = _Control(args.workers)
     print()
     print(
         f"1280x720, 30 fps, H.264 (libx264 veryfast, CRF 23), {frames} "
@@ -313,6 +339,11 @@ def main():
         "workers / serial frames/s, per repeat: "
         + ", ".join(f"{r:.2f}" for r in ratio)
         + f" (median {np.median(ratio):.2f})"
+    )
+    print(
+        f"CPU-bound control: {args.workers} spinning processes do "
+        f"{control:.2f}x one's work (idle cores: {args.workers}; load "
+        f"{_Load():.2f})"
     )
     print(
         f"the two files are {'identical' if same else 'DIFFERENT'} "
