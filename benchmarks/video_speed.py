@@ -180,7 +180,7 @@ def _Profile(clip, scenario, renderer, frames: int):
         stream.width, stream.height = 1280, 720
         n = min(frames, len(plan))
         for i in range(n):
-            marks, text = plan._marker_layers[0], plan._Text(i)
+            marks, text = plan._Markers()[0], plan._Text(i)
             t, c = [time.perf_counter()], [time.process_time()]
             renderer.Pose(q=f.positions[i], object_pose=f.object_poses[i])
             t.append(time.perf_counter())

@@ -557,13 +557,9 @@ class _VideoPlan:
             else []
             for r, width in zip(runs, self._widths, strict=True)
         ]
-        self._marker_layers = [
-            self._Cached(
-                lambda image, m=m: Annotate(image, caption=None, markers=m),
-                (h, width, 3),
-            )
-            for m, width in zip(self._marks, self._widths, strict=True)
-        ]
+        # Drawn at the first frame (a plan that only counts frames draws
+        # nothing).
+        self._marker_layers = None
         self._text_layers = {}
 
     def __len__(self) -> int:
@@ -600,15 +596,28 @@ class _VideoPlan:
             self._text_layers[key] = self._Cached(Draw, (h, w, 3))
         return self._text_layers[key]
 
+    def _Markers(self) -> list:
+        """Each pane's markers, as a layer or a function drawing them."""
+        if self._marker_layers is None:
+            h = self.size[1]
+            self._marker_layers = [
+                self._Cached(
+                    lambda image, m=m: Annotate(image, caption=None, markers=m),
+                    (h, width, 3),
+                )
+                for m, width in zip(self._marks, self._widths, strict=True)
+            ]
+        return self._marker_layers
+
     def Frame(self, renderer: SceneRenderer, i: int) -> np.ndarray:
         """Frame i, (h, w, 4) uint8 RGBA (alpha 255)."""
-        w, h = self.size
+        h = self.size[1]
         panes = []
         for f, width, m, layer in zip(
             self._frames,
             self._widths,
             self._marks,
-            self._marker_layers,
+            self._Markers(),
             strict=True,
         ):
             image = renderer.RenderRgba(
