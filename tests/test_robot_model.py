@@ -79,15 +79,26 @@ def test_gripper_values_are_checked_against_the_finger_limits(pr2_like):
 
 def test_mimic_fingers_follow_their_driver(mimic):
     assert mut.ReadMimics(str(CORPUS / "mimic_fingers.urdf")) == [
-        ("r_gripper_r_finger", "r_gripper_l_finger", 1.0, 0.0)
+        ("r_gripper_l_finger_tip", "r_gripper_l_finger", -1.0, 0.0),
+        ("r_gripper_r_finger", "r_gripper_l_finger", 1.0, 0.0),
+        ("r_gripper_r_finger_tip", "r_gripper_l_finger", -1.0, 0.0),
     ]
-    (coupler,) = mimic.couplers
-    assert coupler.follower == _Position(mimic, "r_gripper_r_finger")
-    assert coupler.driver == _Position(mimic, "r_gripper_l_finger")
+    driver = _Position(mimic, "r_gripper_l_finger")
+    followers = {
+        _Position(mimic, name): ratio
+        for name, ratio in (
+            ("r_gripper_l_finger_tip", -1.0),
+            ("r_gripper_r_finger", 1.0),
+            ("r_gripper_r_finger_tip", -1.0),
+        )
+    }
+    assert {c.follower: c.ratio for c in mimic.couplers} == followers
+    assert all(c.driver == driver for c in mimic.couplers)
     q = mimic.SetGripper(np.zeros(mimic.plant.num_positions()), 0.45)
-    assert q[coupler.driver] == pytest.approx(0.45)
-    assert q[coupler.follower] == pytest.approx(0.45)
-    # The follower is not an unlisted joint: its driver sets it.
+    assert q[driver] == pytest.approx(0.45)
+    for follower, ratio in followers.items():
+        assert q[follower] == pytest.approx(ratio * 0.45)
+    # The followers are not unlisted joints: their driver sets them.
     assert mimic.UnlistedJoints() == []
 
 

@@ -22,7 +22,13 @@ from incapability.systems.robot_model import (
     RobotPackageMap,
 )
 
-MIMIC = ("r_gripper_r_finger", "r_gripper_l_finger", 1.0, 0.0)
+# The follower finger and the two fingertips (which turn back by the
+# finger's angle, keeping the pads parallel), in the file's order.
+MIMICS = [
+    ("r_gripper_l_finger_tip", "r_gripper_l_finger", -1.0, 0.0),
+    ("r_gripper_r_finger", "r_gripper_l_finger", 1.0, 0.0),
+    ("r_gripper_r_finger_tip", "r_gripper_l_finger", -1.0, 0.0),
+]
 
 
 def _Constraints(config) -> int:
@@ -35,8 +41,8 @@ def _Constraints(config) -> int:
 
 def test_a_mimic_in_the_model_file_itself():
     config = LoadRobotConfig(str(CORPUS / "mimic_fingers.yaml"))
-    assert ReadMimics(config.model, RobotPackageMap(config)) == [MIMIC]
-    assert _Constraints(config) == 1
+    assert ReadMimics(config.model, RobotPackageMap(config)) == MIMICS
+    assert _Constraints(config) == 3
 
 
 def test_a_mimic_in_a_file_the_model_includes():
@@ -44,10 +50,10 @@ def test_a_mimic_in_a_file_the_model_includes():
     only the named file was read: no coupler, and the follower was left
     where the planner put it."""
     config = LoadRobotConfig(str(CORPUS / "wrapped_mimic_fingers.yaml"))
-    assert ReadMimics(config.model, RobotPackageMap(config)) == [MIMIC]
-    assert _Constraints(config) == 1
+    assert ReadMimics(config.model, RobotPackageMap(config)) == MIMICS
+    assert _Constraints(config) == 3
     robot = MakeRobotOnlyModel(config)
-    (coupler,) = robot.couplers
+    coupler = robot.couplers[1]
     plant = robot.plant
     follower = plant.GetJointByName("r_gripper_r_finger")
     driver = plant.GetJointByName("r_gripper_l_finger")
@@ -56,6 +62,8 @@ def test_a_mimic_in_a_file_the_model_includes():
     q = np.zeros(plant.num_positions())
     q[driver.position_start()] = 0.4
     assert robot.FollowMimics(q)[follower.position_start()] == 0.4
+    tip = plant.GetJointByName("r_gripper_l_finger_tip").position_start()
+    assert robot.FollowMimics(q)[tip] == -0.4
 
 
 def test_the_wrapped_and_the_bare_description_command_the_same_fingers():
@@ -88,9 +96,9 @@ def test_a_mimic_behind_a_package_url(tmp_path):
             "robot_corpus": str(CORPUS),
         },
     )
-    assert ReadMimics(config.model, RobotPackageMap(config)) == [MIMIC]
-    (coupler,) = MakeRobotOnlyModel(config).couplers
-    assert coupler.ratio == 1.0
+    assert ReadMimics(config.model, RobotPackageMap(config)) == MIMICS
+    couplers = MakeRobotOnlyModel(config).couplers
+    assert [c.ratio for c in couplers] == [-1.0, 1.0, -1.0]
 
 
 def test_an_include_cycle_or_a_missing_file_reads_what_it_can(tmp_path):

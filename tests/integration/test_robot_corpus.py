@@ -170,18 +170,20 @@ def test_a_fixed_base_refuses_a_task_that_frees_the_base():
         )
 
 
-def _PadGap(robot, value: float, depth: float, inner: float) -> float:
+def _PadGap(
+    robot, value: float, depth: float, inner: float, link: str = "finger"
+) -> float:
     """The distance between the two pads' inner faces ``depth`` along each
-    finger (in the finger's frame, the face ``inner`` off its origin
-    toward the midplane), by the plant's kinematics at gripper value
-    ``value``."""
+    finger's ``link`` (r_gripper_{l,r}_<link>_link; in its frame, the face
+    ``inner`` off its origin toward the midplane), by the plant's
+    kinematics at gripper value ``value``."""
     plant = robot.plant
     context = plant.CreateDefaultContext()
     q = robot.SetGripper(plant.GetPositions(context), value)
     plant.SetPositions(context, q)
     points = []
     for side, sign in (("l", -1.0), ("r", 1.0)):
-        body = plant.GetBodyByName(f"r_gripper_{side}_finger_link")
+        body = plant.GetBodyByName(f"r_gripper_{side}_{link}_link")
         points.append(
             body.EvalPoseInWorld(context) @ np.array([depth, sign * inner, 0])
         )
@@ -230,22 +232,30 @@ def test_mimic_fingers_follow_and_the_width_table_matches_the_model(
     robot = MakeRobotOnlyModel(
         LoadRobotConfig(str(CORPUS / "mimic_fingers.yaml"))
     )
-    (coupler,) = robot.couplers
-    follower = robot.plant.GetJointByName("r_gripper_r_finger")
-    assert coupler.follower == follower.position_start()
-    assert robot.plant.num_actuators() == 9  # no actuator on the follower
-    # The table's widths are the pads' opening at the cup's depth (7 cm
-    # from the pivots, the inner faces 2 cm off them), the follower where
-    # the coupler puts it.
-    for value, width in robot.config.gripper.widths:
-        assert _PadGap(robot, value, 0.07, 0.02) == pytest.approx(
-            width, abs=1e-4
+    followers = {
+        robot.plant.GetJointByName(name).position_start()
+        for name in (
+            "r_gripper_r_finger",
+            "r_gripper_l_finger_tip",
+            "r_gripper_r_finger_tip",
         )
+    }
+    assert {c.follower for c in robot.couplers} == followers
+    assert robot.plant.num_actuators() == 9  # none on the followers
+    # The table's widths are the opening between the pads' inner faces (2
+    # cm off the fingertips' pivots), the followers where the couplers put
+    # them; the tips keep the pads parallel, so the opening is the same at
+    # both ends of the pads (2 cm behind the tip pivots and 4 cm ahead).
+    for value, width in robot.config.gripper.widths:
+        for depth in (-0.02, 0.04):
+            assert _PadGap(
+                robot, value, depth, 0.02, link="finger_tip"
+            ) == pytest.approx(width, abs=1e-4)
     # The lift's 7 cm cup becomes finger angles: open fully on arrival,
-    # the squeeze inside the cup's 0.486 rad by 200 N's worth.
+    # the squeeze inside the cup's asin(0.5) = 0.524 rad by 200 N's worth.
     scenario = LoadScenario("lift", robot=str(CORPUS / "mimic_fingers.yaml"))
     assert scenario.gripper_open == pytest.approx(0.7)
-    assert 0.45 < scenario.gripper_command < 0.486
+    assert 0.45 < scenario.gripper_command < 0.524
     with pytest.raises(ScenarioError, match="'gripper.widths'"):
         LoadScenario(
             "lift", robot=Fixture("mimic_fingers", tmp_path, fixed=False)
@@ -296,6 +306,21 @@ def test_a_fixed_arm_on_a_mount_simulates_lift():
     verdict = JudgeRun(run)
     assert verdict.outcome is Outcome.AS_DESIGNED, verdict.Describe()
     assert run.max_ee_drift_attempt() <= 0.005
+
+
+@pytest.mark.slow
+def test_revolute_mimic_fingers_hold_the_cup_through_the_reaction():
+    """The cup stays in the grasp of one driven finger and its mimics. With
+    flat pads on the fingers themselves (no fingertips) the pads met the
+    cup in a V that pushed it out: drift 5.3 mm, slip 4.3 mm, almost all
+    along the hand's x axis."""
+    run = RunReaction(
+        LoadScenario("lift", robot=str(CORPUS / "mimic_fingers.yaml"))
+    )
+    verdict = JudgeRun(run)
+    assert verdict.outcome is Outcome.AS_DESIGNED, verdict.Describe()
+    assert run.max_ee_drift_attempt() <= 0.005
+    assert run.max_slip_attempt() <= 0.005
 
 
 def test_reachable_only_in_collision_names_the_pairs():

@@ -1,11 +1,14 @@
 <?xml version="1.0"?>
 <!-- Test corpus (README, "Your own robot"): revolute mimic fingers, as on
-many published grippers (a Robotiq-style linkage reduced to two pivots).
+many published grippers (a Robotiq-style linkage reduced to its pivots).
 The pedestal arm of pedestal_arm.sdf, written as a URDF (the root
 base_link floats until the description mounts it), whose gripper is one
-driven revolute finger and a <mimic> follower. The opening between the
-pads is no multiple of the joint angle: the description maps widths to
-angles (gripper.widths). -->
+driven revolute finger and <mimic> followers: the other finger, and a
+fingertip on each finger that turns back by the finger's angle (multiplier
+-1, as the inner finger joints of Robotiq's and the PR2's published
+descriptions do), so that the pads stay parallel to the midplane. The
+opening between the pads is no multiple of the joint angle: the
+description maps widths to angles (gripper.widths). -->
 <robot name="mimic_fingers" xmlns:drake="http://drake.mit.edu">
   <link name="base_link">
     <inertial><origin xyz="0 0 0.2" rpy="0 0 0"/><mass value="100.0"/><inertia ixx="4.27083" ixy="0" ixz="0" iyy="4.27083" iyz="0" izz="7.04167"/></inertial>
@@ -132,31 +135,20 @@ angles (gripper.widths). -->
     <dynamics damping="0.05"/>
   </joint>
   <!-- The revolute fingers: each pivots about z at the front of the palm
-       (0.11 m from the wrist roll axis, 2 cm off the midplane); at 0 the
-       pads touch at the midplane, at 0.7 rad they are about 10 cm apart.
+       (0.11 m from the wrist roll axis, 2 cm off the midplane), and 7 cm
+       along it a fingertip pivots back by the same angle, so its pad stays
+       parallel to the midplane: the opening is 2 (0.07 sin v) at finger
+       angle v, at any depth along the pads (0 at v = 0, 9 cm at 0.7 rad).
        r_gripper_r_finger mimics r_gripper_l_finger (Drake: a coupler
-       constraint), turning about -z so that both open together. -->
+       constraint), turning about -z so that both open together; each
+       *_finger_tip mimics r_gripper_l_finger with multiplier -1. Without
+       the tips the flat pads turned with the fingers and met a round cup
+       in a V opening away from the palm (29 degrees at the 7 cm cup),
+       which pushed the cup out of the grasp. -->
   <link name="r_gripper_l_finger_link">
-    <inertial><origin xyz="0.06 -0.01 0" rpy="0 0 0"/><mass value="0.1"/><inertia ixx="1.66667e-05" ixy="0" ixz="0" iyy="3.66667e-05" iyz="0" izz="3.33333e-05"/></inertial>
-    <visual name="r_gripper_l_finger_knuckle"><origin xyz="0 0 0" rpy="0 0 0"/><geometry><cylinder radius="0.012" length="0.04"/></geometry><material name="finger_black"><color rgba="0.12 0.12 0.13 1"/></material></visual>
-    <visual name="r_gripper_l_finger"><origin xyz="0.06 -0.01 0" rpy="0 0 0"/><geometry><box size="0.06 0.02 0.04"/></geometry><material name="finger_black"/></visual>
-    <!-- The inner half of the finger is a compliant hydroelastic pad. -->
-    <collision name="r_gripper_l_finger_pad"><origin xyz="0.06 -0.015 0" rpy="0 0 0"/><geometry><box size="0.06 0.01 0.04"/></geometry>
-        <drake:proximity_properties>
-          <drake:compliant_hydroelastic/>
-          <drake:hydroelastic_modulus value="1e7"/>
-          <drake:hunt_crossley_dissipation value="5.0"/>
-          <drake:mesh_resolution_hint value="0.005"/>
-          <drake:mu_dynamic value="1.0"/>
-          <drake:mu_static value="1.0"/>
-        </drake:proximity_properties>
-    </collision>
-    <collision name="r_gripper_l_finger"><origin xyz="0.06 -0.005 0" rpy="0 0 0"/><geometry><box size="0.06 0.01 0.04"/></geometry>
-        <drake:proximity_properties>
-          <drake:mu_dynamic value="1.0"/>
-          <drake:mu_static value="1.0"/>
-        </drake:proximity_properties>
-    </collision>
+    <inertial><origin xyz="0.035 0 0" rpy="0 0 0"/><mass value="0.05"/><inertia ixx="5e-06" ixy="0" ixz="0" iyy="2.5e-05" iyz="0" izz="2.5e-05"/></inertial>
+    <visual name="r_gripper_l_finger"><origin xyz="0.035 0 0" rpy="0 0 0"/><geometry><box size="0.07 0.01 0.03"/></geometry><material name="color_1"><color rgba="0.12 0.12 0.13 1"/></material></visual>
+    <collision name="r_gripper_l_finger_link"><origin xyz="0.035 0 0" rpy="0 0 0"/><geometry><box size="0.07 0.01 0.03"/></geometry></collision>
   </link>
   <joint name="r_gripper_l_finger" type="revolute">
     <parent link="r_wrist_roll_link"/><child link="r_gripper_l_finger_link"/><origin xyz="0.11 0.02 0" rpy="0 0 0"/>
@@ -164,12 +156,10 @@ angles (gripper.widths). -->
     <limit lower="0.0" upper="0.7" effort="50" velocity="2.0"/>
     <dynamics damping="0.05"/>
   </joint>
-  <link name="r_gripper_r_finger_link">
-    <inertial><origin xyz="0.06 0.01 0" rpy="0 0 0"/><mass value="0.1"/><inertia ixx="1.66667e-05" ixy="0" ixz="0" iyy="3.66667e-05" iyz="0" izz="3.33333e-05"/></inertial>
-    <visual name="r_gripper_r_finger_knuckle"><origin xyz="0 0 0" rpy="0 0 0"/><geometry><cylinder radius="0.012" length="0.04"/></geometry><material name="finger_black"/></visual>
-    <visual name="r_gripper_r_finger"><origin xyz="0.06 0.01 0" rpy="0 0 0"/><geometry><box size="0.06 0.02 0.04"/></geometry><material name="finger_black"/></visual>
-    <!-- The inner half of the finger is a compliant hydroelastic pad. -->
-    <collision name="r_gripper_r_finger_pad"><origin xyz="0.06 0.015 0" rpy="0 0 0"/><geometry><box size="0.06 0.01 0.04"/></geometry>
+  <link name="r_gripper_l_finger_tip_link">
+    <inertial><origin xyz="0.01 -0.01 0" rpy="0 0 0"/><mass value="0.05"/><inertia ixx="8e-06" ixy="0" ixz="0" iyy="1.8e-05" iyz="0" izz="1.6e-05"/></inertial>
+    <visual name="r_gripper_l_finger_tip"><origin xyz="0.01 -0.01 0" rpy="0 0 0"/><geometry><box size="0.06 0.02 0.04"/></geometry><material name="color_1"><color rgba="0.12 0.12 0.13 1"/></material></visual>
+    <collision name="r_gripper_l_finger_pad"><origin xyz="0.01 -0.015 0" rpy="0 0 0"/><geometry><box size="0.06 0.01 0.04"/></geometry>
         <drake:proximity_properties>
           <drake:compliant_hydroelastic/>
           <drake:hydroelastic_modulus value="1e7"/>
@@ -179,12 +169,24 @@ angles (gripper.widths). -->
           <drake:mu_static value="1.0"/>
         </drake:proximity_properties>
     </collision>
-    <collision name="r_gripper_r_finger"><origin xyz="0.06 0.005 0" rpy="0 0 0"/><geometry><box size="0.06 0.01 0.04"/></geometry>
+    <collision name="r_gripper_l_finger"><origin xyz="0.01 -0.005 0" rpy="0 0 0"/><geometry><box size="0.06 0.01 0.04"/></geometry>
         <drake:proximity_properties>
           <drake:mu_dynamic value="1.0"/>
           <drake:mu_static value="1.0"/>
         </drake:proximity_properties>
     </collision>
+  </link>
+  <joint name="r_gripper_l_finger_tip" type="revolute">
+    <parent link="r_gripper_l_finger_link"/><child link="r_gripper_l_finger_tip_link"/><origin xyz="0.07 0 0" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-0.7" upper="0.0" effort="50" velocity="2.0"/>
+    <dynamics damping="0.05"/>
+    <mimic joint="r_gripper_l_finger" multiplier="-1" offset="0"/>
+  </joint>
+  <link name="r_gripper_r_finger_link">
+    <inertial><origin xyz="0.035 0 0" rpy="0 0 0"/><mass value="0.05"/><inertia ixx="5e-06" ixy="0" ixz="0" iyy="2.5e-05" iyz="0" izz="2.5e-05"/></inertial>
+    <visual name="r_gripper_r_finger"><origin xyz="0.035 0 0" rpy="0 0 0"/><geometry><box size="0.07 0.01 0.03"/></geometry><material name="color_1"><color rgba="0.12 0.12 0.13 1"/></material></visual>
+    <collision name="r_gripper_r_finger_link"><origin xyz="0.035 0 0" rpy="0 0 0"/><geometry><box size="0.07 0.01 0.03"/></geometry></collision>
   </link>
   <joint name="r_gripper_r_finger" type="revolute">
     <parent link="r_wrist_roll_link"/><child link="r_gripper_r_finger_link"/><origin xyz="0.11 -0.02 0" rpy="0 0 0"/>
@@ -192,6 +194,33 @@ angles (gripper.widths). -->
     <limit lower="0.0" upper="0.7" effort="50" velocity="2.0"/>
     <dynamics damping="0.05"/>
     <mimic joint="r_gripper_l_finger" multiplier="1" offset="0"/>
+  </joint>
+  <link name="r_gripper_r_finger_tip_link">
+    <inertial><origin xyz="0.01 0.01 0" rpy="0 0 0"/><mass value="0.05"/><inertia ixx="8e-06" ixy="0" ixz="0" iyy="1.8e-05" iyz="0" izz="1.6e-05"/></inertial>
+    <visual name="r_gripper_r_finger_tip"><origin xyz="0.01 0.01 0" rpy="0 0 0"/><geometry><box size="0.06 0.02 0.04"/></geometry><material name="color_1"><color rgba="0.12 0.12 0.13 1"/></material></visual>
+    <collision name="r_gripper_r_finger_pad"><origin xyz="0.01 0.015 0" rpy="0 0 0"/><geometry><box size="0.06 0.01 0.04"/></geometry>
+        <drake:proximity_properties>
+          <drake:compliant_hydroelastic/>
+          <drake:hydroelastic_modulus value="1e7"/>
+          <drake:hunt_crossley_dissipation value="5.0"/>
+          <drake:mesh_resolution_hint value="0.005"/>
+          <drake:mu_dynamic value="1.0"/>
+          <drake:mu_static value="1.0"/>
+        </drake:proximity_properties>
+    </collision>
+    <collision name="r_gripper_r_finger"><origin xyz="0.01 0.005 0" rpy="0 0 0"/><geometry><box size="0.06 0.01 0.04"/></geometry>
+        <drake:proximity_properties>
+          <drake:mu_dynamic value="1.0"/>
+          <drake:mu_static value="1.0"/>
+        </drake:proximity_properties>
+    </collision>
+  </link>
+  <joint name="r_gripper_r_finger_tip" type="revolute">
+    <parent link="r_gripper_r_finger_link"/><child link="r_gripper_r_finger_tip_link"/><origin xyz="0.07 0 0" rpy="0 0 0"/>
+    <axis xyz="0 0 -1"/>
+    <limit lower="-0.7" upper="0.0" effort="50" velocity="2.0"/>
+    <dynamics damping="0.05"/>
+    <mimic joint="r_gripper_l_finger" multiplier="-1" offset="0"/>
   </joint>
   <frame name="tool_frame" link="r_wrist_roll_link" xyz="0.18 0 0" rpy="0 0 0"/>
   <frame name="elbow" link="r_elbow_flex_link" xyz="0 0 0" rpy="0 0 0"/>
@@ -223,10 +252,12 @@ angles (gripper.widths). -->
     <drake:member link="r_wrist_roll_link"/>
     <drake:member link="r_gripper_l_finger_link"/>
     <drake:member link="r_gripper_r_finger_link"/>
+    <drake:member link="r_gripper_l_finger_tip_link"/>
+    <drake:member link="r_gripper_r_finger_tip_link"/>
     <drake:ignored_collision_filter_group name="hand_neighbours"/>
   </drake:collision_filter_group>
-  <!-- One actuator per joint but the mimic follower (which the coupler
-       constraint moves). -->
+  <!-- One actuator per joint but the mimic followers (which the coupler
+       constraints move). -->
   <transmission name="torso_lift_trans">
     <type>transmission_interface/SimpleTransmission</type>
     <joint name="torso_lift"><hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface></joint>

@@ -20,19 +20,22 @@ arm_joints: [r_shoulder_pan, r_shoulder_lift, r_upper_arm_roll, r_elbow_flex,
              r_forearm_roll, r_wrist_flex, r_wrist_roll]
 torso_joint: torso_lift
 gripper:
-  # The driven finger only: r_gripper_r_finger mimics it (the model's
-  # <mimic>, a coupler constraint in Drake). Angles in rad.
+  # The driven finger only: r_gripper_r_finger and both fingertips mimic
+  # it (the model's <mimic>s, coupler constraints in Drake). Angles in rad.
   joints: [r_gripper_l_finger]
   open: 0.7
   closed: 0.0
   squeeze: 0.45
-  bodies: [r_wrist_roll_link, r_gripper_l_finger_link, r_gripper_r_finger_link]
-  # The opening between the pads at the cup's depth (7 cm from the pivot)
-  # as the fingers turn: 2 (0.02 + 0.07 sin v - 0.02 cos v), sampled.
-  widths: [[0.0, 0.0], [0.2, 0.0286], [0.4, 0.0577], [0.5, 0.072],  # fix
-           [0.6, 0.086], [0.7, 0.0996]]  # fix
-  # SAP's implicit PD, N·m/rad: 200 N at the pad is 14 N·m (effort 50).
-  stiffness: 1000.0
+  bodies: [r_wrist_roll_link, r_gripper_l_finger_link, r_gripper_r_finger_link,
+           r_gripper_l_finger_tip_link, r_gripper_r_finger_tip_link]
+  # The opening between the (parallel) pads as the fingers turn:
+  # 2 (0.07 sin v), sampled.
+  widths: [[0.0, 0.0000], [0.1, 0.0140], [0.2, 0.0278], [0.3, 0.0414],  # fix
+           [0.4, 0.0545], [0.5, 0.0671], [0.6, 0.0790], [0.7, 0.0902]]  # fix
+  # SAP's implicit PD, N·m/rad: the pedestal arm's 1e5 N/m at each pad,
+  # K = 1e5 (dp/dv)² with dp/dv = 0.07 cos v = 0.061 m/rad at the 7 cm
+  # cup: 200 N at the pad is 12 N·m (effort 50).
+  stiffness: 367.0
 start_positions:
   torso_lift: 0.05
   r_shoulder_pan: -0.6
