@@ -41,6 +41,7 @@ NUMERIC = [
     (["simulate", "lift"], "--port"),
     (["video", "lift", "--out", "x.mp4"], "--fps"),
     (["video", "lift", "--out", "x.mp4"], "--repetitions"),
+    (["video", "lift", "--out", "x.mp4"], "--workers"),
     (["study", "make", "--out", "s"], "--fps"),
     (["study", "make", "--out", "s"], "--jobs"),
     (["study", "analyze", "r.csv", "--out", "s"], "--seed"),
