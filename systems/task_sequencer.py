@@ -238,12 +238,17 @@ class TaskSequencer(LeafSystem):
         output.set_value(self.sequencer_state(context).phase)
 
     def _CalcSelector(self, context, output):
-        key = _Key(self.sequencer_state(context).trajectory)
+        output.set_value(self._slots[self._SlotOf(context)])
+
+    def _SlotOf(self, context) -> int:
+        """The source holding the context's trajectory; if none does (a
+        context not initialized by a Simulator, or not the one last
+        updated), it is handed over now."""
+        traj = self.sequencer_state(context).trajectory
+        key = _Key(traj)
         if key not in self._held:
-            # A context not initialized by a Simulator (or not the one
-            # last updated): hand its trajectory over now.
-            self._Install(self.sequencer_state(context).trajectory, keep=None)
-        output.set_value(self._slots[self._held.index(key)])
+            self._Install(traj, keep=None)
+        return self._held.index(key)
 
     def _Install(self, traj, keep):
         """Hands ``traj`` to the source that does not hold ``keep`` (a
@@ -253,9 +258,7 @@ class TaskSequencer(LeafSystem):
         self._held[slot] = _Key(traj)
 
     def _Initialize(self, context, state):
-        traj = self.sequencer_state(context).trajectory
-        if _Key(traj) not in self._held:
-            self._Install(traj, keep=None)
+        self._SlotOf(context)
         return EventStatus.DidNothing()
 
     def _Update(self, context, state):
