@@ -69,6 +69,7 @@ def main():
     parser.add_argument(
         "--press", nargs="+", type=float, default=[0.015, 0.005]
     )
+    parser.add_argument("--turn", nargs="+", type=float, default=[0.1, 0.01])
     args = parser.parse_args()
     print(
         "| task | press mm | turn rad | drift mm | fingertips moved mm "
