@@ -4,7 +4,8 @@
     u = clip(Bᵀ τ, ±effort)
 
 K is a joint stiffness (N·m/rad, N/m) per joint: the robot description's
-``gains``, or effort limit / ``gain_error`` for a joint it does not list, so
+``gains`` (``gripper.stiffness`` for the gripper's joints when it is
+given), or effort limit / ``gain_error`` for a joint it does not list, so
 that every actuated joint is controlled. D gives each joint critical
 damping for its own inertia at the start configuration. The gravity model
 is a robot-only plant: the controller knows nothing of the task object, so
@@ -12,15 +13,34 @@ whether the robot can do the task is decided by physics and by the effort
 limits (``<effort>`` in the model file, or the description's
 ``effort_limits``).
 
+Where the PD runs. The feedforward, M a_d + C v − τ_g less the
+counterbalance's share, is this Diagram's ``actuation``; the PD of every
+actuated joint is SAP's implicit PD on the plant's actuator
+(``ActuatorPdGains``, installed by diagrams/task_execution.py's
+AddRobotController, with ``actuator_desired_state`` on the plant's desired
+state input), and the plant clips the sum at the effort limit. An explicit
+PD, computed from the state at the start of each 1 ms step and held over
+it, is unstable where the arm's inertia is much smaller than at the start
+configuration that set D: with the PR2-like's elbow nearly straight
+(its limit is −0.15 rad) the upper-arm roll and forearm roll become
+nearly collinear, their counter-rotation moves almost no mass, and the
+explicit loop's spectral radius reaches 2.2 (benchmarks/pd_stability.py;
+1.2 already at −0.36 rad in one attempt's posture). The benchmark's
+open-hand pushes whose attempts straightened the arm shook free of the
+face there and slid 15 to 18 mm. SAP's PD is solved at the end of the
+step and is stable at any inertia.
+
+Only a base whose joints have no actuator (a PlanarJoint) keeps an explicit
+PD here, as generalized forces limited by the description's
+``base.effort`` (``base_force``): the whole robot's mass moves with it.
+
 A counterbalance (the description's ``counterbalance``, systems/
 counterbalance.py) carries its share of the robot's own gravity τ_cb
 outside the actuators: the actuators are asked for τ − τ_cb, and τ_cb is
 an output of its own, applied to the plant as a generalized force.
 
 Actuators are matched to joints through the plant's own actuator list
-(their names need not match). A base whose joints have no actuator (a
-PlanarJoint) is driven by generalized forces limited by the description's
-``base.effort``.
+(their names need not match).
 
 The feedforward (Drake's InverseDynamics of the robot-only plant, with the
 desired acceleration a_d of the commanded trajectory) lets the robot track
@@ -34,6 +54,7 @@ import logging
 
 import numpy as np
 from pydrake.multibody.plant import MultibodyPlant
+from pydrake.multibody.tree import PdControllerGains
 from pydrake.systems.controllers import InverseDynamics
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import Adder, MatrixGain, Saturation
@@ -46,17 +67,20 @@ log = logging.getLogger(__name__)
 
 
 def JointStiffness(robot_model: RobotModel) -> np.ndarray:
-    """K per velocity of the robot-only plant (see module docstring)."""
+    """K per velocity of the robot-only plant (see module docstring): every
+    actuated joint's, and an unactuated base's; 0 elsewhere."""
     config = robot_model.config
     plant = robot_model.plant
     K = np.zeros(plant.num_velocities())
-    implicit = ImplicitPdJoints(config)
     for joint, actuator in robot_model.ActuatedJoints():
-        if joint.name() in implicit:
-            continue
-        K[joint.velocity_start()] = config.gains.get(
-            joint.name(), actuator.effort_limit() / config.gain_error
-        )
+        gripper = config.gripper
+        if joint.name() in gripper.joints and gripper.stiffness > 0:
+            stiffness = gripper.stiffness
+        else:
+            stiffness = config.gains.get(
+                joint.name(), actuator.effort_limit() / config.gain_error
+            )
+        K[joint.velocity_start()] = stiffness
     if (
         robot_model.has_base()
         and not np.isfinite(
@@ -76,11 +100,30 @@ def JointStiffness(robot_model: RobotModel) -> np.ndarray:
     return K
 
 
-def ImplicitPdJoints(config: RobotConfig) -> set[str]:
-    """The joints whose PD is SAP's implicit one on the actuator (the
-    gripper's, when the description gives it a stiffness); the explicit
-    controller leaves their stiffness at zero."""
-    return set(config.gripper.joints) if config.gripper.stiffness > 0 else set()
+def JointDamping(
+    robot_model: RobotModel, q_nominal: np.ndarray, K: np.ndarray
+) -> np.ndarray:
+    """D = 2 √(K M_ii(q_nominal)) per velocity: critical damping for each
+    joint's own inertia at q_nominal."""
+    plant = robot_model.plant
+    context = plant.CreateDefaultContext()
+    plant.SetPositions(context, q_nominal)
+    return 2.0 * np.sqrt(K * np.diag(plant.CalcMassMatrix(context)))
+
+
+def ActuatorPdGains(
+    robot_model: RobotModel, q_nominal: np.ndarray
+) -> dict[str, PdControllerGains]:
+    """SAP's PD gains for each actuated joint, by joint name (see the module
+    docstring): its K and its D at q_nominal."""
+    K = JointStiffness(robot_model)
+    D = JointDamping(robot_model, q_nominal, K)
+    return {
+        joint.name(): PdControllerGains(
+            p=K[joint.velocity_start()], d=D[joint.velocity_start()]
+        )
+        for joint, _ in robot_model.ActuatedJoints()
+    }
 
 
 def ActuatorStateSelector(robot_model: RobotModel) -> np.ndarray:
@@ -114,24 +157,36 @@ class RobotController(Diagram):
         - counterbalance_force
 
     ``estimated_state`` and ``desired_state`` are the robot's [q; v],
-    ``desired_acceleration`` its v̇_d; ``actuation`` is for the robot's
-    actuators (in the plant's actuator order), ``base_force`` the
+    ``desired_acceleration`` its v̇_d; ``actuation`` is the feedforward
+    for the robot's actuators (in the plant's actuator order; the plant
+    adds each actuator's PD, ``actuator_pd_gains``), ``base_force`` the
     generalized force on each robot velocity that no actuator drives (the
-    base of a PlanarJoint robot; zero elsewhere), and
-    ``actuator_desired_state`` the desired state of the plant's
-    PD-controlled actuators (the gripper's, see ImplicitPdJoints), and
-    ``counterbalance_force`` the counterbalance's generalized force on each
-    robot velocity (zero without one).
+    base of a PlanarJoint robot, with its explicit PD; zero elsewhere),
+    ``actuator_desired_state`` the desired state of the plant's actuators
+    (the input of their PD), and ``counterbalance_force`` the
+    counterbalance's generalized force on each robot velocity (zero without
+    one).
 
     It owns its robot-only plant (the gravity model), which must live as
     long as the diagram.
     """
 
-    def __init__(self, plant: MultibodyPlant, builder: DiagramBuilder):
+    def __init__(
+        self,
+        plant: MultibodyPlant,
+        builder: DiagramBuilder,
+        actuator_pd_gains: dict[str, PdControllerGains],
+    ):
         Diagram.__init__(self)
         self._plant = plant
+        self._actuator_pd_gains = actuator_pd_gains
         builder.BuildInto(self)
         self.set_name("controller")
+
+    def actuator_pd_gains(self) -> dict[str, PdControllerGains]:
+        """The PD gains of each actuated joint's actuator (by joint name),
+        for the simulated plant's SAP PD (see the module docstring)."""
+        return self._actuator_pd_gains
 
     def get_estimated_state_input_port(self):
         return self.GetInputPort("estimated_state")
@@ -166,15 +221,17 @@ def MakeRobotController(
     """
     robot_model = MakeRobotOnlyModel(config)
     plant = robot_model.plant
-    context = plant.CreateDefaultContext()
-    plant.SetPositions(context, q_nominal)
-    inertia = np.diag(plant.CalcMassMatrix(context))
-    K = JointStiffness(robot_model)
-    D = 2.0 * np.sqrt(K * inertia)
     n = plant.num_velocities()
     effort = robot_model.EffortLimits()
     driven = np.isfinite(effort)
     _WarnPassiveJoints(robot_model, driven)
+    # The explicit PD drives only what no actuator does (an unactuated
+    # base); the actuators' PD is SAP's (ActuatorPdGains).
+    actuated = np.zeros(n, dtype=bool)
+    for joint, _ in robot_model.ActuatedJoints():
+        actuated[joint.velocity_start()] = True
+    K = np.where(actuated, 0.0, JointStiffness(robot_model))
+    D = JointDamping(robot_model, q_nominal, K)
 
     builder = DiagramBuilder()
     minus_estimated, error, pd = _AddPd(builder, K, D)
@@ -242,7 +299,9 @@ def MakeRobotController(
         counterbalance.get_generalized_force_output_port(),
         "counterbalance_force",
     )
-    return RobotController(plant, builder)
+    return RobotController(
+        plant, builder, ActuatorPdGains(robot_model, q_nominal)
+    )
 
 
 def _WarnPassiveJoints(robot_model, driven: np.ndarray):

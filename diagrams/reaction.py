@@ -605,9 +605,9 @@ OPTION_CHOICES = {
         "hydroelastic",
         "hydroelastic_with_fallback",
     ),
+    # Not "tamsi": it ignores the actuators' PD (diagrams/controller.py).
     "plant.discrete_contact_approximation": (
         "",
-        "tamsi",
         "sap",
         "similar",
         "lagged",

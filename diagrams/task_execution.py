@@ -12,10 +12,10 @@ import numpy as np
 from pydrake.math import RollPitchYaw
 from pydrake.multibody.plant import (
     AddMultibodyPlant,
+    DiscreteContactSolver,
     MultibodyPlant,
     MultibodyPlantConfig,
 )
-from pydrake.multibody.tree import JointActuatorIndex, PdControllerGains
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import (
@@ -27,7 +27,6 @@ from pydrake.systems.primitives import (
 from pydrake.trajectories import PiecewisePolynomial
 
 from incapability.diagrams.controller import (
-    ImplicitPdJoints,
     MakeRobotController,
 )
 from incapability.diagrams.scene import (
@@ -59,13 +58,15 @@ def AddRobotController(
     q_nominal: np.ndarray,
 ):
     """Adds the robot's controller (see diagrams/controller.py) between the
-    plant's robot state and actuation; returns it. Its ``desired_state``
+    plant's robot state and actuation, and gives the plant's robot actuators
+    their PD (SAP's, implicit); returns it. Its ``desired_state``
     input is still to be connected. A base with no actuator is driven
     through the plant's applied generalized forces."""
     robot = handles.robot
     controller = builder.AddSystem(
         MakeRobotController(q_nominal, handles.robot_config)
     )
+    _SetActuatorPdGains(plant, handles, controller.actuator_pd_gains())
     builder.Connect(
         plant.get_state_output_port(robot),
         controller.get_estimated_state_input_port(),
@@ -74,11 +75,10 @@ def AddRobotController(
         controller.get_actuation_output_port(),
         plant.get_actuation_input_port(robot),
     )
-    if ImplicitPdJoints(handles.robot_config):
-        builder.Connect(
-            controller.get_actuator_desired_state_output_port(),
-            plant.get_desired_state_input_port(robot),
-        )
+    builder.Connect(
+        controller.get_actuator_desired_state_output_port(),
+        plant.get_desired_state_input_port(robot),
+    )
     # The controller's base force and counterbalance force are over the
     # robot's velocities; the plant's port is over all of them.
     robot_model = handles.robot_model
@@ -148,9 +148,9 @@ def AddTaskPlant(
     """Adds the discrete plant with robot and scene, and the latch of a
     jointed object (engaged in the incapable variant, see systems/lock.py),
     wired to the object's joint. The grasp is contact and friction: nothing
-    joins the hand to the object. The gripper's actuators get SAP's
-    implicit PD when the robot's description asks for it (a stiff grip is
-    unstable as an explicit PD at 1 ms).
+    joins the hand to the object. The plant's contact solver must be SAP
+    (any approximation but TAMSI): the robot's joint PD is SAP's
+    (AddRobotController), which TAMSI would silently ignore.
 
     Args:
         plant_config: see DefaultPlantConfig.
@@ -163,13 +163,19 @@ def AddTaskPlant(
             f"time step > 0, got {config.time_step}"
         )
     plant, scene_graph = AddMultibodyPlant(config, builder)
+    if plant.get_discrete_contact_solver() != DiscreteContactSolver.kSap:
+        raise ScenarioError(
+            "plant.discrete_contact_approximation: the robot's joints are "
+            "held by SAP's PD on their actuators, which the TAMSI solver "
+            f"ignores; got {config.discrete_contact_approximation!r}, "
+            "expected 'sap', 'similar', 'lagged' or '' (lagged)"
+        )
     handles = AddRobotAndScene(
         plant,
         scenario,
         variant=scenario.variant(capable),
         give_way_time=give_way_time,
     )
-    _SetGripperPdGains(plant, handles)
     FinalizeTaskPlant(plant, scene_graph, handles)
     notes = GiveGraspContactProperties(plant, scene_graph, handles, scenario)
     lock = None
@@ -193,25 +199,12 @@ def AddTaskPlant(
     return TaskPlant(plant, scene_graph, handles, lock, contact_notes=notes)
 
 
-def _SetGripperPdGains(plant, handles: TaskHandles):
-    """SAP's implicit PD on the gripper's actuators, critically damped for
-    each finger's mass (see RobotConfig.gripper.stiffness)."""
-    config = handles.robot_config
-    K = config.gripper.stiffness
-    if K <= 0:
-        return
-    # (GetJointActuatorIndices is empty before Finalize.)
-    for i in range(plant.num_actuators()):
-        actuator = plant.get_joint_actuator(JointActuatorIndex(i))
-        joint = actuator.joint()
-        if (
-            actuator.model_instance() == handles.robot
-            and joint.name() in config.gripper.joints
-        ):
-            m = joint.child_body().default_mass()
-            actuator.set_controller_gains(
-                PdControllerGains(p=K, d=2.0 * np.sqrt(K * m))
-            )
+def _SetActuatorPdGains(plant, handles: TaskHandles, gains: dict):
+    """Gives each of the robot's actuators in ``plant`` its PD gains (by
+    its joint's name; see diagrams/controller.py)."""
+    for i in plant.GetJointActuatorIndices(handles.robot):
+        actuator = plant.get_joint_actuator(i)
+        actuator.set_controller_gains(gains[actuator.joint().name()])
 
 
 def ObjectPointTracker(plant, handles: TaskHandles, p_W0: np.ndarray):

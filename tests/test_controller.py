@@ -68,17 +68,34 @@ def _Clip(model, tau):
 def test_joint_stiffness_follows_the_gains_or_the_effort_rule(pr2):
     config, model, _, _ = pr2
     K = mut.JointStiffness(model)
-    implicit = mut.ImplicitPdJoints(config)
     for joint, actuator in model.ActuatedJoints():
         i = joint.velocity_start()
-        if joint.name() in implicit:
-            assert K[i] == 0.0
+        if joint.name() in config.gripper.joints:
+            assert K[i] == config.gripper.stiffness > 0
         elif joint.name() in config.gains:
             assert K[i] == config.gains[joint.name()]
         else:
             assert K[i] == pytest.approx(
                 actuator.effort_limit() / config.gain_error
             )
+
+
+def test_every_actuator_gets_its_stiffness_and_critical_damping(pr2):
+    """SAP's PD on each actuator: K, and D = 2 √(K M_ii(q_nominal))."""
+    _, model, q, dut = pr2
+    gains = dut.actuator_pd_gains()
+    K = mut.JointStiffness(model)
+    context = model.plant.CreateDefaultContext()
+    model.plant.SetPositions(context, q)
+    M = model.plant.CalcMassMatrix(context)
+    joints = [j for j, _ in model.ActuatedJoints()]
+    assert sorted(gains) == sorted(j.name() for j in joints)
+    for joint in joints:
+        i = joint.velocity_start()
+        assert gains[joint.name()].p == K[i] > 0
+        assert gains[joint.name()].d == pytest.approx(
+            2 * np.sqrt(K[i] * M[i, i]), rel=1e-12
+        )
 
 
 def test_holding_still_asks_the_actuators_for_gravity_less_the_counterbalance(
@@ -98,33 +115,22 @@ def test_holding_still_asks_the_actuators_for_gravity_less_the_counterbalance(
     )
 
 
-def test_a_position_and_a_velocity_error_add_stiffness_and_damping(pr2):
+def test_the_actuation_is_the_feedforward_alone(pr2):
+    """The actuators' PD is the plant's: a position or velocity error
+    leaves this Diagram's actuation unchanged (and the desired state goes
+    to the plant, below)."""
     config, model, q, dut = pr2
     n = model.plant.num_velocities()
     zero = np.zeros(n)
     rest = _Eval(dut, q, zero, q, zero, zero)["actuation"]
     joint = model.plant.GetJointByName(config.arm_joints[2], model.instance)
-    i = joint.velocity_start()
-    (a,) = [
-        k
-        for k, (j, _) in enumerate(model.ActuatedJoints())
-        if j.index() == joint.index()
-    ]
-    K = mut.JointStiffness(model)[i]
-    context = model.plant.CreateDefaultContext()
-    model.plant.SetPositions(context, q)
-    M_ii = model.plant.CalcMassMatrix(context)[i, i]
     dq = np.zeros(n)
-    dq[i] = 1e-3
-    moved = _Eval(dut, q, zero, q + dq, zero, zero)["actuation"]
-    assert moved[a] - rest[a] == pytest.approx(K * 1e-3, rel=1e-6)
-    # Critical damping for the joint's own inertia at q_nominal.
-    slowed = _Eval(dut, q, zero, q, dq, zero)["actuation"]
-    assert slowed[a] - rest[a] == pytest.approx(
-        2 * np.sqrt(K * M_ii) * 1e-3, rel=1e-6
-    )
-    others = np.arange(len(rest)) != a
-    np.testing.assert_allclose(moved[others], rest[others], atol=1e-9)
+    dq[joint.velocity_start()] = 1e-3
+    for moved in [
+        _Eval(dut, q, zero, q + dq, zero, zero),
+        _Eval(dut, q, zero, q, dq, zero),
+    ]:
+        np.testing.assert_allclose(moved["actuation"], rest, atol=1e-12)
 
 
 def test_the_actuator_desired_state_selects_each_actuators_joint(pr2):

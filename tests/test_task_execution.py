@@ -3,9 +3,14 @@
 import numpy as np
 import pytest
 from pydrake.math import RollPitchYaw
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource
 
 import incapability.diagrams.scene as scene
 from incapability.diagrams.task_execution import (
+    AddRobotController,
+    AddTaskPlant,
     GoalOrientation,
     SimulateNominalTask,
 )
@@ -112,3 +117,94 @@ def test_goal_orientation(task, expected):
         R = RollPitchYaw(scenario.rpy_d).ToRotationMatrix()
         np.testing.assert_array_equal(dut["R_WT"].matrix(), R.matrix())
         assert "orientation_tolerance" not in dut
+
+
+def test_the_arm_holds_still_with_its_elbow_nearly_straight():
+    """The joint PD is stable at every inertia, not only near the start
+    configuration that set its damping: with the elbow nearly straight the
+    upper-arm and forearm rolls counter-rotate moving almost no mass, and
+    an explicit PD (damping held over each 1 ms step) diverged there and
+    saturated the upper-arm roll (the open-hand pushes that slid 15-18 mm
+    in the benchmark)."""
+    scenario = LoadScenario("lift")
+    builder = DiagramBuilder()
+    task_plant = AddTaskPlant(builder, scenario, capable=True)
+    plant, handles = task_plant.plant, task_plant.handles
+    # The damping is set at the description's start pose (elbow at -2.1),
+    # as in a reaction.
+    start = handles.robot_config.start_positions
+    q_start = scene.DefaultRobotPositions(plant, handles.robot, start)
+    straight = {
+        "torso_lift": 0.05,
+        "r_shoulder_pan": -1.4,
+        "r_shoulder_lift": -0.2,
+        "r_upper_arm_roll": -1.5,
+        "r_elbow_flex": -0.16,
+        "r_forearm_roll": 0.5,
+        "r_wrist_flex": -0.8,
+    }
+    q = scene.DefaultRobotPositions(plant, handles.robot, {**start, **straight})
+    plant.SetDefaultPositions(handles.robot, q)
+    controller = AddRobotController(builder, plant, handles, q_start)
+    # Commanded 10 mrad of upper-arm roll away: a step that excites the
+    # counter-rotation.
+    q_d = scene.DefaultRobotPositions(
+        plant, handles.robot, {**start, **straight, "r_upper_arm_roll": -1.49}
+    )
+    n = plant.num_velocities(handles.robot)
+    hold = builder.AddSystem(
+        ConstantVectorSource(np.concatenate([q_d, np.zeros(n)]))
+    )
+    still = builder.AddSystem(ConstantVectorSource(np.zeros(n)))
+    builder.Connect(
+        hold.get_output_port(), controller.get_desired_state_input_port()
+    )
+    builder.Connect(
+        still.get_output_port(),
+        controller.get_desired_acceleration_input_port(),
+    )
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    context = plant.GetMyContextFromRoot(simulator.get_context())
+    contacts = plant.get_contact_results_output_port().Eval(context)
+    assert contacts.num_point_pair_contacts() == 0
+    simulator.AdvanceTo(0.5)
+    settled = []
+    for t in np.arange(0.55, 1.0, 0.05):
+        simulator.AdvanceTo(t)
+        settled.append(plant.GetPositions(context, handles.robot) - q_d)
+    worst = np.abs(settled).max(axis=0)
+    assert worst.max() < 1e-3, np.round(worst * 1e3, 2)
+
+
+def test_a_plant_without_sap_is_refused_naming_the_field():
+    """TAMSI ignores the actuators' PD (the robot would fall limp): the
+    task plant and the reaction's options refuse it, naming the field."""
+    from pydrake.multibody.plant import MultibodyPlantConfig
+
+    from incapability.diagrams.reaction import (
+        ReactionOptions,
+        ValidateReactionOptions,
+    )
+    from incapability.models import InputError
+
+    tamsi = MultibodyPlantConfig(
+        time_step=1e-3, discrete_contact_approximation="tamsi"
+    )
+    with pytest.raises(scene.ScenarioError, match="discrete_contact_approx"):
+        AddTaskPlant(
+            DiagramBuilder(),
+            LoadScenario("lift"),
+            capable=True,
+            plant_config=tamsi,
+        )
+    with pytest.raises(InputError, match="discrete_contact_approximation"):
+        ValidateReactionOptions(ReactionOptions(plant=tamsi))
+    for ok in ["", "sap", "similar", "lagged"]:
+        ValidateReactionOptions(
+            ReactionOptions(
+                plant=MultibodyPlantConfig(
+                    time_step=1e-3, discrete_contact_approximation=ok
+                )
+            )
+        )
