@@ -8,6 +8,10 @@ finish an interrupted run.
 
     python benchmarks/bench_rates.py --n 500 --reaction-sample 50 \\
         --out /tmp/bench500
+
+``--variants`` and ``--families`` choose the reactions (e.g. every capable
+reaction, for the false-detection rate, and the incapable open-hand pushes,
+for their drift).
 """
 
 import argparse
@@ -27,6 +31,18 @@ def main():
     parser.add_argument("--reaction-sample", type=int, default=50)
     parser.add_argument("--workers", type=int, default=1)
     parser.add_argument("--out", required=True)
+    parser.add_argument(
+        "--variants",
+        nargs="+",
+        default=["incapable", "capable"],
+        help="the reaction variants to simulate (default: both)",
+    )
+    parser.add_argument(
+        "--families",
+        nargs="+",
+        default=None,
+        help="simulate the reactions of these families only (default: all)",
+    )
     args = parser.parse_args()
     out = Path(args.out)
     if not (out / MANIFEST).is_file():
@@ -39,7 +55,9 @@ def main():
     RunBench(
         out,
         workers=args.workers,
+        variants=tuple(args.variants),
         reaction_sample=args.reaction_sample,
+        families=args.families,
         progress=Progress,
     )
     report = MakeBenchReport(out, out / "report")

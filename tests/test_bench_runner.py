@@ -80,6 +80,24 @@ def test_dask_cluster_gives_the_serial_rows_and_a_rerun_resumes(
     assert _Rows(serial) == rows
 
 
+def test_variants_and_families_choose_the_jobs(generated, tmp_path):
+    from incapability.models import InputError
+
+    folder = _Copy(generated, tmp_path / "chosen")
+    summary = mut.RunBench(
+        folder, variants=("plan",), families=["cup_lift", "drawer_pull"]
+    )
+    assert (summary.ran, summary.failed) == (2, 0)
+    assert {(r["family"], r["variant"]) for r in _Rows(folder)} == {
+        ("cup_lift", "plan"),
+        ("drawer_pull", "plan"),
+    }
+    with pytest.raises(InputError, match="--families: nope not in .*cup_lift"):
+        mut.RunBench(folder, families=["nope"])
+    with pytest.raises(InputError, match="--variants: unknown twice"):
+        mut.RunBench(folder, variants=("plan", "twice"))
+
+
 def _Untimed(value):
     """A job's result without what differs between two runs of it (its
     timings: every key ending in time_s)."""

@@ -48,6 +48,7 @@ def test_a_folder_it_cannot_use_is_exit_2(tmp_path, capsys, argv, words):
         ["bench", "generate", "--n", "-1", "--out", "x"],
         ["bench", "run", "x", "--workers", "0"],
         ["bench", "run", "x", "--timeout", "0.5"],
+        ["bench", "run", "x", "--variants", "twice"],
     ],
 )
 def test_bad_arguments_are_usage_errors(argv, capsys):

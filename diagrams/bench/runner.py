@@ -246,19 +246,38 @@ def RunBench(
     timeout: float = 300.0,
     variants=VARIANTS,
     reaction_sample: int | None = None,
+    families=None,
     retry_failed: bool = False,
     progress=None,
     fresh_processes: bool = False,
 ) -> RunSummary:
     """Runs the jobs of the bench folder that have no stored row yet (see
     the module doc), writes results.csv, and returns a summary.
+    ``variants``: which of VARIANTS to run; ``families``: the tasks'
+    families to run (None: all; "builtin" is the built-in tasks').
     ``fresh_processes``: each local job in a new process, as before the
     pool (what benchmarks/bench_throughput.py compares the pool with)."""
     folder = Path(folder)
     manifest = LoadManifest(folder)
+    unknown = set(variants) - set(VARIANTS)
+    if unknown:
+        raise InputError(
+            f"--variants: unknown {', '.join(sorted(unknown))}; expected "
+            f"some of {', '.join(VARIANTS)}"
+        )
+    if families is not None:
+        known = {t.family for t in manifest.tasks}
+        unknown = set(families) - known
+        if unknown:
+            raise InputError(
+                f"--families: {', '.join(sorted(unknown))} not in "
+                f"{folder}; its families: {', '.join(sorted(known))}"
+            )
     jobs = MakeJobs(
         folder, manifest, variants, ReactionSample(manifest, reaction_sample)
     )
+    if families is not None:
+        jobs = [j for j in jobs if j["family"] in set(families)]
     todo = []
     for job in jobs:
         path = _RowPath(folder, job["task_id"], job["variant"])

@@ -10,6 +10,7 @@ Errors, signals and exit codes as for every command (``exits``).
 
 import sys
 
+from incapability.diagrams.bench.results import VARIANTS
 from incapability.diagrams.cli.options import AddRobotOption, Bounded
 
 
@@ -40,7 +41,7 @@ def _Generate(args) -> int:
 def _RunJobs(args) -> int:
     from incapability.diagrams.bench.runner import RunBench
 
-    variants = ("plan",) if args.only_plan else ("plan", "incapable", "capable")
+    variants = ("plan",) if args.only_plan else tuple(args.variants)
     summary = RunBench(
         args.folder,
         workers=args.workers,
@@ -48,6 +49,7 @@ def _RunJobs(args) -> int:
         timeout=args.timeout,
         variants=variants,
         reaction_sample=args.reaction_sample,
+        families=args.families,
         retry_failed=args.retry_failed,
         progress=_Stderr,
     )
@@ -125,6 +127,21 @@ def Add(parser):
         "--only-plan",
         action="store_true",
         help="only the plans (no reaction runs)",
+    )
+    q.add_argument(
+        "--variants",
+        nargs="+",
+        choices=VARIANTS,
+        default=list(VARIANTS),
+        help="which jobs to run per task (default: all three)",
+    )
+    q.add_argument(
+        "--families",
+        nargs="+",
+        default=None,
+        metavar="FAMILY",
+        help="only the tasks of these families (builtin: the built-in "
+        "tasks; default: all)",
     )
     q.add_argument(
         "--reaction-sample",
