@@ -124,12 +124,12 @@ class GripperSpec:
     # with each other (fingers that overlap the palm or each other by
     # construction).
     filter_self: bool = True
-    # Stiffness of SAP's implicit PD on the driving joints' actuators
-    # (Drake's PD-controlled actuators, critically damped for the finger's
-    # mass), N/m or N·m/rad; 0 leaves the gripper to the controller's
-    # explicit PD. A grip that holds a load by friction needs a stiff one:
-    # an explicit PD much stiffer than 5000 N/m on a 0.1 kg finger is
-    # unstable at a 1 ms time step.
+    # Stiffness of the PD on the driving joints' actuators (SAP's implicit
+    # PD, as every actuator's: diagrams/controller.py; critically damped
+    # for the joint's inertia), N/m or N·m/rad; 0: the joint's `gains`
+    # entry, else its effort limit / gain_error. A grip that holds a load
+    # by friction needs a stiff one (an explicit PD much stiffer than
+    # 5000 N/m on a 0.1 kg finger was unstable at a 1 ms time step).
     stiffness: float = 0.0
 
 
