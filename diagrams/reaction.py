@@ -31,6 +31,7 @@ whose ``repetition`` is k, success or not; the sequencer waits in
 """
 
 import dataclasses as dc
+import logging
 
 import numpy as np
 from pydrake.geometry import MeshcatVisualizer, MeshcatVisualizerParams, Role
@@ -39,6 +40,7 @@ from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
+from incapability.diagrams.approach import CheckApproach
 from incapability.diagrams.scene import MakePlanningScene
 from incapability.diagrams.task_execution import (
     AddRobotController,
@@ -68,6 +70,8 @@ from incapability.systems.task_sequencing import (
     NominalTask,
     SequencerOptions,
 )
+
+_log = logging.getLogger(__name__)
 
 
 @dc.dataclass
@@ -166,6 +170,9 @@ class ReactionTask:
     planning_scene: object
     # The task plant and its handles (incapability.diagrams.task_execution).
     task_plant: object
+    # What is wrong with the task but does not stop it from being simulated
+    # (an approach that runs into the object: diagrams/approach.py).
+    warnings: list[str] = dc.field(default_factory=list)
 
 
 class ReactionDiagram(Diagram):
@@ -212,6 +219,7 @@ class ReactionDiagram(Diagram):
         self.nominal: NominalTask = task.nominal
         self.planning_scene = task.planning_scene
         self.task_plant = task.task_plant
+        self.warnings: list[str] = list(task.warnings)
 
     def plant(self):
         return self._parts.plant
@@ -275,6 +283,11 @@ def MakeReactionDiagram(
     options = _CheckedOptions(scenario, options, baseline)
     planning_scene = MakePlanningScene(scenario)
     nominal = MakeNominalTask(planning_scene, scenario)
+    approach = CheckApproach(
+        planning_scene, nominal, options=options.sequencer
+    ).Warning(scenario.name)
+    if approach:
+        _log.warning("%s", approach)
     builder = DiagramBuilder()
     # The plant, its scene and the object's lock; the experiment starts at
     # q_s with the gripper open.
@@ -333,6 +346,7 @@ def MakeReactionDiagram(
             nominal=nominal,
             planning_scene=planning_scene,
             task_plant=task_plant,
+            warnings=[approach] if approach else [],
         ),
     )
     diagram.set_name(f"reaction_{scenario.name}")

@@ -104,6 +104,9 @@ class ReactionRun:
     # What the scene was given so that the grasp holds, one sentence each
     # (diagrams/scene.py, GiveGraspContactProperties).
     scene_changes: list[str] = dc.field(default_factory=list)
+    # What is wrong with the task though it was simulated, one sentence each
+    # (an approach that runs into the object: diagrams/approach.py).
+    warnings: list[str] = dc.field(default_factory=list)
     # Why the detector fired: each signal against its threshold (empty if
     # it did not; systems/stuck_detection.py, ExplainDetection).
     detection_reason: str = ""
@@ -346,6 +349,7 @@ def MakeReactionRun(
     n_q = plant.num_positions(handles.robot)
     return ReactionRun(
         scene_changes=list(diagram.task_plant.contact_notes),
+        warnings=list(diagram.warnings),
         task=scenario.name,
         variant="capable" if diagram.capable else "incapable",
         baseline=diagram.options.sequencer.baseline,

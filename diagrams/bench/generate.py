@@ -5,8 +5,9 @@ random generator ``numpy.random.default_rng([seed, i])``: the same seed
 gives the same folder, and a task does not change when n does. A draw is
 kept when the robot reaches it: IK finds q_f (tool at x_f in orientation
 rpy_f, collision-free), the approach point and x_d (MakeNominalTask, the
-checks ``incapability simulate`` makes); otherwise the family draws again,
-up to ``max_draws`` times.
+checks ``incapability simulate`` makes), and the approach the sequencer
+plays stays clear of the object and the scene (diagrams/approach.py);
+otherwise the family draws again, up to ``max_draws`` times.
 
 The folder::
 
@@ -96,16 +97,22 @@ def ReachCenter(config: RobotConfig) -> np.ndarray:
 
 
 def Reachable(task: str, robot: str | None) -> str | None:
-    """None when the robot reaches the task's approach point, x_f and x_d;
-    else why not."""
+    """None when the robot reaches the task's approach point, x_f and x_d,
+    and its approach stays clear of the object and the scene (CheckApproach,
+    margin APPROACH_MARGIN); else why not."""
+    from incapability.diagrams.approach import CheckApproach
     from incapability.diagrams.scene import MakePlanningScene
     from incapability.diagrams.task_execution import MakeNominalTask
 
     try:
         scenario = LoadScenario(task, robot=robot)
-        MakeNominalTask(MakePlanningScene(scenario), scenario)
+        planning_scene = MakePlanningScene(scenario)
+        nominal = MakeNominalTask(planning_scene, scenario)
     except ScenarioError as e:
         return str(e)
+    check = CheckApproach(planning_scene, nominal)
+    if check.hits:
+        return f"scenario {scenario.name!r}: {check}"
     return None
 
 
@@ -113,6 +120,46 @@ def _RobotField(robot: str) -> str:
     if robot in BuiltinRobotNames():
         return robot
     return str(Path(robot).resolve())
+
+
+def DrawTask(
+    *, out, family: str, seed: int, i: int, p_WS, robot_field: str, max_draws
+) -> BenchTask:
+    """Task i of ``family``: draws from ``default_rng([seed, i])`` until
+    Reachable keeps one (at most ``max_draws`` times), writing its files to
+    ``out`` (the last draw's when none is kept)."""
+    task_id = f"{family}_{i:04d}"
+    rng = np.random.default_rng([seed, i])
+    yaml_path = Path(out) / "tasks" / f"{task_id}.yaml"
+    why = None
+    for draw in range(1, max_draws + 1):
+        draft = FAMILIES[family](rng, p_WS)
+        WriteAtomically(Path(out) / "scenes" / f"{task_id}.sdf", draft.sdf)
+        scenario = {
+            "name": task_id,
+            "robot": robot_field,
+            "scene": f"../scenes/{task_id}.sdf",
+            **draft.scenario,
+        }
+        WriteAtomically(
+            yaml_path,
+            f"# {family}, seed [{seed}, {i}], draw {draw} "
+            "(incapability bench generate)\n" + yaml_dump(scenario),
+        )
+        why = Reachable(str(yaml_path), None)
+        if why is None:
+            break
+        _log.debug("%s draw %d unreachable: %s", task_id, draw, why)
+    return BenchTask(
+        task_id=task_id,
+        family=family,
+        direction=draft.direction,
+        task=f"tasks/{task_id}.yaml",
+        seed=[seed, i],
+        draws=draw,
+        reachable=why is None,
+        params=draft.params,
+    )
 
 
 def GenerateBench(
@@ -136,45 +183,21 @@ def GenerateBench(
     names = list(FAMILIES)
     tasks = []
     for i in range(n):
-        family = names[i % len(names)]
-        task_id = f"{family}_{i:04d}"
-        rng = np.random.default_rng([seed, i])
-        yaml_path = out / "tasks" / f"{task_id}.yaml"
-        why = None
-        for draw in range(1, max_draws + 1):
-            draft = FAMILIES[family](rng, p_WS)
-            WriteAtomically(out / "scenes" / f"{task_id}.sdf", draft.sdf)
-            scenario = {
-                "name": task_id,
-                "robot": robot_field,
-                "scene": f"../scenes/{task_id}.sdf",
-                **draft.scenario,
-            }
-            WriteAtomically(
-                yaml_path,
-                f"# {family}, seed [{seed}, {i}], draw {draw} "
-                "(incapability bench generate)\n" + yaml_dump(scenario),
-            )
-            why = Reachable(str(yaml_path), None)
-            if why is None:
-                break
-            _log.debug("%s draw %d unreachable: %s", task_id, draw, why)
-        tasks.append(
-            BenchTask(
-                task_id=task_id,
-                family=family,
-                direction=draft.direction,
-                task=f"tasks/{task_id}.yaml",
-                seed=[seed, i],
-                draws=draw,
-                reachable=why is None,
-                params=draft.params,
-            )
+        task = DrawTask(
+            out=out,
+            family=names[i % len(names)],
+            seed=seed,
+            i=i,
+            p_WS=p_WS,
+            robot_field=robot_field,
+            max_draws=max_draws,
         )
+        tasks.append(task)
         if progress is not None:
             progress(
-                f"generated {i + 1}/{n}: {task_id} ({draft.direction}) after "
-                f"{draw} draw(s){'' if why is None else '; UNREACHABLE'}"
+                f"generated {i + 1}/{n}: {task.task_id} ({task.direction}) "
+                f"after {task.draws} draw(s)"
+                f"{'' if task.reachable else '; UNREACHABLE'}"
             )
     if builtin:
         from incapability.diagrams.bench.families import DirectionLabel

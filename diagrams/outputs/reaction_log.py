@@ -82,6 +82,7 @@ def ReactionRunToJson(run: ReactionRun) -> dict:
         "sim_time": run.sim_time,
         "wall_time_s": run.wall_time,
         "scene_changes": list(run.scene_changes),
+        "warnings": list(run.warnings),
     }
 
 
@@ -327,4 +328,5 @@ def ReactionRunFromJson(log: dict, *, where: str = "log") -> ReactionRun:
         wall_time=float(log.get("wall_time_s", 0.0)),
         finished=bool(log.get("finished", True)),
         scene_changes=list(log.get("scene_changes", [])),
+        warnings=list(log.get("warnings", [])),
     )

@@ -1,0 +1,182 @@
+"""The approach check: a generated crate push whose approach sweeps the
+arm into the crate is found (bodies, time, segment) and redrawn; the
+built-in tasks and the drawer tutorial pass; simulate warns."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from pydrake.systems.analysis import Simulator
+
+import incapability.diagrams.approach as mut
+from incapability.diagrams.bench.generate import (
+    DrawTask,
+    Reachable,
+    ReachCenter,
+)
+from incapability.diagrams.reaction import MakeReactionDiagram
+from incapability.diagrams.scene import MakePlanningScene
+from incapability.diagrams.task_execution import MakeNominalTask
+from incapability.models.robot import LoadRobotConfig
+from incapability.models.scenario import BuiltinTaskNames, LoadScenario
+from incapability.systems.robot_model import CollidingPairs
+from incapability.systems.task_sequencing import (
+    SequencerOptions,
+    Sequencing,
+)
+
+REPO = Path(__file__).resolve().parents[1]
+DRAWER = str(REPO / "tutorials" / "drawer" / "drawer.yaml")
+
+
+def _Crate(out, max_draws):
+    """crate_push_0095 of `bench generate --seed 0`, drawn at most
+    max_draws times (its first draw is the one whose approach hits)."""
+    return DrawTask(
+        out=out,
+        family="crate_push",
+        seed=0,
+        i=95,
+        p_WS=ReachCenter(LoadRobotConfig("pr2_like")),
+        robot_field="pr2_like",
+        max_draws=max_draws,
+    )
+
+
+@pytest.fixture(scope="module")
+def first_draw(tmp_path_factory):
+    out = tmp_path_factory.mktemp("crate")
+    task = _Crate(out, max_draws=1)
+    scenario = LoadScenario(str(out / task.task))
+    planning_scene = MakePlanningScene(scenario)
+    nominal = MakeNominalTask(planning_scene, scenario)
+    return task, out / task.task, scenario, planning_scene, nominal
+
+
+def test_the_first_draw_of_crate_push_0095_runs_its_arm_into_the_crate(
+    first_draw,
+):
+    task, path, scenario, planning_scene, nominal = first_draw
+    assert not task.reachable and task.draws == 1
+    why = Reachable(str(path), None)
+    check = mut.CheckApproach(planning_scene, nominal)
+    assert check.hits and why == f"scenario 'crate_push_0095': {check}"
+    first = check.first_hit
+    # The wrist, on the way to q_pre, long before the hand is near x_f.
+    assert first.robot_body == "pr2_like::r_wrist_flex_link"
+    assert first.other_body == "crate_scene::crate"
+    assert first.segment == "q_s → q_pre" and first.fraction < 0.5
+    for words in (first.robot_body, first.other_body, "% of the approach"):
+        assert words in why
+    assert check.field == "start_positions"
+    # The approach's duration is the sequencer's: time / fraction.
+    seq = Sequencing(
+        nominal,
+        mut.RobotVelocityLimits(
+            planning_scene.plant, planning_scene.handles.robot
+        ),
+        SequencerOptions(),
+    )
+    t_end = seq.InitialState().trajectory.end_time() - 0.5
+    assert first.time / first.fraction == pytest.approx(t_end)
+
+
+def test_the_check_sees_the_gripper_pairs_the_planning_scene_filters(
+    first_draw,
+):
+    _, _, _, planning_scene, nominal = first_draw
+    check = mut.CheckApproach(planning_scene, nominal)
+    deepest = check.nearest
+    gripper = {
+        f"pr2_like::{b.name()}" for b in planning_scene.robot.gripper_bodies
+    }
+    assert deepest.robot_body in gripper and deepest.distance < -0.01
+    # The planning scene itself does not see that pair at that moment.
+    plant = planning_scene.plant
+    seq = Sequencing(
+        nominal,
+        mut.RobotVelocityLimits(plant, planning_scene.handles.robot),
+        SequencerOptions(),
+    )
+    root = planning_scene.diagram.CreateDefaultContext()
+    context = plant.GetMyMutableContextFromRoot(root)
+    q = seq.InitialState().trajectory.value(deepest.time).ravel()
+    plant.SetPositions(context, planning_scene.handles.robot, q)
+    seen = {(p.body_a, p.body_b) for p in CollidingPairs(plant, context)} | {
+        (p.body_b, p.body_a) for p in CollidingPairs(plant, context)
+    }
+    assert (deepest.robot_body, deepest.other_body) not in seen
+
+
+def test_the_generator_redraws_crate_push_0095(tmp_path):
+    task = _Crate(tmp_path, max_draws=30)
+    assert task.reachable and task.draws > 1
+    scenario = LoadScenario(str(tmp_path / task.task))
+    planning_scene = MakePlanningScene(scenario)
+    check = mut.CheckApproach(
+        planning_scene, MakeNominalTask(planning_scene, scenario)
+    )
+    assert not check.hits and check.clearance >= mut.APPROACH_MARGIN
+
+
+@pytest.mark.parametrize("robot", ["pr2_like", "mobile_ur"])
+def test_the_builtin_tasks_and_the_drawer_clear_their_approach(robot):
+    for task in [*BuiltinTaskNames(), DRAWER]:
+        scenario = LoadScenario(task, robot=robot)
+        planning_scene = MakePlanningScene(scenario)
+        check = mut.CheckApproach(
+            planning_scene, MakeNominalTask(planning_scene, scenario)
+        )
+        assert not check.hits, f"{task} ({robot}): {check}"
+        assert check.clearance >= mut.APPROACH_MARGIN
+        assert Reachable(task, robot) is None
+
+
+def test_a_push_touches_its_face_only_where_contact_is_expected():
+    scenario = LoadScenario("push")
+    planning_scene = MakePlanningScene(scenario)
+    nominal = MakeNominalTask(planning_scene, scenario)
+    assert not mut.CheckApproach(planning_scene, nominal).hits
+    # Without the exemption near x_f, the fingers meet the shelf they push
+    # at the end of q_pre → q_f: the check measures gripper–object pairs.
+    strict = mut.CheckApproach(planning_scene, nominal, contact_reach=0.0)
+    assert strict.hits and strict.field == "approach_offset"
+    assert strict.first_hit.other_body == "push_scene::shelf"
+    assert strict.first_hit.fraction > 0.8
+    assert abs(strict.nearest.distance) < 2e-3
+
+
+def _FirstContact(diagram, body_name, object_name, t_max, step=0.01):
+    """When the simulated body first touches the object (None: not by
+    t_max)."""
+    simulator = Simulator(diagram)
+    plant = diagram.plant()
+    context = plant.GetMyContextFromRoot(simulator.get_mutable_context())
+    for t in np.arange(step, t_max, step):
+        simulator.AdvanceTo(t)
+        results = plant.get_contact_results_output_port().Eval(context)
+        for i in range(results.num_point_pair_contacts()):
+            info = results.point_pair_contact_info(i)
+            names = {
+                plant.get_body(info.bodyA_index()).name(),
+                plant.get_body(info.bodyB_index()).name(),
+            }
+            if names == {body_name, object_name}:
+                return t
+    return None
+
+
+def test_simulate_warns_of_an_approach_that_hits(first_draw, caplog):
+    _, _, scenario, planning_scene, nominal = first_draw
+    diagram = MakeReactionDiagram(scenario, capable=True)
+    (warning,) = diagram.warnings
+    assert "field 'start_positions'" in warning
+    assert "pr2_like::r_wrist_flex_link" in warning
+    assert warning in caplog.text
+    assert MakeReactionDiagram(LoadScenario("push")).warnings == []
+    # The simulated wrist meets the crate when the check says it comes
+    # within the margin (the check samples every 10 ms, the run's contact
+    # is read every 10 ms).
+    first = mut.CheckApproach(planning_scene, nominal).first_hit
+    t = _FirstContact(diagram, "r_wrist_flex_link", "crate", t_max=1.0)
+    assert t is not None and abs(t - first.time) <= 0.03
