@@ -38,9 +38,10 @@ from incapability.systems.task_sequencing import (
 # so a sampled 2 mm leaves at most a touch between samples. The joint PD
 # tracks the approach within 0.1 mm (body origins, four generated tasks'
 # logs), so tracking needs no margin of its own. Of the 185 runs of a
-# seed-0 sample, the two whose approach failed (crate_push_0095, 465 mm
-# short of x_f; crate_push_0011, the crate pushed 20.8 mm) overlapped by
-# 85.2 and 4.9 mm; grazes of 2.4 to 4.5 mm (cup lifts) were harmless.
+# seed-0 sample, the two whose approach disturbed the task overlapped by
+# 85.2 mm (crate_push_0095, stopped 465 mm short of x_f) and 4.9 mm
+# (crate_push_0011, the crate pushed 20.8 mm, its task done all the same);
+# grazes of 2.4 to 4.5 mm (cup lifts) were harmless.
 APPROACH_MARGIN = 0.002
 # On q_pre → q_f, the gripper may touch the task object once the tool
 # frame is this near x_f (the fingers reach about 2 cm beyond it), m.
