@@ -48,6 +48,8 @@ APPROACH_MARGIN = 0.002
 CONTACT_REACH = 0.03
 # Time between samples of the approach, s.
 SAMPLE_PERIOD = 0.01
+# How a finding begins (a run's warnings are told apart by it).
+FINDING = "the approach runs"
 
 
 @dc.dataclass(frozen=True)
@@ -74,7 +76,7 @@ class ApproachClearance:
     def __str__(self) -> str:
         what = "overlaps" if self.distance < 0 else "comes within"
         return (
-            f"the approach runs {self.robot_body} into {self.other_body}: "
+            f"{FINDING} {self.robot_body} into {self.other_body}: "
             f"it {what} {1000 * abs(self.distance):.1f} mm at "
             f"t = {self.time:.2f} s ({100 * self.fraction:.0f} % of the "
             f"approach, segment {self.segment})"

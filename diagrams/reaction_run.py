@@ -19,6 +19,7 @@ import numpy as np
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import EventStatus
 
+from incapability.diagrams import approach
 from incapability.diagrams.reaction import (
     MakeReactionDiagram,
     ReactionDiagram,
@@ -472,11 +473,18 @@ def JudgeRun(
     final = float(np.linalg.norm(ee[-1] - x_d))
     found = {}
     if closest > config.reach_tolerance:
+        # An approach that runs into the object (diagrams/approach.py) is
+        # the likelier cause when the run was warned of one.
+        hint = (
+            "its approach runs into the scene (see the warning above)"
+            if any(approach.FINDING in w for w in run.warnings)
+            else "can the arm hold itself there? (incapability tasks "
+            "--strength)"
+        )
         found[Outcome.NEVER_REACHED_X_F] = (
             f"the hand never reached x_f: it came within "
             f"{1000 * closest:.0f} mm of it (tolerance "
-            f"{1000 * config.reach_tolerance:.0f} mm); can the arm hold "
-            "itself there? (incapability tasks --strength)"
+            f"{1000 * config.reach_tolerance:.0f} mm); {hint}"
         )
     incapable = run.variant == "incapable"
     if x_f_error is not None and x_f_error > config.x_f_tolerance:

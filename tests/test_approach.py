@@ -14,7 +14,9 @@ from incapability.diagrams.bench.generate import (
     Reachable,
     ReachCenter,
 )
+from incapability.diagrams.outputs.reaction_log import ReactionRunToJson
 from incapability.diagrams.reaction import MakeReactionDiagram
+from incapability.diagrams.reaction_run import JudgeRun, Outcome, RunReaction
 from incapability.diagrams.scene import MakePlanningScene
 from incapability.diagrams.task_execution import MakeNominalTask
 from incapability.models.robot import LoadRobotConfig
@@ -180,3 +182,17 @@ def test_simulate_warns_of_an_approach_that_hits(first_draw, caplog):
     first = mut.CheckApproach(planning_scene, nominal).first_hit
     t = _FirstContact(diagram, "r_wrist_flex_link", "crate", t_max=1.0)
     assert t is not None and abs(t - first.time) <= 0.03
+
+
+def test_a_capable_run_that_hits_says_so_in_its_log_and_verdict(first_draw):
+    _, _, scenario, _, _ = first_draw
+    run = RunReaction(scenario, capable=True)
+    (warning,) = run.warnings
+    assert mut.FINDING in warning
+    assert ReactionRunToJson(run)["warnings"] == [warning]
+    verdict = JudgeRun(run)
+    # The hand is pinned against the crate, far from x_f (465 mm in the
+    # seed-0 benchmark's run), and the verdict points at the approach.
+    assert verdict.outcome is Outcome.NEVER_REACHED_X_F
+    assert verdict.closest_to_x_f > 0.3
+    assert "its approach runs into the scene" in verdict.messages[0]
