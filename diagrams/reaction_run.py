@@ -19,6 +19,7 @@ import numpy as np
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import EventStatus
 
+from incapability.diagrams import approach
 from incapability.diagrams.reaction import (
     MakeReactionDiagram,
     ReactionDiagram,
@@ -104,6 +105,9 @@ class ReactionRun:
     # What the scene was given so that the grasp holds, one sentence each
     # (diagrams/scene.py, GiveGraspContactProperties).
     scene_changes: list[str] = dc.field(default_factory=list)
+    # What is wrong with the task though it was simulated, one sentence each
+    # (an approach that runs into the object: diagrams/approach.py).
+    warnings: list[str] = dc.field(default_factory=list)
     # Why the detector fired: each signal against its threshold (empty if
     # it did not; systems/stuck_detection.py, ExplainDetection).
     detection_reason: str = ""
@@ -346,6 +350,7 @@ def MakeReactionRun(
     n_q = plant.num_positions(handles.robot)
     return ReactionRun(
         scene_changes=list(diagram.task_plant.contact_notes),
+        warnings=list(diagram.warnings),
         task=scenario.name,
         variant="capable" if diagram.capable else "incapable",
         baseline=diagram.options.sequencer.baseline,
@@ -468,11 +473,18 @@ def JudgeRun(
     final = float(np.linalg.norm(ee[-1] - x_d))
     found = {}
     if closest > config.reach_tolerance:
+        # An approach that runs into the object (diagrams/approach.py) is
+        # the likelier cause when the run was warned of one.
+        hint = (
+            "its approach runs into the scene (see the warning above)"
+            if any(approach.FINDING in w for w in run.warnings)
+            else "can the arm hold itself there? (incapability tasks "
+            "--strength)"
+        )
         found[Outcome.NEVER_REACHED_X_F] = (
             f"the hand never reached x_f: it came within "
             f"{1000 * closest:.0f} mm of it (tolerance "
-            f"{1000 * config.reach_tolerance:.0f} mm); can the arm hold "
-            "itself there? (incapability tasks --strength)"
+            f"{1000 * config.reach_tolerance:.0f} mm); {hint}"
         )
     incapable = run.variant == "incapable"
     if x_f_error is not None and x_f_error > config.x_f_tolerance:
