@@ -7,8 +7,10 @@ decided by physics.
 """
 
 import dataclasses as dc
+import functools
 
 import numpy as np
+from pydrake.geometry import CollisionFilterDeclaration, GeometrySet
 from pydrake.math import RollPitchYaw
 from pydrake.multibody.plant import (
     AddMultibodyPlant,
@@ -42,6 +44,7 @@ from incapability.models.grasp import JointSignsAndOffsets
 from incapability.models.scenario import Scenario, ScenarioError
 from incapability.systems.kinematics import (
     IkProblem,
+    IkResult,
     PointsInBody,
     PoseVector,
     SolveIkFromSeeds,
@@ -284,34 +287,107 @@ def GoalOrientation(
     }
 
 
+def GoalContext(planning_scene):
+    """A context of ``planning_scene.diagram`` in which the robot's pairs
+    with the task object's collision geometries are filtered, in this
+    context only (the planning scene's model and its other contexts keep
+    their filters).
+
+    The planning scene welds the task object where it starts, and the
+    nominal motion carries it away: at x_d a push's hand stands where the
+    object's near face was, a slide's hand where its handle was. Against
+    everything else, the fixed scene and the robot itself, q_goal keeps
+    the clearance the other task configurations keep (IkProblem's
+    min_distance). Solved with no collision constraint at all, the goal
+    of a generated forward push (table_box_0442) put the PR2-like's
+    tucked left arm 14.4 mm into the table, and the capable run's base
+    stopped 43.7 mm short of its command.
+    """
+    plant = planning_scene.plant
+    handles = planning_scene.handles
+    robot = GeometrySet()
+    for index in plant.GetBodyIndices(handles.robot):
+        robot.Add(plant.GetCollisionGeometriesForBody(plant.get_body(index)))
+    task_object = plant.GetBodyByName(handles.object_body_name, handles.scene)
+    root = planning_scene.diagram.CreateDefaultContext()
+    scene_graph = planning_scene.scene_graph
+    scene_graph.collision_filter_manager(
+        scene_graph.GetMyMutableContextFromRoot(root)
+    ).Apply(
+        CollisionFilterDeclaration().ExcludeBetween(
+            robot,
+            GeometrySet(plant.GetCollisionGeometriesForBody(task_object)),
+        )
+    )
+    return root
+
+
+def GoalProblem(
+    planning_scene, goal_context, scenario: Scenario, q_f: np.ndarray
+) -> IkProblem:
+    """q_goal's IK: the tool at x_d nearest q_f, in the orientation
+    GoalOrientation gives, the base moving if the task allows, clear of
+    all but the task object (solve it in GoalContext's context)."""
+    return IkProblem(
+        p_WT=np.asarray(scenario.x_d, dtype=float),
+        q_nominal=q_f,
+        free=planning_scene.robot.FreeMask(base=scenario.base_free),
+        **GoalOrientation(planning_scene, goal_context, scenario, q_f),
+    )
+
+
+def SolveGoal(planning_scene, goal_context, problem: IkProblem) -> IkResult:
+    """SolveIkFromSeeds on ``problem`` (GoalProblem's), its first seed the
+    goal solved without the collision constraint: the nearest
+    configuration at x_d, which the constraint then moves clear when it
+    is not. From q_f itself, SNOPT ran out of major iterations
+    (IK_MAX_ITERATIONS) on a generated push whose unconstrained goal
+    clears the scene by 29 mm (table_box_0085, base free), and from all
+    seven further seeds too."""
+    free = SolveIkFromSeeds(
+        planning_scene,
+        goal_context,
+        dc.replace(problem, min_distance=None),
+        spread=0.3,
+    )
+    if free.success:
+        problem = dc.replace(problem, q_seed=free.q)
+    return SolveIkFromSeeds(planning_scene, goal_context, problem, spread=0.3)
+
+
 def MakeNominalTask(planning_scene, scenario: Scenario) -> NominalTask:
-    """q_s, q_pre (tool at x_f + approach_offset), q_f and q_goal (tool at
-    x_d nearest q_f, in the orientation GoalOrientation gives, the base
-    moving if the task allows)."""
+    """q_s, q_pre (tool at x_f + approach_offset), q_f and q_goal (see
+    GoalProblem and GoalContext)."""
     robot_model = planning_scene.robot
     configurations = SolveTaskConfigurations(planning_scene, scenario)
     q_f = configurations.q_f
     context = planning_scene.diagram.CreateDefaultContext()
+    goal_context = GoalContext(planning_scene)
+    # Each problem, the context it is solved in, and how.
     problems = {
-        "approach_offset": IkProblem(
-            p_WT=np.add(scenario.x_f, scenario.approach_offset),
-            q_nominal=q_f,
-            R_WT=RollPitchYaw(scenario.rpy_f).ToRotationMatrix(),
-            free=robot_model.FreeMask(base=False),
+        "approach_offset": (
+            IkProblem(
+                p_WT=np.add(scenario.x_f, scenario.approach_offset),
+                q_nominal=q_f,
+                R_WT=RollPitchYaw(scenario.rpy_f).ToRotationMatrix(),
+                free=robot_model.FreeMask(base=False),
+            ),
+            context,
+            functools.partial(SolveIkFromSeeds, spread=0.3),
         ),
-        "displacement": IkProblem(
-            p_WT=scenario.x_d,
-            q_nominal=q_f,
-            free=robot_model.FreeMask(base=scenario.base_free),
-            min_distance=None,
-            **GoalOrientation(planning_scene, context, scenario, q_f),
+        "displacement": (
+            GoalProblem(planning_scene, goal_context, scenario, q_f),
+            goal_context,
+            SolveGoal,
         ),
     }
     results = {}
-    for name, problem in problems.items():
-        result = SolveIkFromSeeds(planning_scene, context, problem, spread=0.3)
+    for name, (problem, problem_context, solve) in problems.items():
+        result = solve(planning_scene, problem_context, problem)
         if not result.success:
-            why = WhyUnreachable(planning_scene, context, problem, spread=0.3)
+            why = WhyUnreachable(
+                planning_scene, problem_context, problem, spread=0.3
+            )
             target = (
                 "x_f + approach_offset"
                 if name != "displacement"
