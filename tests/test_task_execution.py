@@ -1,5 +1,8 @@
 """The five tasks: their configurations, and that they fail physically."""
 
+import dataclasses as dc
+from pathlib import Path
+
 import numpy as np
 import pytest
 from pydrake.math import RollPitchYaw
@@ -11,12 +14,23 @@ import incapability.diagrams.scene as scene
 from incapability.diagrams.task_execution import (
     AddRobotController,
     AddTaskPlant,
+    GoalContext,
     GoalOrientation,
+    GoalProblem,
+    MakeNominalTask,
     SimulateNominalTask,
 )
 from incapability.models.scenario import BuiltinTaskNames, LoadScenario
+from incapability.systems.kinematics import IkProblem, SolveIkFromSeeds
+from incapability.systems.robot_model import CollidingPairs
 
 TASKS = BuiltinTaskNames()
+# A generated forward push (bench generate, seed 0, task 442) whose goal,
+# solved without the collision constraint, put the PR2-like's tucked left
+# arm 14.4 mm into the table.
+GOAL_IN_TABLE = Path(__file__).parent / "tasks" / "table_box_0442.yaml"
+# The clearance IK demands, less SNOPT's constraint tolerance, m.
+MARGIN = IkProblem.min_distance - 1e-5
 
 
 def _MinDistance(planning_scene, context, q):
@@ -117,6 +131,92 @@ def test_goal_orientation(task, expected):
         R = RollPitchYaw(scenario.rpy_d).ToRotationMatrix()
         np.testing.assert_array_equal(dut["R_WT"].matrix(), R.matrix())
         assert "orientation_tolerance" not in dut
+
+
+def _RobotPairs(planning_scene, context, q, max_distance=0.05):
+    """The unfiltered pairs with a robot body at q in ``context``."""
+    plant = planning_scene.plant
+    plant_context = plant.GetMyMutableContextFromRoot(context)
+    plant.SetPositions(plant_context, q)
+    return CollidingPairs(
+        plant,
+        plant_context,
+        max_distance=max_distance,
+        instance=planning_scene.robot.instance,
+    )
+
+
+def _ToolAt(planning_scene, context, q):
+    plant = planning_scene.plant
+    plant_context = plant.GetMyMutableContextFromRoot(context)
+    plant.SetPositions(plant_context, q)
+    ee_frame = planning_scene.robot.ee_frame
+    return ee_frame.CalcPoseInWorld(plant_context).translation()
+
+
+def test_the_goal_clears_the_fixed_scene():
+    """q_goal keeps IK's clearance from everything but the task object
+    (here the table the box stands on), with the tool at x_d."""
+    scenario = LoadScenario(str(GOAL_IN_TABLE))
+    planning_scene = scene.MakePlanningScene(scenario)
+    dut = MakeNominalTask(planning_scene, scenario)
+    context = GoalContext(planning_scene)
+    # The fixture still shows the fault: unconstrained, the goal overlaps
+    # the table.
+    unconstrained = SolveIkFromSeeds(
+        planning_scene,
+        context,
+        dc.replace(
+            GoalProblem(planning_scene, context, scenario, dut.q_f),
+            min_distance=None,
+        ),
+        spread=0.3,
+    )
+    assert unconstrained.success
+    nearest = _RobotPairs(planning_scene, context, unconstrained.q)[0]
+    assert nearest.distance < -0.01, nearest
+    assert "table_box_scene::table" in (nearest.body_a, nearest.body_b)
+    pairs = _RobotPairs(planning_scene, context, dut.q_goal)
+    assert all(p.distance >= MARGIN for p in pairs), pairs[0]
+    p_WT = _ToolAt(planning_scene, context, dut.q_goal)
+    assert np.linalg.norm(p_WT - scenario.x_d) <= 1e-3
+
+
+def test_the_goal_may_lie_where_the_object_was():
+    """The task object's pairs are filtered in the goal's context only: at
+    the built-in push's goal the wrist stands 40 mm inside the shelf's
+    start pose, which the planning scene's own contexts still count."""
+    scenario = LoadScenario("push")
+    planning_scene = scene.MakePlanningScene(scenario)
+    dut = MakeNominalTask(planning_scene, scenario)
+    shelf = f"push_scene::{scenario.task_object.body}"
+    default = planning_scene.diagram.CreateDefaultContext()
+    into_shelf = [
+        p
+        for p in _RobotPairs(planning_scene, default, dut.q_goal)
+        if shelf in (p.body_a, p.body_b) and p.distance < -0.02
+    ]
+    assert into_shelf, "no robot body where the shelf was"
+    goal_pairs = _RobotPairs(
+        planning_scene, GoalContext(planning_scene), dut.q_goal
+    )
+    assert not [p for p in goal_pairs if shelf in (p.body_a, p.body_b)]
+    assert all(p.distance >= MARGIN for p in goal_pairs)
+
+
+def test_a_goal_only_in_the_fixed_scene_is_unreachable_naming_the_pair():
+    """x_d inside the table top: the error names the field and the pair."""
+    scenario = LoadScenario(str(GOAL_IN_TABLE))
+    scenario.displacement = [0.1533, 0.0, -0.15]
+    planning_scene = scene.MakePlanningScene(scenario)
+    with pytest.raises(
+        scene.UnreachableTarget,
+        match=r"field 'displacement'.*reachable only in collision.*"
+        r"table_box_scene::table",
+    ) as e:
+        MakeNominalTask(planning_scene, scenario)
+    assert e.value.field == "displacement"
+    np.testing.assert_allclose(e.value.p_WT, scenario.x_d)
 
 
 def test_the_arm_holds_still_with_its_elbow_nearly_straight():
