@@ -5,7 +5,7 @@ import math
 import pytest
 from bench_rows import Row
 
-from incapability.diagrams.bench.report import Rates, Wilson
+from incapability.diagrams.bench.report import Rates, WhatRanMarkdown, Wilson
 
 
 def test_wilson_interval_by_hand():
@@ -35,3 +35,18 @@ def test_rates_count_failed_jobs_against_them():
     ) == (1, 2)
     assert rates["hand drift ≤ 5 mm"].k == 0
     assert rates["incapable detected"].Text().startswith("1/1 = 100.0 %")
+
+
+def test_what_ran_counts_rows_per_variant_and_family():
+    """A run of some variants or families says so beside its rates."""
+    rows = [
+        Row(task_id="a", family="cup_lift", variant="plan"),
+        Row(task_id="b", family="table_box", variant="plan"),
+        Row(task_id="b", family="table_box", variant="incapable"),
+        Row(task_id="a", family="cup_lift", variant="capable"),
+        Row(task_id="b", family="table_box", variant="capable"),
+    ]
+    text = WhatRanMarkdown(rows)
+    assert "- plan: 2 (cup_lift 1, table_box 1)" in text
+    assert "- incapable: 1 (cup_lift 0, table_box 1)" in text
+    assert "- capable: 2 (cup_lift 1, table_box 1)" in text

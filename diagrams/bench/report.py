@@ -373,6 +373,20 @@ def ComparisonMarkdown(rows, other_rows, name: str, other: str) -> str:
     return "".join(lines)
 
 
+def WhatRanMarkdown(rows) -> str:
+    """Which jobs the rows hold, per variant: its rows, and per family how
+    many (a run of some variants or families, ``bench run --variants
+    --families`` or ``--reaction-sample``, gives rates of those only)."""
+    families = sorted({r["family"] for r in rows})
+    lines = []
+    for variant in sorted({r["variant"] for r in rows}):
+        mine = [r for r in rows if r["variant"] == variant]
+        counts = {f: sum(r["family"] == f for r in mine) for f in families}
+        per_family = ", ".join(f"{f} {n}" for f, n in counts.items())
+        lines.append(f"- {variant}: {len(mine)} ({per_family})")
+    return "Rows per variant (per family):\n\n" + "\n".join(lines) + "\n"
+
+
 def MakeBenchReport(folder, out, *, against=None) -> Path:
     """Writes out/REPORT.md, out/rates.csv and out/distributions.png from
     folder/results.csv (and against/results.csv); returns REPORT.md."""
@@ -386,6 +400,7 @@ def MakeBenchReport(folder, out, *, against=None) -> Path:
         f"{len({r['task_id'] for r in rows})} tasks, {len(rows)} rows. "
         "Rates are k/n with the 95 % Wilson interval; a failed job counts "
         "against its rate. Commands run from the bench folder.\n",
+        WhatRanMarkdown(rows),
         "## Rates\n",
         RatesMarkdown(rows),
         "\n## Per family\n",
