@@ -53,6 +53,7 @@ import math
 import time
 
 import numpy as np
+from pydrake.geometry import CollisionFilterDeclaration, GeometrySet, Role
 from pydrake.math import RotationMatrix
 from pydrake.multibody.inverse_kinematics import (
     AngleBetweenVectorsConstraint,
@@ -126,6 +127,17 @@ class AttemptOptions:
     )
     # Minimum signed distance between unfiltered geometries, m.
     min_distance: float = dc.field(default=0.005, metadata=Range(-0.1, 1.0))
+    # Minimum signed distance between the base's bodies and everything
+    # that is not the robot, at every knot of an attempt that moves the
+    # base, m (no closer than the base already is at q_reference, and never
+    # below min_distance): the base tracks a fast attempt less closely than
+    # the arm. With the 5 mm of min_distance alone, pushes whose attempt
+    # drove the PR2-like's base toward the table under the box brought it
+    # within 3 mm between knots; 13 mm and 26 mrad of tracking error put
+    # its corner on the table, which turned the base away and took the
+    # hand 119-167 mm from x_f (7 of the benchmark's 145 open-hand pushes;
+    # README, "The benchmark").
+    base_clearance: float = dc.field(default=0.03, metadata=Range(0.0, 1.0))
     # Filter, for the knot constraints, the geometry pairs that cannot come
     # within the collision constraint's influence distance over the
     # attempt's joint bounds (_PairSpreads, systems/collision_pairs.py).
@@ -507,6 +519,11 @@ class _Context:
     upper: np.ndarray
     # The solver and its options, made once per call.
     solver: tuple
+    # For an attempt that moves the base: a context of the planning diagram
+    # in which only the base's pairs with non-robot geometry are left, and
+    # the clearance they keep (AttemptOptions.base_clearance); else None.
+    base_plant_context: object = None
+    base_clearance: float | None = None
 
 
 def _MakeContext(problem, options) -> _Context:
@@ -533,6 +550,8 @@ def _MakeContext(problem, options) -> _Context:
         upper=plant.GetPositionUpperLimits(),
         solver=(solver, _SolverOptions(solver, options)),
     )
+    if problem.base_free and options.base_clearance > 0:
+        _AddBaseClearance(ctx)
     if options.restrict_collision_pairs:
         q_ref, spreads = _PairSpreads(ctx)
         selection = SelectPairs(
@@ -557,6 +576,60 @@ def _MakeContext(problem, options) -> _Context:
 
 # The collision constraint's influence distance is min_distance plus this.
 _INFLUENCE_OFFSET = 0.05
+
+
+def _AddBaseClearance(ctx: _Context):
+    """Sets ctx's base context (only the base's bodies against non-robot
+    geometry are unfiltered in it) and the clearance the knots keep there:
+    base_clearance, or the base's clearance at q_reference less 1 mm if it
+    already stands closer, but not below min_distance."""
+    ps = ctx.problem.planning_scene
+    plant, robot = ps.plant, ps.robot
+    inspector = ps.scene_graph.model_inspector()
+    base_bodies = robot.BaseBodies()
+    if not base_bodies:
+        return
+    base = GeometrySet()
+    for body in base_bodies:
+        base.Add(plant.GetCollisionGeometriesForBody(body))
+    rest_of_robot, others = GeometrySet(), GeometrySet()
+    base_ids = {b.index() for b in base_bodies}
+    for geometry in inspector.GetAllGeometryIds(Role.kProximity):
+        body = plant.GetBodyFromFrameId(inspector.GetFrameId(geometry))
+        if body is None or body.model_instance() != robot.instance:
+            others.Add(geometry)
+        elif body.index() not in base_ids:
+            rest_of_robot.Add(geometry)
+    root = ps.diagram.CreateDefaultContext()
+    manager = ps.scene_graph.collision_filter_manager(
+        ps.scene_graph.GetMyMutableContextFromRoot(root)
+    )
+    manager.Apply(
+        CollisionFilterDeclaration()
+        .ExcludeWithin(base)
+        .ExcludeWithin(others)
+        .ExcludeBetween(base, rest_of_robot)
+        .ExcludeWithin(rest_of_robot)
+        .ExcludeBetween(rest_of_robot, others)
+    )
+    ctx.base_plant_context = plant.GetMyMutableContextFromRoot(root)
+    at_reference = _BaseDistance(ctx, ctx.problem.q_reference)
+    o = ctx.options
+    ctx.base_clearance = max(
+        o.min_distance, min(o.base_clearance, at_reference - 1e-3)
+    )
+
+
+def _BaseDistance(ctx: _Context, q) -> float:
+    """The base's smallest signed distance to non-robot geometry at q."""
+    ctx.plant.SetPositions(ctx.base_plant_context, q)
+    query = ctx.plant.get_geometry_query_input_port().Eval(
+        ctx.base_plant_context
+    )
+    pairs = query.ComputeSignedDistancePairwiseClosestPoints(
+        ctx.options.base_clearance + _INFLUENCE_OFFSET
+    )
+    return min((p.distance for p in pairs), default=np.inf)
 
 
 def _PairSpreads(ctx: _Context):
@@ -896,6 +969,17 @@ def _AddKnotConstraints(ctx: _Context, prog, q, label, R_WT0=None):
         ),
         q,
     ).evaluator().set_description(f"collision-free, {label}")
+    if ctx.base_clearance is not None:
+        prog.AddConstraint(
+            MinimumDistanceLowerBoundConstraint(
+                plant,
+                ctx.base_clearance,
+                ctx.base_plant_context,
+                None,
+                _INFLUENCE_OFFSET,
+            ),
+            q,
+        ).evaluator().set_description(f"base clearance, {label}")
 
 
 def _Solve(ctx: _Context, prog, initial_guess=None):
@@ -934,6 +1018,10 @@ def _Verified(ctx: _Context, q, lower, upper, R_WT0=None) -> bool:
         and np.all(q <= upper + 1e-9)
         and np.max(np.abs(p - x_f)) <= o.position_tolerance + 1e-6
         and _MinDistance(ctx, q) >= 0.5 * o.min_distance
+        and (
+            ctx.base_clearance is None
+            or _BaseDistance(ctx, q) >= ctx.base_clearance - 1e-3
+        )
         and turned <= limit + 1e-6
     )
 

@@ -304,6 +304,7 @@ class RobotModel:
             for name, spec in config.body_points.items()
         }
         base = self._BaseJoints()
+        self._base_joints = base
         self.base_positions = _Positions(base)
         self.base_velocities = _Velocities(base)
         arm = [self._OneDof("arm_joints", j) for j in config.arm_joints]
@@ -554,6 +555,16 @@ class RobotModel:
 
     def has_base(self) -> bool:
         return len(self.base_positions) > 0
+
+    def BaseBodies(self) -> list:
+        """The bodies that move with the base alone: the last base joint's
+        child and every body welded to it (empty without a base)."""
+        joints = self._base_joints
+        if not joints:
+            return []
+        parents = {j.parent_body().index() for j in joints}
+        (last,) = [j for j in joints if j.child_body().index() not in parents]
+        return list(self.plant.GetBodiesWeldedTo(last.child_body()))
 
     def FreeMask(self, *, base: bool) -> np.ndarray:
         """Mask over the plant's q of what a motion may change: the arm, and

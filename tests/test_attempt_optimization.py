@@ -443,3 +443,49 @@ def test_a_weak_attempt_on_a_fixed_arm_does_not_suggest_base_free():
     assert dut.status == "weak", dut.status
     assert "base_free" not in dut.weakness, dut.weakness
     assert "no mobile base" in dut.weakness, dut.weakness
+
+
+BASE_TO_TABLE = Path(__file__).parent / "tasks" / "table_box_0162.yaml"
+
+
+def _BaseDistance(problem, q):
+    """The base's smallest distance to non-robot geometry at q."""
+    ps = problem.planning_scene
+    plant = ps.plant
+    context = ps.diagram.CreateDefaultContext()
+    plant_context = plant.GetMyMutableContextFromRoot(context)
+    plant.SetPositions(plant_context, q)
+    query = plant.get_geometry_query_input_port().Eval(plant_context)
+    inspector = query.inspector()
+    base = {b.index() for b in ps.robot.BaseBodies()}
+    robot = ps.robot.instance
+
+    def Body(geometry):
+        return plant.GetBodyFromFrameId(inspector.GetFrameId(geometry))
+
+    distances = [
+        p.distance
+        for p in query.ComputeSignedDistancePairwiseClosestPoints(0.2)
+        for a, b in [(Body(p.id_A), Body(p.id_B))]
+        if (a.index() in base and b.model_instance() != robot)
+        or (b.index() in base and a.model_instance() != robot)
+    ]
+    return min(distances, default=np.inf)
+
+
+def test_a_moving_base_keeps_its_clearance_from_the_scene():
+    """A forward box push whose attempt drove the base toward the table
+    (table_box_0162 of the benchmark: 5 mm at the knots, the base's corner
+    then hit the table in physics and the hand left x_f by 155 mm): every
+    knot keeps the base 3 cm clear; without base_clearance it does not."""
+    problem = MakeAttemptProblem(LoadScenario(str(BASE_TO_TABLE)))
+    assert problem.base_free
+    assert [b.name() for b in problem.planning_scene.robot.BaseBodies()][
+        0
+    ] == "base_link"
+    kept = mut.PlanAttempt(problem)
+    assert kept.success
+    assert min(_BaseDistance(problem, q) for q in kept.knots) >= 0.029
+    loose = mut.PlanAttempt(problem, mut.AttemptOptions(base_clearance=0.0))
+    assert loose.success
+    assert min(_BaseDistance(problem, q) for q in loose.knots) < 0.01
