@@ -24,10 +24,9 @@ it, is unstable where the arm's inertia is much smaller than at the start
 configuration that set D: with the PR2-like's elbow nearly straight
 (its limit is −0.15 rad) the upper-arm roll and forearm roll become
 nearly collinear, their counter-rotation moves almost no mass, and the
-explicit loop's spectral radius reaches 2.2 (benchmarks/pd_stability.py;
-1.2 already at −0.36 rad in one attempt's posture). The benchmark's
-open-hand pushes whose attempts straightened the arm shook free of the
-face there and slid 15 to 18 mm. SAP's PD is solved at the end of the
+explicit loop's spectral radius reaches 2.2 (benchmarks/pd_stability.py).
+The benchmark's open-hand pushes whose attempts straightened the arm shook
+free of the face there and slid 15 to 18 mm. SAP's PD is solved at the end of the
 step and is stable at any inertia.
 
 Only a base whose joints have no actuator (a PlanarJoint) keeps an explicit
@@ -112,12 +111,10 @@ def JointDamping(
 
 
 def ActuatorPdGains(
-    robot_model: RobotModel, q_nominal: np.ndarray
+    robot_model: RobotModel, K: np.ndarray, D: np.ndarray
 ) -> dict[str, PdControllerGains]:
     """SAP's PD gains for each actuated joint, by joint name (see the module
-    docstring): its K and its D at q_nominal."""
-    K = JointStiffness(robot_model)
-    D = JointDamping(robot_model, q_nominal, K)
+    docstring), from K and D per velocity (JointStiffness, JointDamping)."""
     return {
         joint.name(): PdControllerGains(
             p=K[joint.velocity_start()], d=D[joint.velocity_start()]
@@ -230,8 +227,10 @@ def MakeRobotController(
     actuated = np.zeros(n, dtype=bool)
     for joint, _ in robot_model.ActuatedJoints():
         actuated[joint.velocity_start()] = True
-    K = np.where(actuated, 0.0, JointStiffness(robot_model))
-    D = JointDamping(robot_model, q_nominal, K)
+    K_all = JointStiffness(robot_model)
+    D_all = JointDamping(robot_model, q_nominal, K_all)
+    K = np.where(actuated, 0.0, K_all)
+    D = np.where(actuated, 0.0, D_all)
 
     builder = DiagramBuilder()
     minus_estimated, error, pd = _AddPd(builder, K, D)
@@ -300,7 +299,7 @@ def MakeRobotController(
         "counterbalance_force",
     )
     return RobotController(
-        plant, builder, ActuatorPdGains(robot_model, q_nominal)
+        plant, builder, ActuatorPdGains(robot_model, K_all, D_all)
     )
 
 
