@@ -26,6 +26,10 @@ from incapability.systems.timing import (
 )
 
 BASELINES = ("repeated-failure",)
+# A re-planned ξ_0 within this of the command (every joint, rad or m) is
+# where the command already is: the measured configuration it is planned
+# from lags the command by the joints' tracking error (a few mrad).
+SAME_XI_0 = 0.01
 
 
 @dc.dataclass
@@ -356,7 +360,15 @@ def _StartMotion(
             return _Enter(s, kind, path, t, repetition=k)
     else:
         knots = s.knots if attempt else s.knots[::-1]
-        knots = np.vstack([Commanded(s, t)[None, :], knots])
+        start = Commanded(s, t)
+        if len(knots) > 1 and np.max(np.abs(knots[0] - start)) <= SAME_XI_0:
+            # A re-plan's ξ_0 a tracking error away from the command: the
+            # attempt starts from the command. A first segment that short
+            # would be a velocity peak of the spline (zero end velocities),
+            # which slowed the whole attempt by 20 % (built-in push, the
+            # hand's turn held within 0.01 rad: ξ_0 moved by 4 mrad).
+            knots = knots[1:]
+        knots = np.vstack([start[None, :], knots])
     return _Enter(s, kind, seq.Path(knots, speed, t), t, repetition=k)
 
 

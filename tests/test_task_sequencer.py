@@ -14,8 +14,9 @@ from incapability.systems.task_sequencing import SequencerOptions
 LIMITS = np.ones(N)
 
 
-def _Plan(plan_id=1, repetition=1, fallback=False):
+def _Plan(plan_id=1, repetition=1, fallback=False, shift=0.0):
     knots = np.array([[0.6, 0.0, 0, 0], [0.6, 0.1, 0, 0], [0.6, 0.3, 0, 0]])
+    knots[:, 1] -= shift
     return AttemptPlan(
         plan_id=plan_id,
         repetition=repetition,
@@ -69,8 +70,13 @@ def test_capable_task_ends_in_hold_at_q_goal():
     np.testing.assert_allclose(x[:N], ToyNominal().q_goal, atol=1e-12)
 
 
-@pytest.mark.parametrize("replan", [False, True])
-def test_stuck_attempt_rewind_three_times_then_hold(replan):
+# A re-plan is made from the measured configuration, which lags the
+# command by the tracking error: its ξ_0 is a few mrad behind where the
+# rewind ended, along the attempt's own direction.
+@pytest.mark.parametrize(
+    "replan, shift", [(False, 0.0), (True, 0.0), (True, 0.004)]
+)
+def test_stuck_attempt_rewind_three_times_then_hold(replan, shift):
     h = _Harness(SequencerOptions(replan=replan))
     approach_end = h.dut.initial_trajectory().end_time()
     h.Run(approach_end + 0.1)
@@ -91,7 +97,7 @@ def test_stuck_attempt_rewind_three_times_then_hold(replan):
             if h.Phase() == "hold":
                 break
         if replan:
-            plan = _Plan(plan_id=k, repetition=k)
+            plan = _Plan(plan_id=k, repetition=k, shift=shift * (k - 1))
             h.Set(stuck=True, plan=plan, q=q_stuck)
     h.Run(h.context.get_time() + 20.0)
     names = [p.name for p in h.Log()]
