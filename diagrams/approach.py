@@ -23,6 +23,7 @@ import dataclasses as dc
 import numpy as np
 from pydrake.geometry import CollisionFilterDeclaration, GeometrySet
 
+from incapability.systems.kinematics import IkProblem, SolveIk
 from incapability.systems.task_sequencing import (
     NominalTask,
     SequencerOptions,
@@ -50,6 +51,17 @@ CONTACT_REACH = 0.03
 SAMPLE_PERIOD = 0.01
 # How a finding begins (a run's warnings are told apart by it).
 FINDING = "the approach runs"
+TASK_FINDING = "the task motion runs"
+# The task motion's segment name (CheckTaskMotion).
+TASK_SEGMENT = "q_f → q_goal"
+# How long into the task motion a robot body other than the gripper's must
+# clear the task object where it stands, s: the incapable variant plays the
+# task motion until the detector fires, 0.21-0.49 s after it starts (median
+# 0.33 s) over the 148 incapable reactions of seed 0's benchmark; after
+# that only a capable object is still moving, ahead of the hand.
+TASK_CONTACT_TIME = 0.5
+# How near x_f the held hand's IK puts the tool, m.
+HELD_TOLERANCE = 1e-3
 
 
 @dc.dataclass(frozen=True)
@@ -66,20 +78,29 @@ class ApproachClearance:
     # (q_s → q_f, the gripper still open).
     time: float
     fraction: float
-    # "q_s → q_pre" or "q_pre → q_f".
+    # "q_s → q_pre", "q_pre → q_f" or, for CheckTaskMotion, TASK_SEGMENT.
     segment: str
 
     def Hits(self, margin: float = APPROACH_MARGIN) -> bool:
         """Whether the approach comes closer than ``margin``."""
         return self.distance < margin
 
+    @property
+    def task_motion(self) -> bool:
+        return self.segment == TASK_SEGMENT
+
     def __str__(self) -> str:
         what = "overlaps" if self.distance < 0 else "comes within"
+        finding, motion = (
+            (TASK_FINDING, "task motion")
+            if self.task_motion
+            else (FINDING, "approach")
+        )
         return (
-            f"{FINDING} {self.robot_body} into {self.other_body}: "
+            f"{finding} {self.robot_body} into {self.other_body}: "
             f"it {what} {1000 * abs(self.distance):.1f} mm at "
             f"t = {self.time:.2f} s ({100 * self.fraction:.0f} % of the "
-            f"approach, segment {self.segment})"
+            f"{motion}, segment {self.segment})"
         )
 
 
@@ -120,6 +141,8 @@ class ApproachCheck:
     nearest: ApproachClearance | None
     first_hit: ApproachClearance | None
     margin: float = APPROACH_MARGIN
+    # What was checked: "approach" or "task motion".
+    motion: str = "approach"
 
     @property
     def hits(self) -> bool:
@@ -128,19 +151,30 @@ class ApproachCheck:
     @property
     def field(self) -> str | None:
         """The scenario field that shapes the path where it first hits:
-        ``start_positions`` (q_s → q_pre) or ``approach_offset`` (q_pre →
-        q_f); None when it does not hit."""
+        ``start_positions`` (q_s → q_pre), ``approach_offset`` (q_pre →
+        q_f) or, for the task motion (q_f → q_goal, made by IK of x_f with
+        rpy_f and of x_d), ``rpy_f``; None when it does not hit."""
         if not self.hits:
             return None
+        if self.first_hit.task_motion:
+            return "rpy_f"
         if self.first_hit.segment == "q_s → q_pre":
             return "start_positions"
         return "approach_offset"
 
     def Warning(self, scenario_name: str) -> str | None:
-        """What `incapability simulate` says of a task whose approach hits
-        (None when it does not)."""
+        """What `incapability simulate` says of a task whose approach or
+        task motion hits (None when it does not)."""
         if not self.hits:
             return None
+        if self.first_hit.task_motion:
+            return (
+                f"scenario {scenario_name!r}: field {self.field!r}: {self}; "
+                "the simulated robot will push or stop against it during "
+                "its task: change 'rpy_f', 'x_f' or 'displacement' (the "
+                "arm's posture at x_f and at x_d) so that the task motion "
+                "clears it"
+            )
         return (
             f"scenario {scenario_name!r}: field {self.field!r}: {self}; "
             "the simulated robot will push or stop against it before its "
@@ -155,9 +189,10 @@ class ApproachCheck:
     def __str__(self) -> str:
         if not self.hits:
             if self.nearest is None:
-                return "the approach stays clear of the scene"
+                return f"the {self.motion} stays clear of the scene"
             return (
-                f"the approach stays clear: nearest {self.nearest.robot_body}"
+                f"the {self.motion} stays clear: nearest "
+                f"{self.nearest.robot_body}"
                 f" ↔ {self.nearest.other_body}, "
                 f"{1000 * self.nearest.distance:.1f} mm at "
                 f"t = {self.nearest.time:.2f} s"
@@ -234,33 +269,164 @@ def CheckApproach(
     plant.SetPositions(context, robot, nominal.Opened(nominal.q_f))
     x_f = _ToolAt(plant, context, ee_frame)
 
-    nearest = first_hit = None
-    for t in np.append(np.arange(0.0, t_end, sample_period), t_end):
+    def Sample(t):
         plant.SetPositions(context, robot, trajectory.value(t).ravel())
         exempt = (
             t > t_pre
             and np.linalg.norm(_ToolAt(plant, context, ee_frame) - x_f)
             < contact_reach
         )
-        pair = _NearestPair(
-            plant, context, robot, max_distance, grasp_pair if exempt else None
+        segment = "q_s → q_pre" if t <= t_pre else "q_pre → q_f"
+        yield (grasp_pair if exempt else None), segment
+
+    return _Sweep(
+        plant, context, robot, t_end, sample_period, max_distance, margin,
+        Sample,
+    )  # fmt: skip
+
+
+def CheckTaskMotion(
+    planning_scene,
+    nominal: NominalTask,
+    *,
+    options: SequencerOptions | None = None,
+    margin: float = APPROACH_MARGIN,
+    contact_time: float = TASK_CONTACT_TIME,
+    sample_period: float = SAMPLE_PERIOD,
+    max_distance: float = 0.1,
+) -> ApproachCheck:
+    """How near the task motion the sequencer plays (q_f → q_goal, the
+    gripper closed, at the task's speed) brings a robot body to a
+    non-robot body of ``planning_scene``, sampled every ``sample_period``
+    s, as the two variants play it:
+    - capable: as commanded, every robot body against the scene (the
+      object moves with the hand, so no robot body counts against it);
+    - incapable, for the first ``contact_time`` s (until its detection):
+      the object stays and holds the hand at x_f while the joints press
+      toward the command, so the arm is where the PD's springs balance
+      with the tool at x_f (IK nearest the commanded q(t), weighted by the
+      joints' stiffness, the joints the task motion moves free); every
+      robot body but the gripper's counts against the
+      object, and every one against the rest of the scene.
+
+    A generated crate push (crate_push_0389 of ``bench generate --seed
+    0``) has its base move and turn in the task motion so that the elbow,
+    11 mm from the crate at q_f, was commanded 6 mm into it by the time of
+    detection (0.28 s): the elbow met the crate, and no attempt could be
+    planned from there (the run fell back to repeated failure, drift 119
+    mm). The planning scene's object is welded where the scene puts it.
+    """
+    plant = planning_scene.plant
+    handles = planning_scene.handles
+    robot = handles.robot
+    seq = Sequencing(
+        nominal,
+        RobotVelocityLimits(plant, robot),
+        options or SequencerOptions(),
+    )
+    trajectory = seq.Path(
+        [nominal.Closed(nominal.q_f), nominal.Closed(nominal.q_goal)],
+        "moderate",
+        0.0,
+    )
+    root = planning_scene.diagram.CreateDefaultContext()
+    context = plant.GetMyMutableContextFromRoot(root)
+    object_body = plant.GetBodyByName(handles.object_body_name, handles.scene)
+    gripper = {b.index() for b in planning_scene.robot.gripper_bodies}
+    everyone = {plant.get_body(i).index() for i in plant.GetBodyIndices(robot)}
+
+    # The tool held where q_f puts it; the joints the task motion moves are
+    # free (the gripper stays closed).
+    q_f, q_goal = nominal.Closed(nominal.q_f), nominal.Closed(nominal.q_goal)
+    plant.SetPositions(context, robot, q_f)
+    x_f = _ToolAt(plant, context, planning_scene.robot.ee_frame)
+    moving = np.abs(q_goal - q_f) > 1e-12
+    weights = _SpringWeights(planning_scene.robot)
+
+    def Sample(t):
+        q = trajectory.value(t).ravel()
+        # As commanded: the capable object moves with the hand.
+        plant.SetPositions(context, robot, q)
+        yield (everyone, object_body.index()), TASK_SEGMENT
+        if t > contact_time:
+            return
+        # The incapable variant before its detection: the object stays and
+        # holds the hand at x_f while the joints' PD presses toward q(t), so
+        # the arm settles where the PD's springs balance with the tool at
+        # x_f: least Σ K_j (q_j − q_j(t))² (gravity is fed forward).
+        held = SolveIk(
+            planning_scene,
+            root,
+            IkProblem(
+                p_WT=x_f,
+                q_nominal=q,
+                free=moving,
+                position_tolerance=HELD_TOLERANCE,
+                min_distance=None,
+                weights=weights,
+            ),
         )
-        if pair is None:
-            continue
-        name_a, name_b, distance = pair
-        sample = ApproachClearance(
-            robot_body=name_a,
-            other_body=name_b,
-            distance=distance,
-            time=float(t),
-            fraction=float(t / t_end) if t_end > 0 else 1.0,
-            segment="q_s → q_pre" if t <= t_pre else "q_pre → q_f",
-        )
-        if nearest is None or distance < nearest.distance:
-            nearest = sample
-        if first_hit is None and sample.Hits(margin):
-            first_hit = sample
-    return ApproachCheck(nearest=nearest, first_hit=first_hit, margin=margin)
+        plant.SetPositions(context, robot, held.q if held.success else q)
+        yield (gripper, object_body.index()), TASK_SEGMENT
+
+    return _Sweep(
+        plant, context, robot, trajectory.end_time(), sample_period,
+        max_distance, margin, Sample, motion="task motion",
+    )  # fmt: skip
+
+
+def _SpringWeights(robot_model) -> np.ndarray | None:
+    """The joints' PD stiffness per position (controller.JointStiffness),
+    floored at 1e-3 of the largest so that no free joint is without cost;
+    None (equal weights) when positions and velocities differ."""
+    from incapability.diagrams.controller import JointStiffness
+
+    plant = robot_model.plant
+    if plant.num_positions() != plant.num_velocities():
+        return None
+    K = JointStiffness(robot_model)
+    if not np.any(K > 0):
+        return None
+    return np.maximum(K, 1e-3 * K.max())
+
+
+def _Sweep(
+    plant,
+    context,
+    robot,
+    t_end,
+    sample_period,
+    max_distance,
+    margin,
+    sample,
+    motion="approach",
+) -> ApproachCheck:
+    """The nearest and first-hitting samples of a path over [0, t_end];
+    ``sample(t)`` yields, for each configuration it sets the context to at
+    t, the pairs exempt there (as _NearestPair takes them) and the
+    segment's name."""
+    nearest = first_hit = None
+    for t in np.append(np.arange(0.0, t_end, sample_period), t_end):
+        for exempt, segment in sample(t):
+            pair = _NearestPair(plant, context, robot, max_distance, exempt)
+            if pair is None:
+                continue
+            name_a, name_b, distance = pair
+            found = ApproachClearance(
+                robot_body=name_a,
+                other_body=name_b,
+                distance=distance,
+                time=float(t),
+                fraction=float(t / t_end) if t_end > 0 else 1.0,
+                segment=segment,
+            )
+            if nearest is None or distance < nearest.distance:
+                nearest = found
+            if first_hit is None and found.Hits(margin):
+                first_hit = found
+    return ApproachCheck(
+        nearest=nearest, first_hit=first_hit, margin=margin, motion=motion
+    )
 
 
 def _NearestPair(plant, context, robot, max_distance, exempt):

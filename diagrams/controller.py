@@ -26,8 +26,8 @@ configuration that set D: with the PR2-like's elbow nearly straight
 nearly collinear, their counter-rotation moves almost no mass, and the
 explicit loop's spectral radius reaches 2.2 (benchmarks/pd_stability.py).
 The benchmark's open-hand pushes whose attempts straightened the arm shook
-free of the face there and slid 15 to 18 mm. SAP's PD is solved at the end of the
-step and is stable at any inertia.
+free of the face there and slid 15 to 18 mm. SAP's PD is solved at the end
+of the step and is stable at any inertia.
 
 Only a base whose joints have no actuator (a PlanarJoint) keeps an explicit
 PD here, as generalized forces limited by the description's

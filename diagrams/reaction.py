@@ -40,7 +40,7 @@ from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
-from incapability.diagrams.approach import CheckApproach
+from incapability.diagrams.approach import CheckApproach, CheckTaskMotion
 from incapability.diagrams.scene import MakePlanningScene
 from incapability.diagrams.task_execution import (
     AddRobotController,
@@ -171,7 +171,8 @@ class ReactionTask:
     # The task plant and its handles (incapability.diagrams.task_execution).
     task_plant: object
     # What is wrong with the task but does not stop it from being simulated
-    # (an approach that runs into the object: diagrams/approach.py).
+    # (an approach or a task motion that runs into the object or the
+    # scene: diagrams/approach.py).
     warnings: list[str] = dc.field(default_factory=list)
 
 
@@ -283,11 +284,14 @@ def MakeReactionDiagram(
     options = _CheckedOptions(scenario, options, baseline)
     planning_scene = MakePlanningScene(scenario)
     nominal = MakeNominalTask(planning_scene, scenario)
-    approach = CheckApproach(
-        planning_scene, nominal, options=options.sequencer
-    ).Warning(scenario.name)
-    if approach:
-        _log.warning("%s", approach)
+    findings = []
+    for check in (CheckApproach, CheckTaskMotion):
+        finding = check(
+            planning_scene, nominal, options=options.sequencer
+        ).Warning(scenario.name)
+        if finding:
+            _log.warning("%s", finding)
+            findings.append(finding)
     builder = DiagramBuilder()
     # The plant, its scene and the object's lock; the experiment starts at
     # q_s with the gripper open.
@@ -346,7 +350,7 @@ def MakeReactionDiagram(
             nominal=nominal,
             planning_scene=planning_scene,
             task_plant=task_plant,
-            warnings=[approach] if approach else [],
+            warnings=findings,
         ),
     )
     diagram.set_name(f"reaction_{scenario.name}")

@@ -25,7 +25,8 @@ class IkProblem:
 
     # Target position of the tool frame in the world, m.
     p_WT: np.ndarray
-    # Nominal configuration (the cost is ||q - q_nominal||²), plant order.
+    # Nominal configuration (the cost is ||q - q_nominal||², or with
+    # ``weights`` Σ w_i (q_i - q_nominal_i)²), plant order.
     q_nominal: np.ndarray
     # Initial guess; defaults to q_nominal.
     q_seed: np.ndarray | None = None
@@ -40,6 +41,8 @@ class IkProblem:
     # Minimum signed distance between unfiltered geometry pairs, m;
     # None disables the collision constraint.
     min_distance: float | None = 0.002
+    # The cost's weight per position (plant order, > 0); None: all 1.
+    weights: np.ndarray | None = None
 
 
 @dc.dataclass
@@ -91,8 +94,13 @@ def SolveIk(planning_scene, context, problem: IkProblem) -> IkResult:
         prog.AddBoundingBoxConstraint(
             q_nominal[fixed], q_nominal[fixed], q[fixed]
         ).evaluator().set_description("fixed joints")
+    weights = (
+        np.ones(len(q))
+        if problem.weights is None
+        else np.asarray(problem.weights, dtype=float)
+    )
     prog.AddQuadraticErrorCost(
-        np.eye(len(q)), q_nominal, q
+        np.diag(weights), q_nominal, q
     ).evaluator().set_description("distance to nominal")
     seed = q_nominal if problem.q_seed is None else problem.q_seed
     seed = robot.FollowMimics(seed)

@@ -1,6 +1,9 @@
 """The approach check: a generated crate push whose approach sweeps the
 arm into the crate is found (bodies, time, segment) and redrawn; the
-built-in tasks and the drawer tutorial pass; simulate warns."""
+built-in tasks and the drawer tutorial pass; simulate warns. The task
+motion's check: a crate push whose elbow the task motion presses into the
+stuck crate, and a table push that sweeps the tucked arm into the table,
+are found and redrawn."""
 
 from pathlib import Path
 
@@ -29,6 +32,10 @@ from incapability.systems.task_sequencing import (
 
 REPO = Path(__file__).resolve().parents[1]
 DRAWER = str(REPO / "tutorials" / "drawer" / "drawer.yaml")
+# Two generated tasks of `bench generate --seed 0` (before the task
+# motion's check), copied from the benchmark folder.
+ELBOW_INTO_CRATE = REPO / "tests" / "tasks" / "crate_push_0389.yaml"
+ARM_INTO_TABLE = REPO / "tests" / "tasks" / "table_box_0421.yaml"
 
 
 def _Crate(out, max_draws):
@@ -131,6 +138,10 @@ def test_the_builtin_tasks_and_the_drawer_clear_their_approach(robot):
         )
         assert not check.hits, f"{task} ({robot}): {check}"
         assert check.clearance >= mut.APPROACH_MARGIN
+        task_motion = mut.CheckTaskMotion(
+            planning_scene, MakeNominalTask(planning_scene, scenario)
+        )
+        assert not task_motion.hits, f"{task} ({robot}): {task_motion}"
         assert Reachable(task, robot) is None
 
 
@@ -196,3 +207,89 @@ def test_a_capable_run_that_hits_says_so_in_its_log_and_verdict(first_draw):
     assert verdict.outcome is Outcome.NEVER_REACHED_X_F
     assert verdict.closest_to_x_f > 0.3
     assert "its approach runs into the scene" in verdict.messages[0]
+
+
+def _Checked(path):
+    scenario = LoadScenario(str(path))
+    planning_scene = MakePlanningScene(scenario)
+    return scenario, planning_scene, MakeNominalTask(planning_scene, scenario)
+
+
+def test_a_task_motion_that_presses_the_elbow_into_the_stuck_crate():
+    """crate_push_0389: the approach is clear, but while the crate holds
+    the hand at x_f the task motion's base turn swings the elbow into the
+    crate before the detection (in the benchmark's run the elbow met the
+    crate, no attempt could be planned from there, and the fallback
+    drifted 119 mm)."""
+    _, planning_scene, nominal = _Checked(ELBOW_INTO_CRATE)
+    assert not mut.CheckApproach(planning_scene, nominal).hits
+    check = mut.CheckTaskMotion(planning_scene, nominal)
+    assert check.hits and check.motion == "task motion"
+    first = check.first_hit
+    assert first.robot_body == "pr2_like::r_elbow_flex_link"
+    assert first.other_body == "crate_scene::crate"
+    assert first.segment == mut.TASK_SEGMENT
+    assert first.time <= mut.TASK_CONTACT_TIME
+    assert check.field == "rpy_f"
+    assert str(check).startswith(mut.TASK_FINDING)
+    assert "% of the task motion" in str(check)
+    # As commanded, with the hand not held (the capable variant, whose
+    # crate moves ahead of it), nothing comes near: it is the held hand.
+    commanded = mut.CheckTaskMotion(planning_scene, nominal, contact_time=-1)
+    assert not commanded.hits
+    assert Reachable(str(ELBOW_INTO_CRATE), None) == (
+        f"scenario 'crate_push_0389': {check}"
+    )
+
+
+def test_a_task_motion_that_sweeps_the_tucked_arm_into_the_table():
+    """table_box_0421: its capable run ended 30.8 mm from x_d, the
+    q_f → q_goal line taking the tucked left arm through the table top
+    after the hand has left x_f (the fixed scene counts throughout)."""
+    _, planning_scene, nominal = _Checked(ARM_INTO_TABLE)
+    check = mut.CheckTaskMotion(planning_scene, nominal, contact_time=-1)
+    assert check.hits
+    assert check.first_hit.robot_body == "pr2_like::l_arm_tucked"
+    assert check.first_hit.other_body == "table_box_scene::table"
+    assert check.first_hit.time > mut.TASK_CONTACT_TIME
+    assert check.nearest.distance < 0
+
+
+def test_the_generator_redraws_crate_push_0389(tmp_path):
+    task = DrawTask(
+        out=tmp_path,
+        family="crate_push",
+        seed=0,
+        i=389,
+        p_WS=ReachCenter(LoadRobotConfig("pr2_like")),
+        robot_field="pr2_like",
+        max_draws=30,
+    )
+    # Draw 4 was the fixture's, kept before the task motion's check.
+    assert task.reachable and task.draws > 4
+    _, planning_scene, nominal = _Checked(tmp_path / task.task)
+    assert not mut.CheckTaskMotion(planning_scene, nominal).hits
+
+
+@pytest.mark.slow
+def test_the_simulated_elbow_meets_the_crate_when_the_check_says(caplog):
+    scenario = LoadScenario(str(ELBOW_INTO_CRATE))
+    diagram = MakeReactionDiagram(scenario)
+    (warning,) = diagram.warnings
+    assert mut.TASK_FINDING in warning and "field 'rpy_f'" in warning
+    assert warning in caplog.text
+    nominal = diagram.nominal
+    seq = Sequencing(
+        nominal,
+        mut.RobotVelocityLimits(
+            diagram.plant(), diagram.task_plant.handles.robot
+        ),
+        SequencerOptions(),
+    )
+    task_start = seq.InitialState().trajectory.end_time()
+    first = mut.CheckTaskMotion(diagram.planning_scene, nominal).first_hit
+    t = _FirstContact(diagram, "r_elbow_flex_link", "crate", t_max=8.0)
+    # In the task phase, before its detection (0.28 s in), within 0.1 s of
+    # the sample the check flags.
+    assert t is not None and t > task_start
+    assert abs((t - task_start) - first.time) <= 0.1

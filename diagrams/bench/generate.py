@@ -5,9 +5,10 @@ random generator ``numpy.random.default_rng([seed, i])``: the same seed
 gives the same folder, and a task does not change when n does. A draw is
 kept when the robot reaches it: IK finds q_f (tool at x_f in orientation
 rpy_f, collision-free), the approach point and x_d (MakeNominalTask, the
-checks ``incapability simulate`` makes), and the approach the sequencer
-plays stays clear of the object and the scene (diagrams/approach.py);
-otherwise the family draws again, up to ``max_draws`` times.
+checks ``incapability simulate`` makes), and the approach and the task
+motion the sequencer plays stay clear of the object and the scene
+(diagrams/approach.py); otherwise the family draws again, up to
+``max_draws`` times.
 
 The folder::
 
@@ -98,9 +99,10 @@ def ReachCenter(config: RobotConfig) -> np.ndarray:
 
 def Reachable(task: str, robot: str | None) -> str | None:
     """None when the robot reaches the task's approach point, x_f and x_d,
-    and its approach stays clear of the object and the scene (CheckApproach,
-    margin APPROACH_MARGIN); else why not."""
-    from incapability.diagrams.approach import CheckApproach
+    and its approach and task motion stay clear of the object and the
+    scene (CheckApproach, CheckTaskMotion, margin APPROACH_MARGIN); else
+    why not."""
+    from incapability.diagrams.approach import CheckApproach, CheckTaskMotion
     from incapability.diagrams.scene import MakePlanningScene
     from incapability.diagrams.task_execution import MakeNominalTask
 
@@ -110,9 +112,10 @@ def Reachable(task: str, robot: str | None) -> str | None:
         nominal = MakeNominalTask(planning_scene, scenario)
     except ScenarioError as e:
         return str(e)
-    check = CheckApproach(planning_scene, nominal)
-    if check.hits:
-        return f"scenario {scenario.name!r}: {check}"
+    for check in (CheckApproach, CheckTaskMotion):
+        found = check(planning_scene, nominal)
+        if found.hits:
+            return f"scenario {scenario.name!r}: {found}"
     return None
 
 
