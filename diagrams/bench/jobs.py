@@ -67,18 +67,21 @@ def JobScenario(job: dict):
 
 
 def RunPlanJob(job: dict) -> dict:
-    """``incapability plan`` on the task, measured like the paper's Sec. 4
-    comparison (MeasureAttempt) and read by the goal observer."""
+    """``incapability plan`` on the task (its options: the reaction's rule,
+    so an open-hand push holds its hand's turn as ``simulate`` does),
+    measured like the paper's Sec. 4 comparison (MeasureAttempt) and read
+    by the goal observer."""
     from incapability.diagrams.outputs.plan_json import AttemptToJson
     from incapability.diagrams.planning import MakeAttemptProblem
-    from incapability.diagrams.studies.comparison import MeasureAttempt
-    from incapability.systems.attempt_optimization import (
-        AttemptOptions,
-        PlanAttempt,
+    from incapability.diagrams.reaction import (
+        AttemptOptionsFor,
+        ReactionOptions,
     )
+    from incapability.diagrams.studies.comparison import MeasureAttempt
+    from incapability.systems.attempt_optimization import PlanAttempt
 
     scenario = JobScenario(job)
-    options = AttemptOptions()
+    options = AttemptOptionsFor(scenario, ReactionOptions())
     problem = MakeAttemptProblem(scenario)
     result = PlanAttempt(problem, options)
     measure = MeasureAttempt(scenario.name, problem, options, result)
