@@ -44,6 +44,11 @@ from incapability.systems.task_sequencing import (
 # (crate_push_0011, the crate pushed 20.8 mm, its task done all the same);
 # grazes of 2.4 to 4.5 mm (cup lifts) were harmless.
 APPROACH_MARGIN = 0.002
+# IK meets its clearance to the solver's tolerance: the knots it makes
+# (q_pre, q_f, q_goal) stand at APPROACH_MARGIN less a few 1e-11 m (the
+# task motions of table_box_0246 and 0449 end 1.99999996 mm from the
+# table), which is not coming closer than the margin, m.
+SLACK = 1e-6
 # On q_pre → q_f, the gripper may touch the task object once the tool
 # frame is this near x_f (the fingers reach about 2 cm beyond it), m.
 CONTACT_REACH = 0.03
@@ -82,8 +87,9 @@ class ApproachClearance:
     segment: str
 
     def Hits(self, margin: float = APPROACH_MARGIN) -> bool:
-        """Whether the approach comes closer than ``margin``."""
-        return self.distance < margin
+        """Whether the path comes closer than ``margin`` (by more than
+        SLACK)."""
+        return self.distance < margin - SLACK
 
     @property
     def task_motion(self) -> bool:

@@ -293,3 +293,22 @@ def test_the_simulated_elbow_meets_the_crate_when_the_check_says(caplog):
     # the sample the check flags.
     assert t is not None and t > task_start
     assert abs((t - task_start) - first.time) <= 0.1
+
+
+def test_a_path_at_the_ik_clearance_does_not_hit():
+    """IK's knots stand at the 2 mm clearance to its solver's tolerance
+    (two generated task motions end 2 mm − 4e-11 m from the table)."""
+
+    def At(distance):
+        return mut.ApproachClearance(
+            robot_body="r::a",
+            other_body="s::b",
+            distance=distance,
+            time=1.0,
+            fraction=1.0,
+            segment=mut.TASK_SEGMENT,
+        )
+
+    assert not At(mut.APPROACH_MARGIN - 4e-11).Hits()
+    assert At(mut.APPROACH_MARGIN - 1e-5).Hits()
+    assert At(-1e-3).Hits()
