@@ -236,11 +236,7 @@ def CheckApproach(
     plant = planning_scene.plant
     handles = planning_scene.handles
     robot = handles.robot
-    seq = Sequencing(
-        nominal,
-        RobotVelocityLimits(plant, robot),
-        options or SequencerOptions(),
-    )
+    seq = _Sequencing(planning_scene, nominal, options)
     # The approach proper: the sequencer's trajectory up to q_f (the grasp
     # that follows only closes the fingers at x_f).
     trajectory = seq.InitialState().trajectory
@@ -325,11 +321,7 @@ def CheckTaskMotion(
     plant = planning_scene.plant
     handles = planning_scene.handles
     robot = handles.robot
-    seq = Sequencing(
-        nominal,
-        RobotVelocityLimits(plant, robot),
-        options or SequencerOptions(),
-    )
+    seq = _Sequencing(planning_scene, nominal, options)
     trajectory = seq.Path(
         [nominal.Closed(nominal.q_f), nominal.Closed(nominal.q_goal)],
         "moderate",
@@ -432,6 +424,17 @@ def _Sweep(
                 first_hit = found
     return ApproachCheck(
         nearest=nearest, first_hit=first_hit, margin=margin, motion=motion
+    )
+
+
+def _Sequencing(planning_scene, nominal, options) -> Sequencing:
+    """The sequencer's paths for ``nominal`` (options: SequencerOptions()
+    when None), timed by the robot's velocity limits."""
+    plant = planning_scene.plant
+    return Sequencing(
+        nominal,
+        RobotVelocityLimits(plant, planning_scene.handles.robot),
+        options or SequencerOptions(),
     )
 
 

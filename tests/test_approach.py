@@ -38,14 +38,15 @@ ELBOW_INTO_CRATE = REPO / "tests" / "tasks" / "crate_push_0389.yaml"
 ARM_INTO_TABLE = REPO / "tests" / "tasks" / "table_box_0421.yaml"
 
 
-def _Crate(out, max_draws):
-    """crate_push_0095 of `bench generate --seed 0`, drawn at most
-    max_draws times (its first draw is the one whose approach hits)."""
+def _Crate(out, max_draws, i=95):
+    """crate_push_0095 (or crate_push_{i}) of `bench generate --seed 0`,
+    drawn at most max_draws times (0095's first draw is the one whose
+    approach hits)."""
     return DrawTask(
         out=out,
         family="crate_push",
         seed=0,
-        i=95,
+        i=i,
         p_WS=ReachCenter(LoadRobotConfig("pr2_like")),
         robot_field="pr2_like",
         max_draws=max_draws,
@@ -256,15 +257,7 @@ def test_a_task_motion_that_sweeps_the_tucked_arm_into_the_table():
 
 
 def test_the_generator_redraws_crate_push_0389(tmp_path):
-    task = DrawTask(
-        out=tmp_path,
-        family="crate_push",
-        seed=0,
-        i=389,
-        p_WS=ReachCenter(LoadRobotConfig("pr2_like")),
-        robot_field="pr2_like",
-        max_draws=30,
-    )
+    task = _Crate(tmp_path, max_draws=30, i=389)
     # Draw 4 was the fixture's, kept before the task motion's check.
     assert task.reachable and task.draws > 4
     _, planning_scene, nominal = _Checked(tmp_path / task.task)
