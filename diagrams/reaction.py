@@ -117,7 +117,7 @@ class ReactionOptions:
     # attempt.orientation_tolerance): the turn is about the tool point, 2 cm
     # behind the fingertips, so it moves them on the face. At the other
     # tasks' 0.1 rad, 6 of 145 generated pushes crept 5.4-8.4 mm; at 0.01
-    # rad the same six drifted 1.7-4.2 mm (AttemptOptionsFor).
+    # rad the same six drift 1.0-3.5 mm (AttemptOptionsFor).
     push_orientation_tolerance: float = dc.field(
         default=0.01, metadata=Range(0.0, 3.2)
     )
@@ -506,11 +506,14 @@ def AttemptOptionsFor(
     touches the face 2 cm ahead of it, so a turn of θ moves the fingertips
     (or, pinned by friction, the tool point) by about 2 cm · θ, and the
     creep grows with each repetition. On the built-in push the 0.1 rad
-    allowed commanded turns of up to 6.5° and the drift was 3.2 mm; held
-    within 0.01 rad, 1.3 mm. Over the benchmark's generated pushes (seed 0),
+    allowed commanded turns of up to 6.5° and the drift was 3.1 mm; held
+    within 0.01 rad, 1.7 mm (push_sideways: 3.5 → 0.7 mm). Over the
+    benchmark's generated pushes (seed 0, ``benchmarks/bench_rates.py``),
     0.1 rad left 6 of 145 above 5 mm (5.4-8.4 mm, the fingertips moving
-    5.1-9.0 mm down the face); 0.01 rad brought those six to 1.7-4.2 mm
-    (``benchmarks/push_drift.py --turn 0.1 0.01``)."""
+    5.1-9.0 mm down the face); 0.01 rad brings those six to 1.0-3.5 mm and
+    the median drift of all 145 from 3.3 to 1.4 mm. The cost is the
+    planning: 1.4-2.1 times as long on pushes (README, "What a push
+    needs")."""
     attempt = dc.replace(options.attempt, random_seed=options.random_seed)
     if scenario.gripper_command != scenario.gripper_open:
         return attempt
