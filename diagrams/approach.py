@@ -308,8 +308,8 @@ def CheckTaskMotion(
       toward the command, so the arm is where the PD's springs balance
       with the tool at x_f (IK nearest the commanded q(t), weighted by the
       joints' stiffness, the joints the task motion moves free); every
-      robot body but the gripper's counts against the
-      object, and every one against the rest of the scene.
+      robot body but the gripper's counts against the object, and every
+      one against the rest of the scene.
 
     A generated crate push (crate_push_0389 of ``bench generate --seed
     0``) has its base move and turn in the task motion so that the elbow,
