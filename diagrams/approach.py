@@ -61,10 +61,11 @@ TASK_FINDING = "the task motion runs"
 TASK_SEGMENT = "q_f → q_goal"
 # How long into the task motion a robot body other than the gripper's must
 # clear the task object where it stands, s: the incapable variant plays the
-# task motion until the detector fires, 0.21-0.49 s after it starts (median
-# 0.33 s) over the 148 incapable reactions of seed 0's benchmark; after
-# that only a capable object is still moving, ahead of the hand.
-TASK_CONTACT_TIME = 0.5
+# task motion until the detector fires, 0.21-0.56 s after it starts (median
+# 0.33 s; the levers the latest, 0.39-0.56 s) over the 505 incapable
+# reactions of seed 0's benchmark; after that only a capable object is
+# still moving, ahead of the hand.
+TASK_CONTACT_TIME = 0.6
 # How near x_f the held hand's IK puts the tool, m.
 HELD_TOLERANCE = 1e-3
 

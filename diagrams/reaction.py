@@ -512,8 +512,8 @@ def AttemptOptionsFor(
     0.1 rad left 6 of 145 above 5 mm (5.4-8.4 mm, the fingertips moving
     5.1-9.0 mm down the face); 0.01 rad brings those six to 1.0-3.5 mm and
     the median drift of all 145 from 3.3 to 1.4 mm. The cost is the
-    planning: 1.4-2.1 times as long on pushes (README, "What a push
-    needs")."""
+    planning: up to 2.2 times as long on pushes
+    (``benchmarks/push_turn_speed.py``; README, "What a push needs")."""
     attempt = dc.replace(options.attempt, random_seed=options.random_seed)
     if scenario.gripper_command != scenario.gripper_open:
         return attempt
