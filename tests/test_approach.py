@@ -252,7 +252,8 @@ def test_a_task_motion_that_sweeps_the_tucked_arm_into_the_table():
     assert check.hits
     assert check.first_hit.robot_body == "pr2_like::l_arm_tucked"
     assert check.first_hit.other_body == "table_box_scene::table"
-    assert check.first_hit.time > mut.TASK_CONTACT_TIME
+    # Half-way through the line: the hand has long left x_f.
+    assert check.first_hit.fraction > 0.5
     assert check.nearest.distance < 0
 
 
