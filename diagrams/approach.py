@@ -23,6 +23,7 @@ import dataclasses as dc
 import numpy as np
 from pydrake.geometry import CollisionFilterDeclaration, GeometrySet
 
+from incapability.diagrams.controller import JointStiffness
 from incapability.systems.kinematics import IkProblem, SolveIk
 from incapability.systems.task_sequencing import (
     NominalTask,
@@ -332,7 +333,7 @@ def CheckTaskMotion(
     context = plant.GetMyMutableContextFromRoot(root)
     object_body = plant.GetBodyByName(handles.object_body_name, handles.scene)
     gripper = {b.index() for b in planning_scene.robot.gripper_bodies}
-    everyone = {plant.get_body(i).index() for i in plant.GetBodyIndices(robot)}
+    everyone = set(plant.GetBodyIndices(robot))
 
     # The tool held where q_f puts it; the joints the task motion moves are
     # free (the gripper stays closed).
@@ -378,8 +379,6 @@ def _SpringWeights(robot_model) -> np.ndarray | None:
     """The joints' PD stiffness per position (controller.JointStiffness),
     floored at 1e-3 of the largest so that no free joint is without cost;
     None (equal weights) when positions and velocities differ."""
-    from incapability.diagrams.controller import JointStiffness
-
     plant = robot_model.plant
     if plant.num_positions() != plant.num_velocities():
         return None
