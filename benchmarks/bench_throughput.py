@@ -4,7 +4,9 @@ workers, plan jobs and reaction jobs, in one run.
 Generates a small bench once, then, per repeat, runs its plan jobs and
 then the reaction jobs (``incapable`` and ``capable`` of the first
 ``--reaction-tasks`` tasks) from scratch on 1 and on 2 workers (the
-runner's pool of long-lived worker processes), and, as the reference,
+runner's pool of long-lived worker processes, started and warm before the
+clock starts, as in the steady state of a long run; their start-up is
+printed apart), and, as the reference,
 the same on 1 and 2 workers with a fresh process per job (the runner
 before the pool, ``fresh_processes=True``). Right after each repeat's
 runs, a pure-CPU control: plain busy loops, one process alone and then
@@ -32,6 +34,7 @@ from incapability.diagrams.bench.generate import (
     WriteManifest,
 )
 from incapability.diagrams.bench.runner import RunBench
+from incapability.diagrams.bench.worker import WorkerPool
 
 REACTIONS = ("incapable", "capable")
 
@@ -56,18 +59,35 @@ def ControlSpeedup(n: int = 10_000_000) -> float:
     return 2.0 * alone / both
 
 
-def JobsPerMinute(folder: Path, workers: int, variants, fresh: bool) -> float:
-    """Runs the folder's jobs of ``variants`` from scratch on a copy."""
+def JobsPerMinute(
+    folder: Path, workers: int, variants, fresh: bool
+) -> tuple[float, float]:
+    """Runs the folder's jobs of ``variants`` from scratch on a copy:
+    (jobs per minute, the pool's start-up in s). The pool's children are
+    started and have imported everything before the clock starts (the
+    steady state of a long run, which starts them once); their start-up
+    is timed apart. ``fresh``: a new process per job, start-up and all."""
     run = folder.parent / f"run_{workers}_{int(fresh)}"
     shutil.copytree(folder, run)
     try:
-        start = time.perf_counter()
-        summary = RunBench(
-            run, workers=workers, variants=variants, fresh_processes=fresh
-        )
-        elapsed = time.perf_counter() - start
+        with WorkerPool() as pool:
+            start = time.perf_counter()
+            if not fresh:
+                pool.Start(workers)
+            startup = time.perf_counter() - start
+            start = time.perf_counter()
+            summary = RunBench(
+                run,
+                workers=workers,
+                variants=variants,
+                fresh_processes=fresh,
+                pool=pool,
+            )
+            elapsed = time.perf_counter() - start
+            # No child was started (or replaced) inside the timed run.
+            assert pool.started == (0 if fresh else workers), pool.started
         assert summary.failed == 0, f"{summary.failed} jobs failed in {run}"
-        return 60.0 * summary.ran / elapsed
+        return 60.0 * summary.ran / elapsed, startup
     finally:
         shutil.rmtree(run)
 
@@ -111,16 +131,21 @@ def main():
             for mode, _ in modes
             for w in (1, 2)
         }
-        control = []
+        control, startups = [], []
         for k in range(args.repeats):
             for kind, folder, variants in kinds:
                 for mode, fresh in modes:
                     for workers in (1, 2):
-                        rate = JobsPerMinute(folder, workers, variants, fresh)
+                        rate, up = JobsPerMinute(
+                            folder, workers, variants, fresh
+                        )
                         rates[kind, mode, workers].append(rate)
+                        if not fresh:
+                            startups.append(up)
                         print(
                             f"repeat {k + 1}: {kind} {mode} {workers} "
-                            f"worker(s): {rate:.1f} jobs/min",
+                            f"worker(s): {rate:.1f} jobs/min"
+                            + ("" if fresh else f" (start-up {up:.1f} s)"),
                             flush=True,
                         )
             control.append(ControlSpeedup())
@@ -149,6 +174,11 @@ def main():
                     f"({ratio.min():.2f}–{ratio.max():.2f}) | "
                     f"{np.median(control):.2f}× ({c_range}) |"
                 )
+        print(
+            "\npool start-up (children started and imported, before the "
+            f"clock): median {np.median(startups):.1f} s "
+            f"({min(startups):.1f}–{max(startups):.1f})"
+        )
         if not args.no_fresh:
             print("\npool / fresh processes, same workers (median of ratios):")
             for kind, _, _ in kinds:

@@ -143,6 +143,25 @@ def test_the_pool_reuses_its_process_and_replaces_a_dead_or_hung_one(
     assert pool.Pids() == []
 
 
+def test_a_started_pool_runs_a_bench_without_starting_more(
+    generated, tmp_path, monkeypatch
+):
+    folder = _Copy(generated, tmp_path / "warm")
+    with WorkerPool() as pool:
+        assert pool.Start(2) == 2 and len(pool.Pids()) == 2
+        assert pool.Start(1) == 0  # Two are idle already.
+        summary = mut.RunBench(folder, workers=2, variants=("plan",), pool=pool)
+        assert (summary.ran, summary.failed) == (6, 0)
+        # The bench ran on the two warm children and left them open.
+        assert pool.started == 2 and len(pool.Pids()) == 2
+    assert pool.Pids() == []
+    # A child that dies before it is ready is an error that says so.
+    monkeypatch.setattr("sys.executable", "/bin/false")
+    with WorkerPool() as pool, pytest.raises(RuntimeError, match="died"):
+        pool.Start(1)
+    assert pool.Pids() == []
+
+
 def test_a_job_that_raises_hangs_crashes_or_is_malformed_is_a_row(
     generated, tmp_path
 ):

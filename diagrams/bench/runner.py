@@ -19,6 +19,7 @@ The folder gains::
 """
 
 import concurrent.futures
+import contextlib
 import dataclasses as dc
 import json
 import os
@@ -192,8 +193,11 @@ def _Unreachable(job: dict) -> dict:
     return {"row": row}
 
 
-def _Submit(jobs, timeout, workers, scheduler, fresh_processes=False):
-    """Yields (job, result) as jobs finish, on threads or on Dask."""
+def _Submit(
+    jobs, timeout, workers, scheduler, fresh_processes=False, pool=None
+):
+    """Yields (job, result) as jobs finish, on threads or on Dask; on
+    ``pool``'s children if given (left open), else on a pool of its own."""
     if scheduler:
         from distributed import Client, as_completed
 
@@ -218,7 +222,9 @@ def _Submit(jobs, timeout, workers, scheduler, fresh_processes=False):
             client.close()
         return
     with (
-        WorkerPool() as children,
+        (
+            contextlib.nullcontext(pool) if pool is not None else WorkerPool()
+        ) as children,
         concurrent.futures.ThreadPoolExecutor(workers) as threads,
     ):
         run = RunJobIsolated if fresh_processes else children.Run
@@ -250,13 +256,17 @@ def RunBench(
     retry_failed: bool = False,
     progress=None,
     fresh_processes: bool = False,
+    pool: WorkerPool | None = None,
 ) -> RunSummary:
     """Runs the jobs of the bench folder that have no stored row yet (see
     the module doc), writes results.csv, and returns a summary.
     ``variants``: which of VARIANTS to run; ``families``: the tasks'
     families to run (None: all; "builtin" is the built-in tasks').
     ``fresh_processes``: each local job in a new process, as before the
-    pool (what benchmarks/bench_throughput.py compares the pool with)."""
+    pool (what benchmarks/bench_throughput.py compares the pool with).
+    ``pool``: a WorkerPool to run the local jobs on, left open (its
+    children, already started, then serve the next run too); None: a pool
+    of this call's own."""
     folder = Path(folder)
     manifest = LoadManifest(folder)
     unknown = set(variants) - set(VARIANTS)
@@ -296,7 +306,7 @@ def RunBench(
             failed += 1
     last_csv = time.perf_counter()
     for done, (job, result) in enumerate(
-        _Submit(reachable, timeout, workers, scheduler, fresh_processes),
+        _Submit(reachable, timeout, workers, scheduler, fresh_processes, pool),
         start=1,
     ):
         row = _Store(folder, job, result)

@@ -43,8 +43,10 @@ from incapability.diagrams.bench.results import EmptyRow
 _MODULE = "incapability.diagrams.bench.worker"
 # What the child answers on its protocol pipe when a job's result is
 # written (its stdout is sent to stderr, so that nothing the job prints
-# can be mistaken for it).
+# can be mistaken for it), and once, before its first job, when its
+# imports are done.
 _DONE = b"done\n"
+_READY = b"ready\n"
 
 
 def _FailedResult(job: dict, status: str, reason: str, wall: float) -> dict:
@@ -146,8 +148,9 @@ class _Child:
         self.process.stdin.write(line.encode() + b"\n")
         self.process.stdin.flush()
 
-    def Wait(self, deadline: float) -> str:
-        """ "done", "timeout" or "died": how the job ended."""
+    def Wait(self, deadline: float, answer: bytes = _DONE) -> str:
+        """ "done", "timeout" or "died": how the job ended (or, with
+        ``answer`` _READY, the start-up)."""
         fd = self.process.stdout.fileno()
         received = b""
         while True:
@@ -161,7 +164,7 @@ class _Child:
             if not chunk:
                 return "died"
             received += chunk
-            if received.endswith(_DONE):
+            if received.endswith(answer):
                 return "done"
 
     def Kill(self):
@@ -217,6 +220,31 @@ class WorkerPool:
                 self._idle.append(child)
         if not alive:
             child.Kill()
+
+    def Start(self, n: int, timeout: float = 120.0) -> int:
+        """Starts children until ``n`` are idle and waits until each has
+        imported what a job needs, so that the next ``n`` concurrent jobs
+        pay no start-up (what a throughput measurement of the steady state
+        needs). Returns how many it started; raises RuntimeError if one
+        dies or is not ready within ``timeout`` s."""
+        with self._lock:
+            missing = max(0, n - len(self._idle))
+            fresh = [_Child() for _ in range(missing)]
+            self.started += missing
+        deadline = time.perf_counter() + timeout
+        for child in fresh:
+            ended = child.Wait(deadline, answer=_READY)
+            if ended != "done":
+                why = child.StderrSince(0)
+                for c in fresh:
+                    c.Kill()
+                raise RuntimeError(
+                    f"a worker process did not start ({ended}): "
+                    f"{_OneLine(why[-2000:]) or 'no message'}"
+                )
+        with self._lock:
+            self._idle.extend(fresh)
+        return missing
 
     def Pids(self) -> list[int]:
         """The process ids of the children alive now."""
@@ -338,6 +366,7 @@ def _Serve() -> int:
     os.dup2(2, 1)  # What a job prints goes to stderr.
     threading.Thread(target=_WatchParent, daemon=True).start()
     _Preload()
+    protocol.write(_READY)
     home = os.getcwd()
     for line in sys.stdin:
         request = json.loads(line)
