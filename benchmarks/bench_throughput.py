@@ -20,6 +20,7 @@ median and min–max over the repeats and the ratios each is judged by:
 """
 
 import argparse
+import dataclasses as dc
 import multiprocessing
 import shutil
 import tempfile
@@ -33,40 +34,75 @@ from incapability.diagrams.bench.generate import (
     LoadManifest,
     WriteManifest,
 )
-from incapability.diagrams.bench.runner import RunBench
+from incapability.diagrams.bench.runner import LoadRows, RunBench
 from incapability.diagrams.bench.worker import WorkerPool
+from incapability.diagrams.cli.options import Bounded
 
 REACTIONS = ("incapable", "capable")
 
 
-def _Burn(n: int) -> float:
+def _Burn(n: int, barrier, out) -> None:
+    """A busy loop of n steps; puts its wall time, s, counted from the
+    moment every process of ``barrier`` is ready, on the queue ``out``."""
+    barrier.wait()
     start = time.perf_counter()
     x = 0
     for i in range(n):
         x += i
-    return time.perf_counter() - start
+    out.put(time.perf_counter() - start)
 
 
-def ControlSpeedup(n: int = 10_000_000) -> float:
+def ControlSpeedup(n: int = 20_000_000, pairs: int = 3) -> float:
     """Two processes' busy loops against one's: how much more work two
-    processes finish per second than one, right now."""
-    with multiprocessing.Pool(1) as pool:
-        alone = pool.map(_Burn, [n])[0]
-    with multiprocessing.Pool(2) as pool:
-        start = time.perf_counter()
-        pool.map(_Burn, [n, n], chunksize=1)
-        both = time.perf_counter() - start
-    return 2.0 * alone / both
+    processes finish per second than one, right now (the median of
+    ``pairs`` alternations of one and two). The two start together (a
+    barrier, after both processes are up) and each times its own loop, so
+    that neither the processes' start-up nor a late start is counted."""
+    ratios = []
+    for _ in range(pairs):
+        alone = _Run(n, 1)[0]
+        both = max(_Run(n, 2))
+        ratios.append(2.0 * alone / both)
+    return float(np.median(ratios))
 
 
-def JobsPerMinute(
-    folder: Path, workers: int, variants, fresh: bool
-) -> tuple[float, float]:
-    """Runs the folder's jobs of ``variants`` from scratch on a copy:
-    (jobs per minute, the pool's start-up in s). The pool's children are
-    started and have imported everything before the clock starts (the
-    steady state of a long run, which starts them once); their start-up
-    is timed apart. ``fresh``: a new process per job, start-up and all."""
+def _Run(n: int, processes: int) -> list[float]:
+    barrier = multiprocessing.Barrier(processes)
+    out = multiprocessing.Queue()
+    started = [
+        multiprocessing.Process(target=_Burn, args=(n, barrier, out))
+        for _ in range(processes)
+    ]
+    for p in started:
+        p.start()
+    times = [out.get(timeout=600.0) for _ in started]
+    for p in started:
+        p.join()
+    return times
+
+
+@dc.dataclass(frozen=True)
+class Throughput:
+    """One timed run of a folder's jobs."""
+
+    jobs_per_minute: float
+    # The pool's start-up (its children started and imported), s; 0 for
+    # fresh processes.
+    startup_s: float
+    # The jobs' own wall time (each job's, in its process), mean, s: if it
+    # grows with the workers, they slow each other down.
+    job_s: float
+    # Σ job time / (workers × elapsed): how much of the workers' time went
+    # to jobs (the rest: hand-over, a worker idle at the tail).
+    busy: float
+
+
+def JobsPerMinute(folder: Path, workers: int, variants, fresh: bool):
+    """Runs the folder's jobs of ``variants`` from scratch on a copy and
+    returns a Throughput. The pool's children are started and have
+    imported everything before the clock starts (the steady state of a
+    long run, which starts them once); their start-up is timed apart.
+    ``fresh``: a new process per job, start-up and all."""
     run = folder.parent / f"run_{workers}_{int(fresh)}"
     shutil.copytree(folder, run)
     try:
@@ -87,7 +123,13 @@ def JobsPerMinute(
             # No child was started (or replaced) inside the timed run.
             assert pool.started == (0 if fresh else workers), pool.started
         assert summary.failed == 0, f"{summary.failed} jobs failed in {run}"
-        return 60.0 * summary.ran / elapsed, startup
+        job_times = [r["wall_time_s"] for r in LoadRows(run)]
+        return Throughput(
+            jobs_per_minute=60.0 * summary.ran / elapsed,
+            startup_s=startup,
+            job_s=float(np.mean(job_times)),
+            busy=float(np.sum(job_times)) / (workers * elapsed),
+        )
     finally:
         shutil.rmtree(run)
 
@@ -102,10 +144,19 @@ def _Cell(values) -> tuple[str, str]:
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--tasks", type=int, default=8)
-    parser.add_argument("--reaction-tasks", type=int, default=2)
-    parser.add_argument("--repeats", type=int, default=3)
-    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--tasks", type=Bounded(int, 1, 10000), default=8)
+    parser.add_argument(
+        "--reaction-tasks", type=Bounded(int, 1, 10000), default=2
+    )
+    parser.add_argument("--repeats", type=Bounded(int, 1, 100), default=3)
+    parser.add_argument("--seed", type=Bounded(int, 0, 2**32 - 1), default=0)
+    parser.add_argument(
+        "--kinds",
+        nargs="+",
+        choices=("plan", "reaction"),
+        default=["plan", "reaction"],
+        help="which jobs to time (default: both)",
+    )
     parser.add_argument(
         "--no-fresh",
         action="store_true",
@@ -122,8 +173,12 @@ def main():
         manifest.tasks = manifest.tasks[: args.reaction_tasks]
         WriteManifest(reactions, manifest)
         kinds = [
-            ("plan", plans, ("plan",)),
-            ("reaction", reactions, REACTIONS),
+            (kind, folder, variants)
+            for kind, folder, variants in (
+                ("plan", plans, ("plan",)),
+                ("reaction", reactions, REACTIONS),
+            )
+            if kind in args.kinds
         ]
         rates = {
             (kind, mode, w): []
@@ -131,21 +186,26 @@ def main():
             for mode, _ in modes
             for w in (1, 2)
         }
+        details = {key: [] for key in rates}
         control, startups = [], []
         for k in range(args.repeats):
             for kind, folder, variants in kinds:
                 for mode, fresh in modes:
                     for workers in (1, 2):
-                        rate, up = JobsPerMinute(
-                            folder, workers, variants, fresh
-                        )
-                        rates[kind, mode, workers].append(rate)
+                        t = JobsPerMinute(folder, workers, variants, fresh)
+                        rates[kind, mode, workers].append(t.jobs_per_minute)
+                        details[kind, mode, workers].append(t)
                         if not fresh:
-                            startups.append(up)
+                            startups.append(t.startup_s)
                         print(
                             f"repeat {k + 1}: {kind} {mode} {workers} "
-                            f"worker(s): {rate:.1f} jobs/min"
-                            + ("" if fresh else f" (start-up {up:.1f} s)"),
+                            f"worker(s): {t.jobs_per_minute:.1f} jobs/min, "
+                            f"job {t.job_s:.2f} s, busy {t.busy:.2f}"
+                            + (
+                                ""
+                                if fresh
+                                else f" (start-up {t.startup_s:.1f} s)"
+                            ),
                             flush=True,
                         )
             control.append(ControlSpeedup())
@@ -173,6 +233,30 @@ def main():
                     f"{' | '.join(_Cell(two))} | {np.median(ratio):.2f}× "
                     f"({ratio.min():.2f}–{ratio.max():.2f}) | "
                     f"{np.median(control):.2f}× ({c_range}) |"
+                )
+        print(
+            "\nWhere a second worker's time goes (median of the repeats): "
+            "the jobs' own wall time (each in its process; if it grows with "
+            "the workers, they slow each other down) and busy = Σ job time / "
+            "(workers × elapsed) (the rest: hand-over, a worker idle at the "
+            "tail)"
+        )
+        print(
+            "| jobs | processes | job s, 1 worker | job s, 2 workers | "
+            "2 / 1 | busy, 1 worker | busy, 2 workers |"
+        )
+        print("|---|---|---|---|---|---|---|")
+        for kind, _, _ in kinds:
+            for mode, _ in modes:
+                one = [t.job_s for t in details[kind, mode, 1]]
+                two = [t.job_s for t in details[kind, mode, 2]]
+                b1 = [t.busy for t in details[kind, mode, 1]]
+                b2 = [t.busy for t in details[kind, mode, 2]]
+                print(
+                    f"| {kind} | {mode} | {np.median(one):.2f} | "
+                    f"{np.median(two):.2f} | "
+                    f"{np.median(np.divide(two, one)):.2f}× | "
+                    f"{np.median(b1):.2f} | {np.median(b2):.2f} |"
                 )
         print(
             "\npool start-up (children started and imported, before the "
