@@ -210,11 +210,14 @@ def main():
                         )
             control.append(ControlSpeedup())
             print(f"repeat {k + 1}: CPU control {control[-1]:.2f}×", flush=True)
+        timed = {
+            "plan": f"{args.tasks} generated tasks' plan jobs",
+            "reaction": f"{2 * len(manifest.tasks)} reaction jobs "
+            f"(incapable and capable of {len(manifest.tasks)} tasks)",
+        }
         print(
-            f"\n{args.tasks} generated tasks' plan jobs; "
-            f"{2 * len(manifest.tasks)} reaction jobs (incapable and "
-            f"capable of {len(manifest.tasks)} tasks); {args.repeats} "
-            "repeats; jobs/min"
+            f"\n{'; '.join(timed[kind] for kind, _, _ in kinds)}; "
+            f"{args.repeats} repeats; jobs/min"
         )
         print(
             "| jobs | processes | 1 worker | min–max | 2 workers | min–max "
