@@ -13,7 +13,9 @@ them. Two ways to run one:
   waits for its answer up to the timeout, and kills and forgets a child
   that hung or died; the next job gets a fresh one. The timeout counts
   from the hand-over, so a fresh child's start-up counts against its
-  first job (as it did when every job had its own process). ``RunJobPooled`` is
+  first job (as it did when every job had its own process), unless
+  ``WorkerPool.Start`` started it ahead (it waits for the child's
+  ``ready`` line, written when its imports are done). ``RunJobPooled`` is
   the same on a pool that belongs to the calling process (what a Dask
   worker calls).
 - ``RunJobIsolated``: one fresh child process for the one job (the
