@@ -214,6 +214,17 @@ CASES = [
         ],
     ),
     _Smoke(
+        "seed_count.py",  # 4 s
+        ["--n", "2", "--seeds", "4", "2"],
+        [
+            "2 generated tasks of ",
+            "| num_seeds | plans | success | observer top-1 | median ms |",
+            "| 4 | 2 | 2 | ",
+            "| 2 | 2 | 2 | ",
+            "Per family, 2 seeds against 4:",
+        ],
+    ),
+    _Smoke(
         "simulate_speed.py",  # 16 s (27 s on the PR2-like)
         ["--runs", "1", "--tasks", "lift", "--robot", "mobile_ur"],
         [
