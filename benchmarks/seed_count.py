@@ -86,6 +86,19 @@ def _Same(a: Plan, b: Plan) -> bool:
     )
 
 
+def Compare(plans, n: int, ref: int) -> tuple[int, list[float]]:
+    """Of tasks' plans ({seed count: Plan} each) that succeed with both
+    counts: how many have the same knots with n seeds as with ref, and the
+    relative worsening of each objective that is worse."""
+    both = [p for p in plans if p[n].success and p[ref].success]
+    worse = [
+        (p[n].objective - p[ref].objective) / abs(p[ref].objective)
+        for p in both
+        if p[n].objective > p[ref].objective + WORSE
+    ]
+    return sum(_Same(p[n], p[ref]) for p in both), worse
+
+
 def PrintTables(rows, seeds):
     """rows: [(family, {seed count: Plan})]."""
     ref = seeds[0]
@@ -98,38 +111,26 @@ def PrintTables(rows, seeds):
     for n in seeds:
         plans = [p[n] for _, p in rows]
         ratio = np.array([p[n].seconds / p[ref].seconds for _, p in rows])
-        both = [p for _, p in rows if p[n].success and p[ref].success]
-        worse = [
-            (p[n].objective - p[ref].objective) / abs(p[ref].objective)
-            for p in both
-            if p[n].objective > p[ref].objective + WORSE
-        ]
+        same, worse = Compare([p for _, p in rows], n, ref)
         print(
             f"| {n} | {len(plans)} | {sum(p.success for p in plans)} | "
             f"{sum(p.top1 for p in plans)} | "
             f"{1000 * np.median([p.seconds for p in plans]):.0f} | "
             f"{np.median(ratio):.2f} ({np.percentile(ratio, 10):.2f}–"
-            f"{np.percentile(ratio, 90):.2f}) | "
-            f"{sum(_Same(p[n], p[ref]) for p in both)} | {len(worse)} | "
+            f"{np.percentile(ratio, 90):.2f}) | {same} | {len(worse)} | "
             f"{max(worse, default=0.0):.1%} |"
         )
+    families = collections.defaultdict(list)
+    for family, p in rows:
+        families[family].append(p)
     for n in seeds[1:]:
         print(f"\nPer family, {n} seeds against {ref}:")
         print("| family | plans | same knots | objective worse | largest |")
         print("|---|---|---|---|---|")
-        families = collections.defaultdict(list)
-        for family, p in rows:
-            families[family].append(p)
         for family, plans in sorted(families.items()):
-            both = [p for p in plans if p[n].success and p[ref].success]
-            worse = [
-                (p[n].objective - p[ref].objective) / abs(p[ref].objective)
-                for p in both
-                if p[n].objective > p[ref].objective + WORSE
-            ]
+            same, worse = Compare(plans, n, ref)
             print(
-                f"| {family} | {len(plans)} | "
-                f"{sum(_Same(p[n], p[ref]) for p in both)} | {len(worse)} | "
+                f"| {family} | {len(plans)} | {same} | {len(worse)} | "
                 f"{max(worse, default=0.0):.1%} |"
             )
 
