@@ -149,6 +149,11 @@ def test_a_started_pool_runs_a_bench_without_starting_more(
     folder = _Copy(generated, tmp_path / "warm")
     with WorkerPool() as pool:
         assert pool.Start(2) == 2 and len(pool.Pids()) == 2
+        # Start returned after the children's imports (their ready line):
+        # pydrake is loaded in each already.
+        for pid in pool.Pids():
+            with open(f"/proc/{pid}/maps", encoding="utf-8") as maps:
+                assert "pydrake" in maps.read(), pid
         assert pool.Start(1) == 0  # Two are idle already.
         summary = mut.RunBench(folder, workers=2, variants=("plan",), pool=pool)
         assert (summary.ran, summary.failed) == (6, 0)
