@@ -190,27 +190,39 @@ def WhyUnreachable(
 ) -> str:
     """Why ``problem`` (which SolveIkFromSeeds failed) has no solution:
     re-solved without the collision constraint, it is either reachable
-    only in collision, or out of reach in that orientation."""
+    only in collision (the pairs named), out of reach in that orientation,
+    or reachable after all: the configuration found ignoring collisions
+    clears every pair by ``min_distance``, so the collision-avoiding IK
+    stopped short of it (at its iteration limit or in a local minimum)
+    from every seed, and no collision is to blame."""
     if problem.min_distance is None:
         return "out of reach in that orientation"
     free = dc.replace(problem, min_distance=None)
     result = SolveIkFromSeeds(planning_scene, context, free, **kwargs)
-    if result.success:
-        plant = planning_scene.plant
-        plant_context = plant.GetMyMutableContextFromRoot(context)
-        plant.SetPositions(plant_context, result.q)
-        pairs = CollidingPairs(
-            plant,
-            plant_context,
-            max_distance=problem.min_distance,
-            instance=planning_scene.robot.instance,
-        )
-        named = "; ".join(map(str, pairs[:3])) or "no pair found"
+    if not result.success:
+        return "out of reach in that orientation, even ignoring collisions"
+    plant = planning_scene.plant
+    plant_context = plant.GetMyMutableContextFromRoot(context)
+    plant.SetPositions(plant_context, result.q)
+    pairs = CollidingPairs(
+        plant,
+        plant_context,
+        max_distance=problem.min_distance,
+        instance=planning_scene.robot.instance,
+    )
+    if not pairs:
         return (
-            "reachable only in collision (nearest such configuration: "
-            f"{named}); move it or change the orientation"
+            "reachable without collision (ignoring collisions, IK found a "
+            f"configuration clearing every pair by {problem.min_distance} "
+            "m), but the collision-avoiding IK did not converge from any "
+            f"seed within {IK_MAX_ITERATIONS} iterations; a target a few mm "
+            "away, or another orientation, may solve"
         )
-    return "out of reach in that orientation, even ignoring collisions"
+    named = "; ".join(map(str, pairs[:3]))
+    return (
+        "reachable only in collision (nearest such configuration: "
+        f"{named}); move it or change the orientation"
+    )
 
 
 def PointsInBody(p_W: np.ndarray, poses: np.ndarray) -> np.ndarray:

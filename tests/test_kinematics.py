@@ -99,6 +99,19 @@ def test_a_target_out_of_reach_fails_and_says_why(lift):
     )
 
 
+def test_a_target_reachable_without_collision_is_not_blamed_on_one(lift):
+    # WhyUnreachable's verdict comes from the IK without collisions: when
+    # that configuration clears every pair (here lift's x_f, which the
+    # collision-avoiding IK also solves), no pair is to blame, and the
+    # message says the IK did not converge instead of "only in collision".
+    scene, context, problem = lift
+    assert mut.SolveIk(scene, context, problem).success
+    why = mut.WhyUnreachable(scene, context, problem, num_seeds=1)
+    assert why.startswith("reachable without collision"), why
+    assert f"within {mut.IK_MAX_ITERATIONS} iterations" in why
+    assert "only in collision" not in why
+
+
 def test_points_in_body_is_the_inverse_pose_applied_per_sample():
     from pydrake.math import RigidTransform, RollPitchYaw
 
