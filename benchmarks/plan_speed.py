@@ -14,6 +14,11 @@ bits). Only that module and ``systems/similarity.py`` (its
 costs) are taken from REF: the rest of the package (kinematics, scene)
 is the working tree's.
 ``--refine-all`` adds the paper's selection (every candidate refined).
+``--num-seeds N`` adds the same calls with N ξ_0 seeds instead of the
+default's (timed in turn with the default, as the other variants): its
+median, its ratio to the default's, its objective and the largest
+difference of its knots from the default's (the trade issue 19 item 5
+needs decided: fewer candidates plan faster but may miss the best one).
 The paper reports about 0.5 s per solve with a fixed base and a few
 seconds with a moving base.
 """
@@ -32,6 +37,7 @@ import numpy as np
 from pydrake.geometry import Convex, Mesh, Role
 
 import incapability.systems.attempt_optimization as this
+from incapability.diagrams.cli.options import Bounded
 from incapability.diagrams.planning import MakeAttemptProblem
 from incapability.models.robot import BuiltinRobotNames
 from incapability.models.scenario import BuiltinTaskNames, LoadScenario
@@ -108,9 +114,12 @@ def _Time(module, problem, options):
     return elapsed, result
 
 
-def Measure(problem, runs: int, modules: dict, refine_all: bool) -> dict:
+def Measure(
+    problem, runs: int, modules: dict, refine_all: bool, num_seeds=None
+) -> dict:
     """{name: (whole-call times, single-solve times, last result)} per
-    module (and per module + " all" with refine_all), alternating."""
+    module (and per module + " all" with refine_all, + " seeds" with
+    num_seeds), alternating."""
     variants = {}
     for name, module in modules.items():
         options = module.AttemptOptions()
@@ -120,6 +129,9 @@ def Measure(problem, runs: int, modules: dict, refine_all: bool) -> dict:
                 module,
                 dc.replace(options, refine_all_candidates=True),
             )
+    if num_seeds is not None:
+        options = dc.replace(this.AttemptOptions(), num_seeds=num_seeds)
+        variants["this seeds"] = (this, options)
     for module, options in variants.values():
         _Time(module, problem, options)  # Warm-up (first solver call).
     times = {name: ([], [], None) for name in variants}
@@ -157,7 +169,7 @@ def _KnotDifference(a, b) -> str:
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--runs", type=int, default=10)
+    parser.add_argument("--runs", type=Bounded(int, 1, 10000), default=10)
     parser.add_argument("--tasks", nargs="+", default=BuiltinTaskNames())
     parser.add_argument(
         "--robot",
@@ -178,6 +190,12 @@ def main():
         action="store_true",
         help="also time the paper's selection (every candidate refined)",
     )
+    parser.add_argument(
+        "--num-seeds",
+        type=Bounded(int, 1, 64),
+        metavar="N",
+        help="also time this tree with N ξ_0 seeds (1–64)",
+    )
     args = parser.parse_args()
     modules = {"this": this}
     if args.against != "none":
@@ -196,7 +214,12 @@ def main():
     header += ["single solve"]
     if args.refine_all:
         header += ["refine all: whole call"]
+    if args.num_seeds is not None:
+        n = args.num_seeds
+        header += [f"{n} seeds: whole call", f"ratio {n} seeds / defaults"]
     header += ["objective"]
+    if args.num_seeds is not None:
+        header += [f"objective ({n} seeds)", f"max |Δ knots| ({n} seeds)"]
     if len(names) > 1:
         header += [f"objective ({names[1]})", "max |Δ knots| (this − ref)"]
     print("| " + " | ".join(header) + " |")
@@ -205,7 +228,9 @@ def main():
         for task in args.tasks:
             scenario = LoadScenario(task, robot=robot)
             problem = MakeAttemptProblem(scenario)
-            m = Measure(problem, args.runs, modules, args.refine_all)
+            m = Measure(
+                problem, args.runs, modules, args.refine_all, args.num_seeds
+            )
             whole, single, result = m["this"]
             target = TARGET_MS[CollisionShapes(problem.planning_scene)]
             met = "met" if 1000 * np.median(whole) <= target else "not met"
@@ -226,7 +251,18 @@ def main():
             cells += [_Cell(single)]
             if args.refine_all:
                 cells += [_Cell(m["this all"][0])]
+            if args.num_seeds is not None:
+                fewer = m["this seeds"]
+                cells += [
+                    _Cell(fewer[0]),
+                    f"{np.median(fewer[0]) / np.median(whole):.2f}",
+                ]
             cells += [f"{result.objective:.4f}"]
+            if args.num_seeds is not None:
+                cells += [
+                    f"{fewer[2].objective:.4f}",
+                    _KnotDifference(fewer[2], result),
+                ]
             if len(names) > 1:
                 cells += [
                     f"{m[names[1]][2].objective:.4f}",

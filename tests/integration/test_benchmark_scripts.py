@@ -167,16 +167,17 @@ CASES = [
         slow=False,
     ),
     # Against HEAD: the same calls timed with HEAD's attempt_optimization.py
-    # (ModuleAt), as the default --against main does.
+    # (ModuleAt), as the default --against main does, and with 2 seeds.
     _Smoke(
-        "plan_speed.py",  # 1.6 s
+        "plan_speed.py",  # 1.8 s
         [
             *("--runs", "1", "--tasks", "lift", "--robot", "pr2_like"),
-            *("--against", "HEAD"),
+            *("--against", "HEAD", "--num-seeds", "2"),
         ],
         [
             "| robot | task | base | candidates | whole call | target |",
             "| whole call (HEAD) | ratio this / ref |",
+            "| 2 seeds: whole call | ratio 2 seeds / defaults |",
             "| pr2_like | lift | fixed | ",
         ],
         slow=False,
