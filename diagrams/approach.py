@@ -470,3 +470,24 @@ def _NearestPair(plant, context, robot, max_distance, exempt):
 
 def _ToolAt(plant, context, ee_frame) -> np.ndarray:
     return ee_frame.CalcPoseInWorld(context).translation()
+
+
+def PathWarnings(
+    planning_scene,
+    nominal: NominalTask,
+    scenario_name: str,
+    *,
+    options: SequencerOptions | None = None,
+) -> list[str]:
+    """What ``simulate``, ``plan`` and ``show`` say of a task whose
+    approach or task motion comes within the margin of the scene
+    (CheckApproach, CheckTaskMotion, each ApproachCheck.Warning): one line
+    per check that hits, [] when both paths clear."""
+    found = []
+    for check in (CheckApproach, CheckTaskMotion):
+        warning = check(planning_scene, nominal, options=options).Warning(
+            scenario_name
+        )
+        if warning:
+            found.append(warning)
+    return found

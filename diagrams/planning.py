@@ -7,6 +7,7 @@ from incapability.diagrams.scene import MakePlanningScene
 from incapability.diagrams.task_execution import MakeNominalTask
 from incapability.models.scenario import Scenario
 from incapability.systems.attempt_optimization import AttemptProblem
+from incapability.systems.task_sequencing import NominalTask
 
 
 def MakeAttemptProblem(scenario: Scenario) -> AttemptProblem:
@@ -18,7 +19,17 @@ def MakeAttemptProblem(scenario: Scenario) -> AttemptProblem:
     # approach pose and x_d must be reachable too (MakeNominalTask raises
     # a ScenarioError naming the field), so that `plan` and `show` refuse
     # what `simulate` would.
-    q_f = MakeNominalTask(planning_scene, scenario).q_f
+    nominal = MakeNominalTask(planning_scene, scenario)
+    return AttemptProblemFor(planning_scene, scenario, nominal)
+
+
+def AttemptProblemFor(
+    planning_scene, scenario: Scenario, nominal: NominalTask
+) -> AttemptProblem:
+    """MakeAttemptProblem on a planning scene and nominal task already
+    made (MakePlanningScene, MakeNominalTask), for a caller that also
+    checks the nominal task's paths (``plan``: PathWarnings)."""
+    q_f = nominal.q_f
     return AttemptProblem(
         planning_scene=planning_scene,
         target=np.asarray(scenario.x_f, dtype=float),

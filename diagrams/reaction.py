@@ -40,7 +40,7 @@ from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
-from incapability.diagrams.approach import CheckApproach, CheckTaskMotion
+from incapability.diagrams.approach import PathWarnings
 from incapability.diagrams.scene import MakePlanningScene
 from incapability.diagrams.task_execution import (
     AddRobotController,
@@ -284,14 +284,11 @@ def MakeReactionDiagram(
     options = _CheckedOptions(scenario, options, baseline)
     planning_scene = MakePlanningScene(scenario)
     nominal = MakeNominalTask(planning_scene, scenario)
-    findings = []
-    for check in (CheckApproach, CheckTaskMotion):
-        finding = check(
-            planning_scene, nominal, options=options.sequencer
-        ).Warning(scenario.name)
-        if finding:
-            _log.warning("%s", finding)
-            findings.append(finding)
+    findings = PathWarnings(
+        planning_scene, nominal, scenario.name, options=options.sequencer
+    )
+    for finding in findings:
+        _log.warning("%s", finding)
     builder = DiagramBuilder()
     # The plant, its scene and the object's lock; the experiment starts at
     # q_s with the gripper open.

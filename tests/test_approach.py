@@ -1,6 +1,7 @@
 """The approach check: a generated crate push whose approach sweeps the
 arm into the crate is found (bodies, time, segment) and redrawn; the
-built-in tasks and the drawer tutorial pass; simulate warns. The task
+built-in tasks and the drawer tutorial pass; simulate, plan and show
+warn. The task
 motion's check: a crate push whose elbow the task motion presses into the
 stuck crate, and a table push that sweeps the tucked arm into the table,
 are found and redrawn."""
@@ -241,6 +242,29 @@ def test_a_task_motion_that_presses_the_elbow_into_the_stuck_crate():
     assert Reachable(str(ELBOW_INTO_CRATE), None) == (
         f"scenario 'crate_push_0389': {check}"
     )
+
+
+def test_plan_and_show_warn_of_the_task_motion_as_simulate_does(
+    tmp_path, capsys
+):
+    """plan and show run both path checks too: crate_push_0389's warning
+    (the one MakeReactionDiagram logs) on stderr, and in the page's
+    subtitle; exit 0 (a warning, as in simulate); none for push."""
+    from incapability.diagrams.cli.main import main
+
+    _, planning_scene, nominal = _Checked(ELBOW_INTO_CRATE)
+    (warning,) = mut.PathWarnings(planning_scene, nominal, "crate_push_0389")
+    assert mut.TASK_FINDING in warning and "field 'rpy_f'" in warning
+    html = tmp_path / "show.html"
+    assert main(["show", str(ELBOW_INTO_CRATE), "--html", str(html)]) == 0
+    assert f"warning: {warning}" in capsys.readouterr().err
+    assert "Warning: scenario" in html.read_text()
+    assert main(["plan", str(ELBOW_INTO_CRATE), "--seeds", "1"]) == 0
+    out = capsys.readouterr()
+    assert f"warning: {warning}" in out.err
+    assert "crate_push_0389: success" in out.out
+    assert main(["show", "push", "--html", str(tmp_path / "push.html")]) == 0
+    assert "warning" not in capsys.readouterr().err
 
 
 def test_a_task_motion_that_sweeps_the_tucked_arm_into_the_table():

@@ -1,5 +1,7 @@
 """``incapability plan``: plan the expressive attempt of a task."""
 
+import sys
+
 from incapability.diagrams.cli.exits import EXIT_FAILED
 from incapability.diagrams.cli.options import (
     TASK_HELP,
@@ -45,13 +47,16 @@ def MotionText(d, goal) -> str:
 
 
 def Run(args) -> int:
+    from incapability.diagrams.approach import PathWarnings
     from incapability.diagrams.outputs.io import WriteJson
     from incapability.diagrams.outputs.plan_json import AttemptToJson
-    from incapability.diagrams.planning import MakeAttemptProblem
+    from incapability.diagrams.planning import AttemptProblemFor
     from incapability.diagrams.reaction import (
         AttemptOptionsFor,
         ReactionOptions,
     )
+    from incapability.diagrams.scene import MakePlanningScene
+    from incapability.diagrams.task_execution import MakeNominalTask
     from incapability.models.scenario import LoadScenario
     from incapability.systems.attempt_optimization import PlanAttempt
 
@@ -66,7 +71,13 @@ def Run(args) -> int:
         scenario,
         ReactionOptions(attempt=attempt, random_seed=attempt.random_seed),
     )
-    problem = MakeAttemptProblem(scenario)
+    planning_scene = MakePlanningScene(scenario)
+    nominal = MakeNominalTask(planning_scene, scenario)
+    # What simulate warns of, before the plan (the attempt starts at x_f,
+    # which a path that hits the scene may never reach).
+    for warning in PathWarnings(planning_scene, nominal, scenario.name):
+        print(f"warning: {warning}", file=sys.stderr)
+    problem = AttemptProblemFor(planning_scene, scenario, nominal)
     result = PlanAttempt(problem, options)
     if args.json:
         path = WriteJson(

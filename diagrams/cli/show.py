@@ -1,5 +1,7 @@
 """``incapability show``: a Meshcat HTML of a task's scene and poses."""
 
+import sys
+
 from incapability.diagrams.cli.options import (
     TASK_HELP,
     AddCameraOption,
@@ -29,13 +31,13 @@ def Run(args) -> int:
         args.task, robot=args.robot, scene_offset=args.scene_offset
     )
     meshcat = MakeMeshcat()
-    overlay, unreachable = RecordTaskPosesOrUnreachable(
-        scenario, meshcat, view=args.camera
-    )
-    html = InjectOverlay(meshcat.StaticHtml(), overlay)
+    shown = RecordTaskPosesOrUnreachable(scenario, meshcat, view=args.camera)
+    html = InjectOverlay(meshcat.StaticHtml(), shown.overlay)
     print(f"wrote {WriteAtomically(args.html, html)}")
-    if unreachable is not None:
+    for warning in shown.warnings:
+        print(f"warning: {warning}", file=sys.stderr)
+    if shown.unreachable is not None:
         # The scene is written, with the target marked; the error still
         # names the field (exit 2).
-        raise unreachable
+        raise shown.unreachable
     return 0

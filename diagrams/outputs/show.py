@@ -8,6 +8,8 @@ cross the arm, in the usual x red, y green, z blue, which no marker
 uses; x_f and x_d are drawn over the scene (x_f is inside the cup), and
 x_f's name sits below it, clear of the end-effector's."""
 
+import dataclasses as dc
+
 import numpy as np
 from pydrake.geometry import (
     Meshcat,
@@ -22,6 +24,7 @@ from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.visualization import AddFrameTriadIllustration
 
+from incapability.diagrams.approach import PathWarnings
 from incapability.diagrams.outputs.camera import CameraView, FramedCameraPose
 from incapability.diagrams.outputs.overlay import (
     Caption,
@@ -67,6 +70,18 @@ def _Blend(t: float) -> float:
     return max(0.0, 1.0 - (t - hold_s - move - hold_f) / back)
 
 
+@dc.dataclass
+class ShownTask:
+    """What RecordTaskPosesOrUnreachable published: its overlay, the error
+    of a target out of reach (None: every target reached), and what
+    ``simulate`` would warn of the task's paths (PathWarnings; [] when
+    they clear the scene, or when a target is out of reach)."""
+
+    overlay: Overlay
+    unreachable: UnreachableTarget | None = None
+    warnings: list[str] = dc.field(default_factory=list)
+
+
 def RecordTaskPoses(
     scenario: Scenario, meshcat: Meshcat, *, view: CameraView | None = None
 ) -> Overlay:
@@ -76,24 +91,34 @@ def RecordTaskPoses(
     body point (x red, y green, z blue) and markers at x_f and x_d; the
     camera frames x_f, x_d and the body points (``view``: another one).
     Returns the overlay (``overlay.InjectOverlay``) that names the body
-    points while the robot holds still, and says which pose is shown."""
+    points while the robot holds still, and says which pose is shown; its
+    subtitle carries the path warnings (ShownTask.warnings)."""
+    return _RecordNominal(scenario, meshcat, view).overlay
+
+
+def _RecordNominal(scenario, meshcat, view) -> ShownTask:
     # The whole nominal task (x_f, the approach pose, x_d), as `simulate`
-    # needs it: show refuses what simulate would.
-    configurations = MakeNominalTask(MakePlanningScene(scenario), scenario)
-    return _Record(
-        scenario, meshcat, configurations.q_s, configurations.q_f, view=view
-    )
+    # needs it: show refuses what simulate would, and warns as it does.
+    planning_scene = MakePlanningScene(scenario)
+    nominal = MakeNominalTask(planning_scene, scenario)
+    warnings = PathWarnings(planning_scene, nominal, scenario.name)
+    overlay = _Record(scenario, meshcat, nominal.q_s, nominal.q_f, view=view)
+    if warnings:
+        overlay.subtitle = " ".join(
+            [overlay.subtitle, *(f"Warning: {w}." for w in warnings)]
+        ).strip()
+    return ShownTask(overlay, warnings=warnings)
 
 
 def RecordTaskPosesOrUnreachable(
     scenario: Scenario, meshcat: Meshcat, *, view: CameraView | None = None
-) -> tuple[Overlay, UnreachableTarget | None]:
+) -> ShownTask:
     """RecordTaskPoses; when a target is out of reach, the scene with the
     robot held at q_s and the failing target marked (a translucent magenta
     sphere around it, named with its field) instead, and the error beside
     the overlay, so that a user sees the scene when IK fails."""
     try:
-        return RecordTaskPoses(scenario, meshcat, view=view), None
+        return _RecordNominal(scenario, meshcat, view)
     except UnreachableTarget as e:
         unreachable = e
     planning_scene = MakePlanningScene(scenario)
@@ -103,7 +128,7 @@ def RecordTaskPosesOrUnreachable(
         "/aids/unreachable", Sphere(0.05), Rgba(*COLOURS["unreachable"])
     )
     meshcat.SetTransform("/aids/unreachable", RigidTransform(unreachable.p_WT))
-    return UnreachableOverlay(scenario, unreachable), unreachable
+    return ShownTask(UnreachableOverlay(scenario, unreachable), unreachable)
 
 
 def UnreachableOverlay(scenario: Scenario, e: UnreachableTarget) -> Overlay:
