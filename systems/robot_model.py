@@ -27,12 +27,19 @@ from pydrake.multibody.tree import (
 
 from incapability.models import PackageXml
 from incapability.models.grasp import GripperJointPositions
+from incapability.models.meshes import (
+    MAX_MODEL_BYTES,
+    MeshError,
+    MeshReferences,
+    ParseModelXml,
+)
 from incapability.models.robot import (
     FollowMimics,
     FrameSpec,
     RobotConfig,
     RobotConfigError,
 )
+from incapability.models.user_files import ReadUserText
 
 log = logging.getLogger(__name__)
 
@@ -88,21 +95,70 @@ def RobotPackageMap(config: RobotConfig):
     return MakeRobotParser(MultibodyPlant(0.0), config).package_map()
 
 
+def RobotModelFile(config: RobotConfig, package_map=None) -> str:
+    """The path of the description's ``model`` (a path, or a package://
+    URL resolved with its packages: ``package_map`` or RobotPackageMap's)."""
+    if not config.model.startswith("package://"):
+        return config.model
+    if package_map is None:
+        package_map = RobotPackageMap(config)
+    try:
+        return package_map.ResolveUrl(config.model)
+    except RuntimeError as e:
+        _Fail(config, "model", f"{config.model} does not resolve: {e}")
+
+
+def ModelMeshes(config: RobotConfig, package_map=None) -> list:
+    """The meshes the description's model file names (MeshReferences of
+    the top-level file; an included file's are not read), [] when the file
+    cannot be read as XML (its parse then says why)."""
+    try:
+        path = RobotModelFile(config, package_map)
+        text = ReadUserText(
+            path, max_bytes=MAX_MODEL_BYTES, kind="model file", error=MeshError
+        )
+        return MeshReferences(ParseModelXml(text, where=path))
+    except (MeshError, RobotConfigError):
+        return []
+
+
+def ConvertHint(config: RobotConfig) -> str:
+    """The command that writes a copy of the description with OBJ meshes."""
+    where = config.source_file or "ROBOT.yaml"
+    return f"`incapability robots convert {where} --out DIR` writes a copy"
+
+
+def MeshAdvice(config: RobotConfig, package_map) -> str:
+    """Why the model's meshes keep it from loading, and the fix, when they
+    do (collision meshes Drake does not read: models/meshes.py); else ""."""
+    unread = [
+        r.Problem()
+        for r in ModelMeshes(config, package_map)
+        if r.role == "collision" and r.Problem()
+    ]
+    if not unread:
+        return ""
+    return (
+        f"; {len(unread)} collision mesh(es) Drake does not read, the first: "
+        f"{unread[0]}; {ConvertHint(config)} of the description with OBJ "
+        "meshes"
+    )
+
+
 def AddRobotModelFile(
     plant: MultibodyPlant, config: RobotConfig
 ) -> list[ModelInstanceIndex]:
     """Adds the model instances of the description's ``model`` (a path or a
     ``package://`` URL, resolved with its packages) to an unfinalized
-    plant, as the file declares them; errors name the field."""
+    plant, as the file declares them; errors name the field (and, for
+    meshes Drake does not read, ``robots convert``)."""
     parser = MakeRobotParser(plant, config)
+    path = RobotModelFile(config, parser.package_map())
     try:
-        return parser.AddModels(
-            parser.package_map().ResolveUrl(config.model)
-            if config.model.startswith("package://")
-            else config.model
-        )
+        return parser.AddModels(path)
     except RuntimeError as e:
-        _Fail(config, "model", f"{config.model} does not load: {e}")
+        advice = MeshAdvice(config, parser.package_map())
+        _Fail(config, "model", f"{config.model} does not load: {e}{advice}")
 
 
 def AddRobot(plant: MultibodyPlant, config: RobotConfig) -> ModelInstanceIndex:

@@ -30,6 +30,8 @@ from incapability.systems.robot_model import (
     AdjacentOverlaps,
     BodyPair,
     CollidingPairs,
+    ConvertHint,
+    ModelMeshes,
     RobotModel,
 )
 from incapability.systems.statics import StaticStrength
@@ -106,6 +108,12 @@ class RobotReport:
     # The description's effort_limits.
     effort_overrides: dict[str, float]
     tasks: list[TaskLine]
+    # The model file's meshes: {(role, extension): count}.
+    mesh_formats: dict = dc.field(default_factory=dict)
+    # What Drake will not do with some of them (MeshReference.Problem),
+    # and the command that fixes it ("" when nothing).
+    mesh_problems: list[str] = dc.field(default_factory=list)
+    convert_hint: str = ""
 
 
 def CheckRobot(robot: str, *, tasks: list[str] | None = None) -> RobotReport:
@@ -134,6 +142,12 @@ def CheckRobot(robot: str, *, tasks: list[str] | None = None) -> RobotReport:
         for p in CollidingPairs(plant, context, instance=instance)
         if p.distance < -START_POSE_TOLERANCE
     ]
+    meshes = ModelMeshes(config)
+    formats = {}
+    for r in meshes:
+        key = (r.role, r.extension)
+        formats[key] = formats.get(key, 0) + 1
+    mesh_problems = [r.Problem() for r in meshes if r.Problem()]
     lines = []
     for task in tasks if tasks is not None else BuiltinTaskNames():
         try:
@@ -156,6 +170,9 @@ def CheckRobot(robot: str, *, tasks: list[str] | None = None) -> RobotReport:
         counterbalance=dict(config.counterbalance),
         effort_overrides=dict(config.effort_limits),
         tasks=lines,
+        mesh_formats=formats,
+        mesh_problems=mesh_problems,
+        convert_hint=ConvertHint(config) if mesh_problems else "",
     )
 
 
@@ -256,6 +273,14 @@ def FormatReport(report: RobotReport) -> list[str]:
             "counterbalance: "
             + ", ".join(f"{j} {s:g}" for j, s in report.counterbalance.items())
         )
+    if report.mesh_formats:
+        out.append(
+            "meshes: "
+            + ", ".join(
+                f"{n} {role} {ext or '(no extension)'}"
+                for (role, ext), n in sorted(report.mesh_formats.items())
+            )
+        )
     out.append("start pose collisions:")
     out += [f"  {p}" for p in report.collisions] or ["  none"]
     out.append("adjacent pairs that overlap (filtered by Drake):")
@@ -277,6 +302,10 @@ def FormatReport(report: RobotReport) -> list[str]:
 def ReportProblems(report: RobotReport) -> list[str]:
     """What in the report needs the user's attention (empty: nothing)."""
     problems = [f"start pose in collision: {p}" for p in report.collisions]
+    problems += [
+        f"{p}; {report.convert_hint} with OBJ meshes"
+        for p in report.mesh_problems
+    ]
     problems += [
         f"joint {j.name} is not listed (held at {j.held_at:g})"
         for j in report.joints
