@@ -3,6 +3,10 @@ exit status: 0 when nothing needs attention, 1 with the things to fix
 listed, 2 for a malformed description. (Every corpus description through
 the command in a subprocess: tests/integration/test_cli_robots.py.)"""
 
+import re
+from pathlib import Path
+
+import pytest
 from robot_corpus import Fixture
 
 from incapability.diagrams.cli.main import main
@@ -38,3 +42,21 @@ def test_check_is_2_for_a_malformed_description(tmp_path, capsys):
     assert main(["robots", "check", str(robot)]) == 2
     err = capsys.readouterr().err
     assert err.startswith("incapability: error: ") and "robot.yaml" in err
+
+
+def test_convert_needs_out_and_names_what_it_cannot_read(tmp_path, capsys):
+    # (What the copy holds: test_outputs_robot_convert.py; a published
+    # fixture through check, convert, plan and a video frame:
+    # tests/integration/test_robot_corpus.py.)
+    with pytest.raises(SystemExit) as e:
+        main(["robots", "convert", "pr2_like"])
+    assert e.value.code == 2 and "--out" in capsys.readouterr().err
+    # The corpus's mimic-fingers URDF description, its model not there.
+    text = Path(Fixture("mimic_fingers", tmp_path, fixed=False)).read_text()
+    robot = tmp_path / "robot.yaml"
+    robot.write_text(re.sub(r"(?m)^model: .*$", "model: nowhere.urdf", text))
+    out = tmp_path / "out"
+    assert main(["robots", "convert", str(robot), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "nowhere.urdf" in err and "cannot be read" in err
+    assert not out.exists()

@@ -5,7 +5,7 @@ error names the field, or the verdict says what went wrong."""
 
 import numpy as np
 import pytest
-from robot_corpus import CORPUS, Fixture
+from robot_corpus import CORPUS, Fixture, PublishedMeshes
 
 from incapability.diagrams.reaction_run import JudgeRun, Outcome, RunReaction
 from incapability.diagrams.scene import TaskStatics
@@ -339,3 +339,64 @@ def test_reachable_only_in_collision_names_the_pairs():
         "reachable only in collision (nearest such configuration: " in message
     )
     assert "pr2_like::" in message and " ↔ " in message and "mm)" in message
+
+
+def _OrangePixels(robot) -> int:
+    """Pixels of the video renderer's wide lift view in the colour the
+    published fixture's COLLADA visuals give (ColladaBox's MESH_RGBA, lit)."""
+    from incapability.diagrams.outputs.camera import CameraPose
+    from incapability.diagrams.outputs.video import LookAt, SceneRenderer
+
+    scenario = LoadScenario("lift", robot=str(robot))
+    renderer = SceneRenderer(scenario=scenario)
+    image = renderer.Render(
+        q=renderer.default_robot_positions,
+        object_pose=None,
+        size=(320, 240),
+        X_WC=LookAt(*CameraPose(scenario, wide=True)),
+    ).astype(int)
+    r, g, b = image[..., 0], image[..., 1], image[..., 2]
+    return int(np.sum((r > 120) & (r - b > 60) & (r - g > 25)))
+
+
+def test_a_published_urdf_with_stl_and_collada_meshes(tmp_path, capsys):
+    """Published URDFs (the ROS descriptions of UR, Franka, PR2) carry STL
+    collision meshes, which Drake does not load, and COLLADA visuals,
+    which its video renderer skips. Unfixed, check exits 2 naming the
+    field, the mesh and the fix; the fix is `robots convert`, whose copy
+    checks clean, plans lift as the boxes it was made of do (the same
+    knots), and is drawn in videos."""
+    from incapability.diagrams.cli.main import main
+    from incapability.diagrams.planning import MakeAttemptProblem
+    from incapability.systems.attempt_optimization import (
+        AttemptOptions,
+        PlanAttempt,
+    )
+
+    robot = PublishedMeshes(tmp_path / "published")
+    assert main(["robots", "check", str(robot), "--task", "lift"]) == 2
+    err = capsys.readouterr().err
+    assert "field 'model'" in err and "collision mesh meshes/" in err
+    assert f"incapability robots convert {robot} --out DIR" in err
+    out = tmp_path / "out"
+    assert main(["robots", "convert", str(robot), "--out", str(out)]) == 0
+    converted = out / "published.yaml"
+    assert f"wrote {converted}" in capsys.readouterr().out
+    assert main(["robots", "check", str(converted), "--task", "lift"]) == 0
+    assert "meshes: 5 collision .obj, 6 visual .obj" in capsys.readouterr().out
+    plans = [
+        PlanAttempt(
+            MakeAttemptProblem(LoadScenario("lift", robot=str(r))),
+            AttemptOptions(),
+        )
+        for r in (CORPUS / "mimic_fingers.yaml", converted)
+    ]
+    assert all(p.success for p in plans)
+    np.testing.assert_array_equal(plans[0].knots, plans[1].knots)
+    # COLLADA visuals alone load, but check says videos miss them (exit
+    # 1); the converted copy's are drawn (2050 against 855 here, the
+    # table's brown the rest).
+    visuals = PublishedMeshes(tmp_path / "visuals", collisions=False)
+    assert main(["robots", "check", str(visuals), "--task", "lift"]) == 1
+    assert "missing from videos (Meshcat draws it)" in capsys.readouterr().out
+    assert _OrangePixels(converted) > _OrangePixels(visuals) + 500
