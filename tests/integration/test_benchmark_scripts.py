@@ -313,8 +313,26 @@ def test_video_speed_renders_a_lift_log(tmp_path, reaction_runs):
     )
 
 
+def test_mesh_bounds_compares_a_published_fixtures_meshes(tmp_path):
+    """The published-style fixture's COLLADA visuals and STL collisions
+    (tests/robot_corpus.py, the same boxes): every pair found, 0.0 mm."""
+    from robot_corpus import PublishedMeshes
+
+    PublishedMeshes(tmp_path / "published")
+    meshes = tmp_path / "published" / "meshes"
+    result = _Run("mesh_bounds.py", str(meshes), tmp_path=tmp_path)
+    _AssertPrinted(
+        result,
+        [
+            "| visual (COLLADA) | triangles | collision (STL) | triangles |",
+            f"| {meshes}/torso_lift_link_torso_column.dae | 12 | ",
+            "5 pairs: largest bounds difference median 0.0 mm, largest 0.0",
+        ],
+    )
+
+
 def test_every_script_has_a_case():
     cased = {p.values[0] for p in CASES}
-    cased |= {"reaction_results.py", "video_speed.py"}
+    cased |= {"reaction_results.py", "video_speed.py", "mesh_bounds.py"}
     scripts = {p.name for p in SCRIPTS.glob("*.py")}
     assert scripts == cased, f"without a case: {sorted(scripts - cased)}"

@@ -1,6 +1,7 @@
 """Hostile input, generated (Hypothesis): mutated scenario YAML, robot
 YAML, scene SDFormat, reaction options, simulate logs, study answers CSVs
-(``study analyze``), POST bodies to ``study serve`` and command lines.
+(``study analyze``), POST bodies to ``study serve``, command lines, and a
+published description's STL and COLLADA meshes (``robots convert``).
 
 Each case runs one real command in-process (``main(argv)``) in a fresh
 folder and must end with exit 0 or 2 (or, for ``plan``, 1 with a printed
@@ -8,7 +9,7 @@ failed status: the command ran and found no plan), never an exception,
 never longer than ``CASE_TIMEOUT_S``, and never a file outside the
 command's output folder or a temporary file left beside an output.
 
-Every run tries ``EXAMPLES`` cases per kind (eight kinds: 320 by
+Every run tries ``EXAMPLES`` cases per kind (ten kinds: 400 by
 default);
 ``INCAPABILITY_FUZZ_EXAMPLES=2000`` tries more, and
 ``INCAPABILITY_FUZZ_SEED`` draws other cases (the default is fixed so that
@@ -653,8 +654,14 @@ def test_command_lines(tmp_path_factory, argv):
 
 
 def test_the_fuzz_cases_add_up():
-    """Eight generated kinds; at least 200 cases a run."""
-    assert 8 * EXAMPLES >= 200 or "INCAPABILITY_FUZZ_EXAMPLES" in os.environ
+    """Ten generated kinds; at least 200 cases a run."""
+    kinds = [
+        name
+        for name, f in globals().items()
+        if name.startswith("test_") and hasattr(f, "hypothesis")
+    ]
+    assert len(kinds) == 10, kinds
+    assert 10 * EXAMPLES >= 200 or "INCAPABILITY_FUZZ_EXAMPLES" in os.environ
 
 
 def test_runner_catches_what_it_claims(tmp_path_factory, monkeypatch):
@@ -675,3 +682,93 @@ def test_runner_catches_what_it_claims(tmp_path_factory, monkeypatch):
     with pytest.raises(AssertionError, match="escaped"):
         Run(["robots"], work)
     shutil.rmtree(work.parent)
+
+
+# ---------------------------------------------------------------------------
+# Meshes of a published description: STL bytes and COLLADA text damaged
+# as downloads and exporters damage them, converted by `robots convert`.
+
+
+@st.composite
+def DamagedBytes(draw, data: bytes):
+    """``data`` with up to three spans replaced (numbers, markup, nothing,
+    random bytes), or truncated, or random bytes altogether."""
+    if draw(st.integers(0, 9)) == 0:
+        return draw(st.binary(max_size=600))
+    for _ in range(draw(st.integers(1, 3))):
+        start = draw(st.integers(0, len(data)))
+        end = draw(st.integers(start, min(len(data), start + 40)))
+        piece = draw(
+            st.one_of(
+                st.binary(max_size=8),
+                st.sampled_from(
+                    [
+                        b"",
+                        b"nan",
+                        b"inf",
+                        b"-1",
+                        b"1e999",
+                        b"</p>",
+                        b"<p>",
+                        b"solid",
+                        b"\xff\xfe",
+                        b'encoding="x"',
+                        b"vertex 1 2",
+                    ]
+                ),
+                st.text(alphabet="0123456789 .-e<>/\"'#=", max_size=12).map(
+                    str.encode
+                ),
+            )
+        )
+        data = data[:start] + piece + data[end:]
+    return data
+
+
+def _Published(work, stl: bytes, dae: bytes) -> tuple[Path, list[Path]]:
+    """The published-style fixture in work/inputs with its first STL and
+    first COLLADA file replaced; returns its YAML and the two files."""
+    from robot_corpus import PublishedMeshes
+
+    robot = PublishedMeshes(work / "inputs")
+    meshes = sorted((work / "inputs" / "meshes").iterdir())
+    damaged = [
+        next(p for p in meshes if p.suffix == ".stl"),
+        next(p for p in meshes if p.suffix == ".dae"),
+    ]
+    damaged[0].write_bytes(stl)
+    damaged[1].write_bytes(dae)
+    return robot, damaged
+
+
+def _MeshCase(work, stl, dae):
+    robot, damaged = _Published(work, stl, dae)
+    rc, out, err = Run(["robots", "convert", str(robot), "--out", "out"], work)
+    written = work / "out" / robot.name
+    if rc == 2:
+        # The damaged file named, and no description written that points
+        # at files that are not there.
+        assert any(p.name in err for p in damaged), err
+        assert not written.exists()
+    else:
+        assert written.is_file() and f"wrote {written}" in out
+
+
+def _Meshes():
+    from robot_corpus import ColladaBox, StlBox
+
+    return StlBox([0.1, 0.2, 0.3]), ColladaBox([0.1, 0.2, 0.3], (1, 0, 0, 1))
+
+
+@FUZZ
+@seed(SEED)
+@given(stl=DamagedBytes(_Meshes()[0]))
+def test_damaged_stl_meshes(tmp_path_factory, stl):
+    _MeshCase(_Folder(tmp_path_factory), stl, _Meshes()[1].encode())
+
+
+@FUZZ
+@seed(SEED)
+@given(dae=DamagedBytes(_Meshes()[1].encode()))
+def test_damaged_collada_meshes(tmp_path_factory, dae):
+    _MeshCase(_Folder(tmp_path_factory), _Meshes()[0], dae)
