@@ -137,3 +137,20 @@ def test_an_stl_used_twice_is_converted_once(tmp_path):
     assert len(objs) == len(stls) and len(set(objs)) == len(stls) - 1
     vertices, _ = ReadStl(stls[0])
     assert len(vertices) == 8
+
+
+def test_a_builtin_robot_is_copied_by_name(tmp_path):
+    done = mut.ConvertRobot("pr2_like", str(tmp_path / "out"))
+    assert done.robot == (tmp_path / "out" / "pr2_like.yaml").resolve()
+    assert LoadRobotConfig(str(done.robot)).name == "pr2_like"
+    assert _CollisionShapes(done.robot) and done.meshes == []
+
+
+def test_a_missing_mesh_names_its_link(tmp_path):
+    robot = PublishedMeshes(tmp_path / "published")
+    missing = sorted((tmp_path / "published" / "meshes").glob("*.dae"))[0]
+    missing.unlink()
+    with pytest.raises(MeshError) as e:
+        mut.ConvertRobot(str(robot), str(tmp_path / "out"))
+    assert "visual mesh of link 'r_forearm_roll_link'" in str(e.value)
+    assert f"no file {missing}" in str(e.value)

@@ -69,15 +69,17 @@ def ConvertRobot(robot: str, out: str) -> Converted:
     ``out`` (see the module's docstring); a MeshError or RobotConfigError
     names what cannot be read."""
     config = LoadRobotConfig(robot)
+    # The YAML file itself (a built-in name too).
+    source_yaml = Path(config.source_file).resolve()
     package_map = RobotPackageMap(config)
     model_path = Path(RobotModelFile(config, package_map))
     out = Path(out)
     targets = {
         "model": (out / model_path.name).resolve(),
-        "robot": (out / Path(robot).name).resolve(),
+        "robot": (out / source_yaml.name).resolve(),
     }
     for what, target in targets.items():
-        if target in (model_path.resolve(), Path(robot).resolve()):
+        if target in (model_path.resolve(), source_yaml):
             raise MeshError(
                 f"--out {out}: the copy's {what} file {target} would "
                 "replace the original; give another folder"
@@ -100,7 +102,14 @@ def ConvertRobot(robot: str, out: str) -> Converted:
     meshes, absolute = [], {}
     references = MeshReferences(tree)
     for ref in references:
-        source = Path(ResolveModelUri(ref.uri, model_path.parent, package_map))
+        try:
+            source = Path(
+                ResolveModelUri(ref.uri, model_path.parent, package_map)
+            )
+        except MeshError as e:
+            raise MeshError(
+                f"{model_path}: {ref.role} mesh of link {ref.link!r}: {e}"
+            ) from None
         if ref.extension not in CONVERTIBLE_FORMATS:
             if not _IsUrl(ref.uri) and not Path(ref.uri).is_absolute():
                 absolute[ref.uri] = str(source)
@@ -141,14 +150,16 @@ def ConvertRobot(robot: str, out: str) -> Converted:
     model_out = WriteAtomically(
         targets["model"], '<?xml version="1.0"?>\n' + model_text + "\n"
     )
-    description = yaml.safe_load(LoadYamlText(robot, error=MeshError))
+    description = yaml.safe_load(
+        LoadYamlText(str(source_yaml), error=MeshError)
+    )
     description["model"] = model_out.name
     if config.package_xmls:
         description["package_xmls"] = list(config.package_xmls)
     if config.packages:
         description["packages"] = dict(config.packages)
     header = (
-        f"# Converted from {Path(robot).resolve()} by `incapability robots "
+        f"# Converted from {source_yaml} by `incapability robots "
         f"convert`: {len(meshes)} mesh reference(s) now OBJ files in "
         "meshes/.\n# The original's comments are not kept.\n"
     )
