@@ -23,6 +23,7 @@ in its error (MeshError).
 
 import dataclasses as dc
 import math
+import re
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -146,6 +147,19 @@ def MeshReferences(tree: ET.ElementTree) -> list[MeshReference]:
     return found
 
 
+def PackageHint(message: str) -> str:
+    """What to write in the robot description when Drake's ``message``
+    says a package is unknown ("" otherwise)."""
+    found = re.search(r"unknown package '([^']+)'", message)
+    if not found:
+        return ""
+    name = found.group(1)
+    return (
+        f"; name its folder in the description's packages ({{{name}: "
+        f"FOLDER}}) or its package.xml in package_xmls"
+    )
+
+
 def ResolveModelUri(uri: str, folder, package_map) -> str:
     """The file a model names (a mesh, an include): a package:// or
     model:// URL through ``package_map`` (a pydrake PackageMap), a file://
@@ -155,7 +169,9 @@ def ResolveModelUri(uri: str, folder, package_map) -> str:
         try:
             path = Path(package_map.ResolveUrl(uri))
         except RuntimeError as e:
-            raise MeshError(f"{uri}: does not resolve: {e}") from None
+            raise MeshError(
+                f"{uri}: does not resolve: {e}{PackageHint(str(e))}"
+            ) from None
     elif uri.startswith("file://"):
         path = Path(uri[len("file://") :])
     elif "://" in uri:

@@ -31,6 +31,7 @@ from incapability.models.meshes import (
     MAX_MODEL_BYTES,
     MeshError,
     MeshReferences,
+    PackageHint,
     ParseModelXml,
 )
 from incapability.models.robot import (
@@ -157,7 +158,7 @@ def AddRobotModelFile(
     try:
         return parser.AddModels(path)
     except RuntimeError as e:
-        advice = MeshAdvice(config, parser.package_map())
+        advice = PackageHint(str(e)) + MeshAdvice(config, parser.package_map())
         _Fail(config, "model", f"{config.model} does not load: {e}{advice}")
 
 

@@ -236,8 +236,16 @@ def test_model_uris_resolve_or_name_the_missing_file(tmp_path):
         )
     with pytest.raises(mut.MeshError, match="b.stl: no file"):
         mut.ResolveModelUri("b.stl", tmp_path, packages)
-    with pytest.raises(mut.MeshError, match="package://q/a.stl: does not"):
+    with pytest.raises(mut.MeshError) as e:
         mut.ResolveModelUri("package://q/a.stl", tmp_path, packages)
+    # Drake's words, and the description's fields that would fix it.
+    assert "package://q/a.stl: does not resolve: " in str(e.value)
+    assert "refers to unknown package 'q'; name its folder in the " in str(
+        e.value
+    )
+    assert "packages ({q: FOLDER}) or its package.xml in package_xmls" in str(
+        e.value
+    )
     with pytest.raises(mut.MeshError, match="only package://"):
         mut.ResolveModelUri("http://x/a.stl", tmp_path, packages)
 
