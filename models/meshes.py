@@ -150,7 +150,10 @@ def MeshReferences(tree: ET.ElementTree) -> list[MeshReference]:
 def PackageHint(message: str) -> str:
     """What to write in the robot description when Drake's ``message``
     says a package is unknown ("" otherwise)."""
-    found = re.search(r"unknown package '([^']+)'", message)
+    # Drake's URDF and mesh resolution, and SDFormat's includes.
+    found = re.search(r"unknown package '([^']+)'", message) or re.search(
+        r"Unable to find uri\[package://([^/\]]+)", message
+    )
     if not found:
         return ""
     name = found.group(1)

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from pydrake.common.yaml import yaml_load_typed
 from pydrake.multibody.plant import MultibodyPlant
+from robot_corpus import CORPUS
 
 import incapability.models.robot as mut
 from incapability.systems.robot_model import AddRobot, RobotModel
@@ -232,3 +233,26 @@ def test_no_code_outside_models_names_a_robots_parts():
                 if pattern.search(line):
                     offenders.append(f"{path.relative_to(REPO)}:{number}")
     assert not offenders, offenders
+
+
+def test_a_model_naming_an_unknown_package_names_the_fields_to_fix(tmp_path):
+    # The corpus's wrapper includes package://robot_corpus/…; without the
+    # description's packages entry Drake cannot resolve it.
+    from incapability.systems.robot_model import MakeRobotOnlyModel
+
+    text = (CORPUS / "wrapped_mimic_fingers.yaml").read_text()
+    text = text.replace("packages: {robot_corpus: .}", "")
+    model = CORPUS / "wrapped_mimic_fingers.sdf"
+    text = text.replace(f"model: {model.name}", f"model: {model}")
+    package_xml = MODELS / "package.xml"
+    text = text.replace("[../../models/package.xml]", f"[{package_xml}]")
+    robot = tmp_path / "robot.yaml"
+    robot.write_text(text)
+    with pytest.raises(mut.RobotConfigError) as e:
+        MakeRobotOnlyModel(mut.LoadRobotConfig(str(robot)))
+    message = str(e.value)
+    assert "field 'model'" in message, message
+    # SDFormat's words for it (an <include>), and the fields to write.
+    assert "Unable to find uri[package://robot_corpus/" in message
+    assert "; name its folder in the description's packages " in message
+    assert "({robot_corpus: FOLDER}) or its package.xml in" in message
