@@ -61,29 +61,36 @@ class MeshReference:
     # The element holding ``uri``: URDF's <mesh> (attribute filename) or
     # SDFormat's <uri>.
     element: ET.Element
+    # The model file it is in ("" when not known: MeshReferences' trees).
+    file: str = ""
 
     @property
     def extension(self) -> str:
         return Path(self.uri.split("?")[0]).suffix.lower()
+
+    @property
+    def _where(self) -> str:
+        where = f"link {self.link!r}"
+        return f"{where} in {Path(self.file).name}" if self.file else where
 
     def Problem(self) -> str | None:
         """What Drake will not do with this mesh (None: it reads it)."""
         ext = self.extension
         if self.role == "collision" and ext not in PROXIMITY_FORMATS:
             return (
-                f"collision mesh {self.uri} of link {self.link!r}: Drake "
+                f"collision mesh {self.uri} of {self._where}: Drake "
                 f"reads collision meshes only as {', '.join(PROXIMITY_FORMATS)}"
                 ", so the model does not load"
             )
         if self.role == "visual" and ext not in MESHCAT_FORMATS:
             return (
-                f"visual mesh {self.uri} of link {self.link!r}: Drake draws "
+                f"visual mesh {self.uri} of {self._where}: Drake draws "
                 f"{', '.join(MESHCAT_FORMATS)} only, so the link is not drawn "
                 "(live, in recordings or in videos)"
             )
         if self.role == "visual" and ext not in VIDEO_FORMATS:
             return (
-                f"visual mesh {self.uri} of link {self.link!r}: Drake's video "
+                f"visual mesh {self.uri} of {self._where}: Drake's video "
                 f"renderer reads {', '.join(VIDEO_FORMATS)} only, so the link "
                 "is missing from videos (Meshcat draws it)"
             )
@@ -184,6 +191,96 @@ def ResolveModelUri(uri: str, folder, package_map) -> str:
     if not path.is_file():
         raise MeshError(f"{uri}: no file {path}")
     return str(path.resolve())
+
+
+@dc.dataclass
+class ModelFile:
+    """A model file as ModelFiles read it."""
+
+    path: Path
+    tree: ET.ElementTree
+    # Its SDFormat <include>s: (the <uri> element, the model file it names;
+    # None for a model folder, or, when not strict, a URI that does not
+    # resolve).
+    includes: list
+
+    def Meshes(self) -> list[MeshReference]:
+        found = MeshReferences(self.tree)
+        for r in found:
+            r.file = str(self.path)
+        return found
+
+
+def ReadModelFile(path, *, max_bytes: int = MAX_MODEL_BYTES) -> ET.ElementTree:
+    """A model file's XML (ParseModelXml), its size bounded and its text
+    UTF-8, or a MeshError naming it."""
+    data = _ReadBytes(path, max_bytes)
+    try:
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError as e:
+        raise MeshError(f"{path}: byte {e.start} is not UTF-8") from None
+    return ParseModelXml(text, where=str(path))
+
+
+def ModelFiles(
+    path, package_map, *, strict: bool = True, max_files: int = 64
+) -> list[ModelFile]:
+    """The model file ``path`` and every model file its SDFormat
+    ``<include>``s name, transitively (each once, in the order first
+    reached). ``strict``: a file that cannot be read or an include that
+    does not resolve is a MeshError naming it; otherwise it is left out
+    (for advice on a model whose own load already failed)."""
+    found: dict[Path, ModelFile] = {}
+    pending = [Path(path).resolve()]
+    while pending:
+        current = pending.pop(0)
+        if current in found:
+            continue
+        if len(found) >= max_files:
+            raise MeshError(f"{path}: includes more than {max_files} files")
+        try:
+            tree = ReadModelFile(current)
+        except MeshError:
+            if strict:
+                raise
+            continue
+        includes = []
+        for include in tree.getroot().iter("include"):
+            element = include.find("uri")
+            text = "" if element is None else (element.text or "").strip()
+            if not text:
+                continue
+            try:
+                included = _ResolveInclude(text, current.parent, package_map)
+            except MeshError as e:
+                if strict:
+                    raise MeshError(f"{current}: <include> {e}") from None
+                included = None
+            includes.append((element, included))
+            if included is not None:
+                pending.append(included)
+        found[current] = ModelFile(current, tree, includes)
+    return list(found.values())
+
+
+def _ResolveInclude(uri, folder, package_map) -> Path | None:
+    """The model file an <include> names; None for a model folder (its
+    model.config names the file; left as it is)."""
+    if uri.startswith(("package://", "model://")):
+        try:
+            path = Path(package_map.ResolveUrl(uri))
+        except RuntimeError as e:
+            raise MeshError(
+                f"{uri}: does not resolve: {e}{PackageHint(str(e))}"
+            ) from None
+    else:
+        path = Path(uri[len("file://") :] if uri.startswith("file://") else uri)
+        path = path if path.is_absolute() else Path(folder) / path
+    if path.is_dir():
+        return None
+    if not path.is_file():
+        raise MeshError(f"{uri}: no file {path}")
+    return path.resolve()
 
 
 def _ReadBytes(path, max_bytes: int) -> bytes:

@@ -27,20 +27,13 @@ from pydrake.multibody.tree import (
 
 from incapability.models import PackageXml
 from incapability.models.grasp import GripperJointPositions
-from incapability.models.meshes import (
-    MAX_MODEL_BYTES,
-    MeshError,
-    MeshReferences,
-    PackageHint,
-    ParseModelXml,
-)
+from incapability.models.meshes import MeshError, ModelFiles, PackageHint
 from incapability.models.robot import (
     FollowMimics,
     FrameSpec,
     RobotConfig,
     RobotConfigError,
 )
-from incapability.models.user_files import ReadUserText
 
 log = logging.getLogger(__name__)
 
@@ -110,17 +103,17 @@ def RobotModelFile(config: RobotConfig, package_map=None) -> str:
 
 
 def ModelMeshes(config: RobotConfig, package_map=None) -> list:
-    """The meshes the description's model file names (MeshReferences of
-    the top-level file; an included file's are not read), [] when the file
-    cannot be read as XML (its parse then says why)."""
+    """The meshes of the description's model file and of every file it
+    includes (MeshReference, each with its file), leaving out what cannot
+    be read (the model's parse then says why)."""
     try:
+        if package_map is None:
+            package_map = RobotPackageMap(config)
         path = RobotModelFile(config, package_map)
-        text = ReadUserText(
-            path, max_bytes=MAX_MODEL_BYTES, kind="model file", error=MeshError
-        )
-        return MeshReferences(ParseModelXml(text, where=path))
+        files = ModelFiles(path, package_map, strict=False)
     except (MeshError, RobotConfigError):
         return []
+    return [r for f in files for r in f.Meshes()]
 
 
 def ConvertHint(config: RobotConfig) -> str:

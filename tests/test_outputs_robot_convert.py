@@ -4,6 +4,8 @@ the geometry they had, a COLLADA visual keeps its colour, the copy's
 other relative references are absolute, a mesh it cannot read leaves no
 description behind, and it never writes over the original."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from pydrake.geometry import Mesh, Role
@@ -24,7 +26,7 @@ from incapability.models.meshes import (
     ParseModelXml,
     ReadStl,
 )
-from incapability.models.robot import LoadRobotConfig
+from incapability.models.robot import LoadRobotConfig, RobotConfigError
 from incapability.systems.robot_model import AddRobot
 
 
@@ -154,3 +156,52 @@ def test_a_missing_mesh_names_its_link(tmp_path):
         mut.ConvertRobot(str(robot), str(tmp_path / "out"))
     assert "visual mesh of link 'r_forearm_roll_link'" in str(e.value)
     assert f"no file {missing}" in str(e.value)
+
+
+def _Wrapped(tmp_path) -> Path:
+    """The corpus's wrapper SDFormat (wrapped_mimic_fingers) around the
+    published-style URDF, which it includes by its absolute path."""
+    PublishedMeshes(tmp_path)
+    wrapper = (CORPUS / "wrapped_mimic_fingers.sdf").read_text()
+    wrapper = wrapper.replace(
+        "package://robot_corpus/mimic_fingers.urdf",
+        str(tmp_path / "published.urdf"),
+    )
+    (tmp_path / "wrapper.sdf").write_text(wrapper)
+    text = (CORPUS / "wrapped_mimic_fingers.yaml").read_text()
+    text = text.replace(
+        "model: wrapped_mimic_fingers.sdf", "model: wrapper.sdf"
+    )
+    text = text.replace("packages: {robot_corpus: .}", "")
+    text = text.replace(
+        "[../../models/package.xml]",
+        f"[{CORPUS.parents[1]}/models/package.xml]",
+    )
+    robot = tmp_path / "wrapped.yaml"
+    robot.write_text(text)
+    return robot
+
+
+def test_the_files_a_wrapper_includes_are_converted_too(tmp_path):
+    robot = _Wrapped(tmp_path / "wrapped")
+    # Unconverted, the load names the included file's mesh.
+    with pytest.raises(RobotConfigError) as e:
+        _CollisionShapes(robot)
+    assert "of link 'torso_lift_link' in published.urdf" in str(e.value)
+    done = mut.ConvertRobot(str(robot), str(tmp_path / "out"))
+    assert [p.name for p in done.models] == ["wrapper.sdf", "published.urdf"]
+    assert f"<uri>{done.models[1]}</uri>" in done.model.read_text()
+    assert {link for _, link, _, _ in done.meshes} == set(MESHED_LINKS)
+    shapes = _CollisionShapes(done.robot)
+    assert sum(isinstance(s, Mesh) for s in shapes) == 5
+
+
+def test_a_package_include_is_followed_and_copied(tmp_path):
+    # The corpus wrapper includes package://robot_corpus/mimic_fingers.urdf.
+    robot = CORPUS / "wrapped_mimic_fingers.yaml"
+    done = mut.ConvertRobot(str(robot), str(tmp_path / "out"))
+    assert [p.name for p in done.models] == [
+        "wrapped_mimic_fingers.sdf",
+        "mimic_fingers.urdf",
+    ]
+    assert len(_CollisionShapes(done.robot)) == len(_CollisionShapes(robot))

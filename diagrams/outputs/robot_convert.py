@@ -4,15 +4,19 @@ everywhere: its collision queries, Meshcat and the video renderer
 (models/meshes.py says which reads what; README, "Your own robot").
 
 The copy is DIR/<the model file's name>, with each converted mesh in
-DIR/meshes/ and named by a relative path; every other file the model names
-by a relative path is named by its absolute path instead (package:// and
-model:// URLs are kept), and DIR/<the YAML's name> is the description with
-``model`` pointing at the copy and its package paths absolute. A COLLADA
+DIR/meshes/ and named by a relative path, and a copy beside it of every
+model file it includes (SDFormat ``<include>``s, transitively: a wrapper's
+URDF is converted too), each include naming its copy's absolute path;
+every other file
+the models name by a relative path is named by its absolute path instead
+(package:// and model:// URLs are kept), and DIR/<the YAML's name> is the
+description with ``model`` pointing at the copy and its package paths
+absolute. A COLLADA
 visual without a material of its own in the model takes the diffuse
 colour of the COLLADA material that covers most of its triangles (an OBJ
-carries no colour here). Files are written meshes first and the YAML last,
-each atomically, so that a run that fails leaves no description pointing
-at a file that is not there.
+carries no colour here). Files are written meshes first, then the model
+files, and the YAML last, each atomically, so that a run that fails
+leaves no description pointing at a file that is not there.
 """
 
 import dataclasses as dc
@@ -24,17 +28,14 @@ import yaml
 from incapability.diagrams.outputs.io import WriteAtomically
 from incapability.models.meshes import (
     CONVERTIBLE_FORMATS,
-    MAX_MODEL_BYTES,
     MeshError,
-    MeshReferences,
+    ModelFiles,
     ObjText,
-    ParseModelXml,
     ReadCollada,
     ReadStl,
     ResolveModelUri,
 )
 from incapability.models.robot import LoadRobotConfig
-from incapability.models.user_files import ReadUserText
 from incapability.models.yaml_input import LoadYamlText
 from incapability.systems.robot_model import RobotModelFile, RobotPackageMap
 
@@ -49,11 +50,14 @@ class Converted:
     meshes: list[tuple[str, str, str, Path]]
     # Relative references made absolute (URI as written -> absolute path).
     absolute: dict[str, str]
+    # Every model file written: the model's copy first, then the copies
+    # of the files it includes.
+    models: list[Path] = dc.field(default_factory=list)
 
 
-def _Colour(visual: ET.Element, tag_urdf: bool, rgba, name: str):
+def _Colour(visual, tag_urdf: bool, rgba, name: str):
     """Gives a visual without a material the colour ``rgba``."""
-    if rgba is None or visual.find("material") is not None:
+    if visual is None or rgba is None or visual.find("material") is not None:
         return
     material = ET.SubElement(visual, "material")
     text = " ".join(f"{c:.4g}" for c in rgba)
@@ -72,84 +76,42 @@ def ConvertRobot(robot: str, out: str) -> Converted:
     # The YAML file itself (a built-in name too).
     source_yaml = Path(config.source_file).resolve()
     package_map = RobotPackageMap(config)
-    model_path = Path(RobotModelFile(config, package_map))
+    model_path = Path(RobotModelFile(config, package_map)).resolve()
     out = Path(out)
-    targets = {
-        "model": (out / model_path.name).resolve(),
-        "robot": (out / source_yaml.name).resolve(),
-    }
-    for what, target in targets.items():
-        if target in (model_path.resolve(), source_yaml):
-            raise MeshError(
-                f"--out {out}: the copy's {what} file {target} would "
-                "replace the original; give another folder"
-            )
-    text = ReadUserText(
-        model_path,
-        max_bytes=MAX_MODEL_BYTES,
-        kind="model file",
-        error=MeshError,
-    )
-    tree = ParseModelXml(text, where=str(model_path))
-    urdf = tree.getroot().tag == "robot"
-    visuals = {
-        mesh: visual
-        for visual in tree.getroot().iter("visual")
-        for mesh in visual.iter()
-    }
-    written: dict[Path, tuple] = {}
+    files = ModelFiles(model_path, package_map)
+    # Each model file's copy: out/<its name> (numbered when two share one).
     names: set[str] = set()
-    meshes, absolute = [], {}
-    references = MeshReferences(tree)
-    for ref in references:
-        try:
-            source = Path(
-                ResolveModelUri(ref.uri, model_path.parent, package_map)
-            )
-        except MeshError as e:
+    copies = {
+        f.path: (out / _Unique(f.path.name, names)).resolve() for f in files
+    }
+    robot_out = (out / source_yaml.name).resolve()
+    originals = {source_yaml, *copies}
+    for target in [*copies.values(), robot_out]:
+        if target in originals:
             raise MeshError(
-                f"{model_path}: {ref.role} mesh of link {ref.link!r}: {e}"
-            ) from None
-        if ref.extension not in CONVERTIBLE_FORMATS:
-            if not _IsUrl(ref.uri) and not Path(ref.uri).is_absolute():
-                absolute[ref.uri] = str(source)
-                ref.SetUri(str(source))
-            continue
-        if source not in written:
-            if ref.extension == ".stl":
-                vertices, triangles = ReadStl(source)
-                rgba = None
-            else:
-                mesh = ReadCollada(source)
-                vertices, triangles = mesh.vertices, mesh.triangles
-                rgba = mesh.rgba
-            target = out / "meshes" / _UniqueName(source, names)
-            obj = ObjText(vertices, triangles, comment=f"from {source}")
-            WriteAtomically(target, obj)
-            written[source] = (target, rgba)
-        target, rgba = written[source]
-        meshes.append((ref.role, ref.link, ref.uri, target))
-        ref.SetUri(f"meshes/{target.name}")
-        if ref.role == "visual" and ref.element in visuals:
-            link = ref.link.replace("::", "_")
-            _Colour(
-                visuals[ref.element],
-                urdf,
-                rgba,
-                f"converted_{link}_{target.stem}",
+                f"--out {out}: the copy {target} would replace the "
+                "original; give another folder"
             )
-    # SDFormat's includes of other files, by relative path.
-    for uri in tree.getroot().iter("uri"):
-        text = (uri.text or "").strip()
-        if text and all(uri is not r.element for r in references):
-            if not _IsUrl(text) and not Path(text).is_absolute():
-                resolved = str((model_path.parent / text).resolve())
-                absolute[text] = resolved
-                uri.text = resolved
-    model_text = ET.tostring(tree.getroot(), encoding="unicode")
-    model_out = WriteAtomically(
-        targets["model"], '<?xml version="1.0"?>\n' + model_text + "\n"
-    )
+    meshes = _Meshes(out)
+    absolute = {}
+    for f in files:
+        for ref in f.Meshes():
+            meshes.Convert(ref, f, package_map, absolute)
+        for element, included in f.includes:
+            if included is not None:
+                # Every included model file is copied beside this one, and
+                # named by its absolute path (Drake's SDFormat parser does
+                # not resolve an include's relative path against its file).
+                element.text = str(copies[included])
+            elif not _IsUrl(element.text.strip()):
+                folder = (f.path.parent / element.text.strip()).resolve()
+                absolute[element.text.strip()] = str(folder)
+                element.text = str(folder)
+    # The model files after the meshes, the YAML last.
+    for f in files:
+        text = ET.tostring(f.tree.getroot(), encoding="unicode")
+        WriteAtomically(copies[f.path], '<?xml version="1.0"?>\n' + text + "\n")
+    model_out = copies[model_path]
     description = yaml.safe_load(
         LoadYamlText(str(source_yaml), error=MeshError)
     )
@@ -160,31 +122,94 @@ def ConvertRobot(robot: str, out: str) -> Converted:
         description["packages"] = dict(config.packages)
     header = (
         f"# Converted from {source_yaml} by `incapability robots "
-        f"convert`: {len(meshes)} mesh reference(s) now OBJ files in "
+        f"convert`: {len(meshes.done)} mesh reference(s) now OBJ files in "
         "meshes/.\n# The original's comments are not kept.\n"
     )
-    robot_out = WriteAtomically(
-        targets["robot"],
+    WriteAtomically(
+        robot_out,
         header
         + yaml.safe_dump(description, sort_keys=False, allow_unicode=True),
     )
-    return Converted(robot_out, model_out, meshes, absolute)
+    return Converted(
+        robot_out,
+        model_out,
+        meshes.done,
+        absolute,
+        models=[copies[f.path] for f in files],
+    )
+
+
+class _Meshes:
+    """The OBJ files written to out/meshes, each source converted once."""
+
+    def __init__(self, out: Path):
+        self.out = out
+        self.written: dict[Path, tuple] = {}
+        self.names: set[str] = set()
+        # (role, link, URI, OBJ) per converted reference.
+        self.done: list[tuple[str, str, str, Path]] = []
+
+    def Convert(self, ref, model_file, package_map, absolute: dict):
+        """Points ``ref`` at its OBJ copy (written on first use), or, for a
+        format Drake reads, at its absolute path when it was relative."""
+        try:
+            source = Path(
+                ResolveModelUri(ref.uri, model_file.path.parent, package_map)
+            )
+        except MeshError as e:
+            raise MeshError(
+                f"{model_file.path}: {ref.role} mesh of link {ref.link!r}: {e}"
+            ) from None
+        if ref.extension not in CONVERTIBLE_FORMATS:
+            if not _IsUrl(ref.uri) and not Path(ref.uri).is_absolute():
+                absolute[ref.uri] = str(source)
+                ref.SetUri(str(source))
+            return
+        if source not in self.written:
+            if ref.extension == ".stl":
+                vertices, triangles = ReadStl(source)
+                rgba = None
+            else:
+                mesh = ReadCollada(source)
+                vertices, triangles = mesh.vertices, mesh.triangles
+                rgba = mesh.rgba
+            base = source.stem
+            if source.parent.name:
+                # The folder tells visual/ from collision/ copies apart.
+                base = f"{source.parent.name}_{base}"
+            target = self.out / "meshes" / _Unique(f"{base}.obj", self.names)
+            obj = ObjText(vertices, triangles, comment=f"from {source}")
+            WriteAtomically(target, obj)
+            self.written[source] = (target.resolve(), rgba)
+        target, rgba = self.written[source]
+        self.done.append((ref.role, ref.link, ref.uri, target))
+        ref.SetUri(f"meshes/{target.name}")
+        if ref.role == "visual":
+            visual = _Visual(model_file.tree, ref.element)
+            link = ref.link.replace("::", "_")
+            name = f"converted_{link}_{target.stem}"
+            _Colour(
+                visual, model_file.tree.getroot().tag == "robot", rgba, name
+            )
+
+
+def _Visual(tree, element):
+    """The <visual> that holds ``element``."""
+    for visual in tree.getroot().iter("visual"):
+        if any(e is element for e in visual.iter()):
+            return visual
+    return None
 
 
 def _IsUrl(uri: str) -> bool:
     return "://" in uri
 
 
-def _UniqueName(source: Path, names: set) -> str:
-    """<folder>_<stem>.obj (the folder tells visual/ from collision/ copies
-    of one name apart), with a number when that is taken."""
-    base = (
-        f"{source.parent.name}_{source.stem}"
-        if source.parent.name
-        else source.stem
-    )
-    name, i = f"{base}.obj", 2
-    while name in names:
-        name, i = f"{base}_{i}.obj", i + 1
-    names.add(name)
-    return name
+def _Unique(name: str, names: set) -> str:
+    """``name``, or name_2, name_3 … when taken; remembered in ``names``."""
+    path = Path(name)
+    candidate, i = name, 2
+    while candidate in names:
+        candidate, i = f"{path.stem}_{i}{path.suffix}", i + 1
+    names.add(candidate)
+    return candidate
