@@ -69,12 +69,13 @@ def main():
         worst.append(1000 * np.max(np.abs(bounds)))
         print(
             f"| {dae} | {len(visual.triangles)} | {stl} | {len(triangles)} | "
-            f"{worst[-1]:.1f} | {seconds:.2f} |",
+            f"{worst[-1]:.2f} | {seconds:.2f} |",
             flush=True,
         )
     print(
         f"\n{len(pairs)} pairs: largest bounds difference median "
-        f"{np.median(worst):.1f} mm, largest {max(worst):.1f} mm"
+        f"{np.median(worst):.2f} mm, largest {max(worst):.2f} mm; "
+        f"{sum(w <= 0.5 for w in worst)} within 0.5 mm"
     )
 
 

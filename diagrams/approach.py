@@ -475,8 +475,8 @@ def _ToolAt(plant, context, ee_frame) -> np.ndarray:
 def PathWarnings(
     planning_scene,
     nominal: NominalTask,
-    scenario_name: str,
     *,
+    scenario_name: str,
     options: SequencerOptions | None = None,
 ) -> list[str]:
     """What ``simulate``, ``plan`` and ``show`` say of a task whose

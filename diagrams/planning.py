@@ -20,11 +20,11 @@ def MakeAttemptProblem(scenario: Scenario) -> AttemptProblem:
     # a ScenarioError naming the field), so that `plan` and `show` refuse
     # what `simulate` would.
     nominal = MakeNominalTask(planning_scene, scenario)
-    return AttemptProblemFor(planning_scene, scenario, nominal)
+    return AttemptProblemFor(planning_scene, scenario, nominal=nominal)
 
 
 def AttemptProblemFor(
-    planning_scene, scenario: Scenario, nominal: NominalTask
+    planning_scene, scenario: Scenario, *, nominal: NominalTask
 ) -> AttemptProblem:
     """MakeAttemptProblem on a planning scene and nominal task already
     made (MakePlanningScene, MakeNominalTask), for a caller that also

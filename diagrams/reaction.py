@@ -285,7 +285,10 @@ def MakeReactionDiagram(
     planning_scene = MakePlanningScene(scenario)
     nominal = MakeNominalTask(planning_scene, scenario)
     findings = PathWarnings(
-        planning_scene, nominal, scenario.name, options=options.sequencer
+        planning_scene,
+        nominal,
+        scenario_name=scenario.name,
+        options=options.sequencer,
     )
     for finding in findings:
         _log.warning("%s", finding)

@@ -1,5 +1,5 @@
-"""The mesh files a published robot description refers to, and the two
-formats such descriptions use that Drake does not read.
+"""The mesh files published robot descriptions carry, and the two formats
+among them that Drake does not read.
 
 Drake 1.51 reads a collision mesh only as .obj, .vtk or .gltf (any other
 extension fails the parse: "MakeConvexHull only applies to …"); its Meshcat
@@ -8,22 +8,21 @@ draws .obj, .gltf and .dae, and its VTK renderer (the videos) .obj and
 descriptions of UR, Franka, PR2) carry STL collision meshes and COLLADA
 (.dae) visuals, so such a robot does not load, or is drawn without its
 links in videos. ``incapability robots convert`` writes OBJ copies of them
-with the readers here (README, "Your own robot").
+with the readers here (README, "Your own robot"); models/model_files.py
+finds them in a model.
 
-- MeshReferences: every ``<mesh>`` of a URDF or SDFormat file, by role and
-  link, with the XML element that names it (to rewrite).
 - ReadStl: binary or ASCII STL.
 - ReadCollada: the triangles of a COLLADA file's visual scene (triangles,
   polylist and polygons; node matrices, translate, rotate, scale; unit
   and up axis), and the diffuse colour of the material that covers most of
   them.
+- ObjText: a Wavefront OBJ with face normals.
 Every reader bounds the file's size and names the file and what is wrong
 in its error (MeshError).
 """
 
 import dataclasses as dc
 import math
-import re
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -48,248 +47,15 @@ class MeshError(InputError):
     """A mesh or model file that cannot be read, and why."""
 
 
-@dc.dataclass
-class MeshReference:
-    """One ``<mesh>`` of a model file."""
-
-    # "visual" or "collision".
-    role: str
-    # The link it belongs to (scoped by its models in SDFormat: a::b).
-    link: str
-    # The file as the model names it (a path, file:// or package:// URL).
-    uri: str
-    # The element holding ``uri``: URDF's <mesh> (attribute filename) or
-    # SDFormat's <uri>.
-    element: ET.Element
-    # The model file it is in ("" when not known: MeshReferences' trees).
-    file: str = ""
-
-    @property
-    def extension(self) -> str:
-        return Path(self.uri.split("?")[0]).suffix.lower()
-
-    @property
-    def _where(self) -> str:
-        where = f"link {self.link!r}"
-        return f"{where} in {Path(self.file).name}" if self.file else where
-
-    def Problem(self) -> str | None:
-        """What Drake will not do with this mesh (None: it reads it)."""
-        ext = self.extension
-        if self.role == "collision" and ext not in PROXIMITY_FORMATS:
-            return (
-                f"collision mesh {self.uri} of {self._where}: Drake "
-                f"reads collision meshes only as {', '.join(PROXIMITY_FORMATS)}"
-                ", so the model does not load"
-            )
-        if self.role == "visual" and ext not in MESHCAT_FORMATS:
-            return (
-                f"visual mesh {self.uri} of {self._where}: Drake draws "
-                f"{', '.join(MESHCAT_FORMATS)} only, so the link is not drawn "
-                "(live, in recordings or in videos)"
-            )
-        if self.role == "visual" and ext not in VIDEO_FORMATS:
-            return (
-                f"visual mesh {self.uri} of {self._where}: Drake's video "
-                f"renderer reads {', '.join(VIDEO_FORMATS)} only, so the link "
-                "is missing from videos (Meshcat draws it)"
-            )
-        return None
-
-    def SetUri(self, uri: str):
-        if self.element.tag == "mesh":
-            self.element.set("filename", uri)
-        else:
-            self.element.text = uri
-        self.uri = uri
-
-
-def ParseModelXml(text: str, *, where: str) -> ET.ElementTree:
-    """A URDF or SDFormat file's XML, comments kept (for a rewritten copy),
-    or a MeshError naming ``where``."""
-    # Keep the prefix Drake's own elements are written with (drake:...).
-    ET.register_namespace("drake", "http://drake.mit.edu")
-    parser = ET.XMLParser(target=ET.TreeBuilder(insert_comments=True))
-    try:
-        root = ET.fromstring(text, parser=parser)
-    except (ET.ParseError, LookupError, ValueError) as e:
-        # LookupError: an encoding the XML declaration names that is none.
-        raise MeshError(f"{where}: not well-formed XML: {e}") from None
-    if root.tag not in ("robot", "sdf"):
-        raise MeshError(
-            f"{where}: the root element is <{root.tag}>, not a URDF <robot> "
-            "or an SDFormat <sdf>"
-        )
-    return ET.ElementTree(root)
-
-
-def MeshReferences(tree: ET.ElementTree) -> list[MeshReference]:
-    """Every <mesh> of a model file's visuals and collisions (ParseModelXml),
-    in document order."""
-    root = tree.getroot()
-    found = []
-    if root.tag == "robot":
-        for link in root.iter("link"):
-            for role in ("visual", "collision"):
-                for element in link.findall(f"{role}/geometry/mesh"):
-                    uri = element.get("filename", "")
-                    found.append(
-                        MeshReference(role, link.get("name", ""), uri, element)
-                    )
-        return found
-
-    def Walk(node, scope):
-        for child in node:
-            if child.tag in ("model", "world"):
-                name = child.get("name", "")
-                Walk(child, [*scope, name] if child.tag == "model" else scope)
-            elif child.tag == "link":
-                link = "::".join([*scope, child.get("name", "")])
-                for role in ("visual", "collision"):
-                    for uri in child.findall(f"{role}/geometry/mesh/uri"):
-                        text = (uri.text or "").strip()
-                        found.append(MeshReference(role, link, text, uri))
-
-    Walk(root, [])
-    return found
-
-
-def PackageHint(message: str) -> str:
-    """What to write in the robot description when Drake's ``message``
-    says a package is unknown ("" otherwise)."""
-    # Drake's URDF and mesh resolution, and SDFormat's includes.
-    found = re.search(r"unknown package '([^']+)'", message) or re.search(
-        r"Unable to find uri\[package://([^/\]]+)", message
-    )
-    if not found:
-        return ""
-    name = found.group(1)
-    return (
-        f"; name its folder in the description's packages ({{{name}: "
-        f"FOLDER}}) or its package.xml in package_xmls"
-    )
-
-
-def ResolveModelUri(uri: str, folder, package_map) -> str:
-    """The file a model names (a mesh, an include): a package:// or
-    model:// URL through ``package_map`` (a pydrake PackageMap), a file://
-    URL, or a path (relative to the model's ``folder``); a MeshError naming
-    the URI when it does not resolve to a file."""
-    if uri.startswith(("package://", "model://")):
-        try:
-            path = Path(package_map.ResolveUrl(uri))
-        except RuntimeError as e:
-            raise MeshError(
-                f"{uri}: does not resolve: {e}{PackageHint(str(e))}"
-            ) from None
-    elif uri.startswith("file://"):
-        path = Path(uri[len("file://") :])
-    elif "://" in uri:
-        raise MeshError(f"{uri}: only package://, model:// and file:// URLs")
-    else:
-        path = Path(folder) / uri
-    if not path.is_file():
-        raise MeshError(f"{uri}: no file {path}")
-    return str(path.resolve())
-
-
-@dc.dataclass
-class ModelFile:
-    """A model file as ModelFiles read it."""
-
-    path: Path
-    tree: ET.ElementTree
-    # Its SDFormat <include>s: (the <uri> element, the model file it names;
-    # None for a model folder, or, when not strict, a URI that does not
-    # resolve).
-    includes: list
-
-    def Meshes(self) -> list[MeshReference]:
-        found = MeshReferences(self.tree)
-        for r in found:
-            r.file = str(self.path)
-        return found
-
-
-def ReadModelFile(path, *, max_bytes: int = MAX_MODEL_BYTES) -> ET.ElementTree:
-    """A model file's XML (ParseModelXml), its size bounded and its text
-    UTF-8, or a MeshError naming it."""
-    data = _ReadBytes(path, max_bytes)
-    try:
-        text = data.decode("utf-8-sig")
-    except UnicodeDecodeError as e:
-        raise MeshError(f"{path}: byte {e.start} is not UTF-8") from None
-    return ParseModelXml(text, where=str(path))
-
-
-def ModelFiles(
-    path, package_map, *, strict: bool = True, max_files: int = 64
-) -> list[ModelFile]:
-    """The model file ``path`` and every model file its SDFormat
-    ``<include>``s name, transitively (each once, in the order first
-    reached). ``strict``: a file that cannot be read or an include that
-    does not resolve is a MeshError naming it; otherwise it is left out
-    (for advice on a model whose own load already failed)."""
-    found: dict[Path, ModelFile] = {}
-    pending = [Path(path).resolve()]
-    while pending:
-        current = pending.pop(0)
-        if current in found:
-            continue
-        if len(found) >= max_files:
-            raise MeshError(f"{path}: includes more than {max_files} files")
-        try:
-            tree = ReadModelFile(current)
-        except MeshError:
-            if strict:
-                raise
-            continue
-        includes = []
-        for include in tree.getroot().iter("include"):
-            element = include.find("uri")
-            text = "" if element is None else (element.text or "").strip()
-            if not text:
-                continue
-            try:
-                included = _ResolveInclude(text, current.parent, package_map)
-            except MeshError as e:
-                if strict:
-                    raise MeshError(f"{current}: <include> {e}") from None
-                included = None
-            includes.append((element, included))
-            if included is not None:
-                pending.append(included)
-        found[current] = ModelFile(current, tree, includes)
-    return list(found.values())
-
-
-def _ResolveInclude(uri, folder, package_map) -> Path | None:
-    """The model file an <include> names; None for a model folder (its
-    model.config names the file; left as it is)."""
-    if uri.startswith(("package://", "model://")):
-        try:
-            path = Path(package_map.ResolveUrl(uri))
-        except RuntimeError as e:
-            raise MeshError(
-                f"{uri}: does not resolve: {e}{PackageHint(str(e))}"
-            ) from None
-    else:
-        path = Path(uri[len("file://") :] if uri.startswith("file://") else uri)
-        path = path if path.is_absolute() else Path(folder) / path
-    if path.is_dir():
-        return None
-    if not path.is_file():
-        raise MeshError(f"{uri}: no file {path}")
-    return path.resolve()
-
-
-def _ReadBytes(path, max_bytes: int) -> bytes:
+def ReadBounded(path, *, max_bytes: int, kind: str = "mesh") -> bytes:
+    """The bytes of ``path``, or a MeshError when it cannot be read or has
+    more than ``max_bytes`` (a ``kind`` may have at most …)."""
     path = Path(path)
     try:
         size = path.stat().st_size
         if size > max_bytes:
             raise MeshError(
-                f"{path}: {size} bytes; a mesh may have at most {max_bytes}"
+                f"{path}: {size} bytes; a {kind} may have at most {max_bytes}"
             )
         return path.read_bytes()
     except OSError as e:
@@ -315,7 +81,7 @@ def _Checked(path, vertices, triangles):
 def ReadStl(path, *, max_bytes: int = MAX_MESH_BYTES):
     """The (vertices (N, 3), triangles (M, 3)) of a binary or ASCII STL file,
     or a MeshError saying what is wrong with it."""
-    data = _ReadBytes(path, max_bytes)
+    data = ReadBounded(path, max_bytes=max_bytes)
     if len(data) >= 84:
         (count,) = np.frombuffer(data, dtype="<u4", count=1, offset=80)
         if len(data) == 84 + 50 * int(count):
@@ -388,14 +154,19 @@ def _Numbers(text, path, what, kind=float) -> np.ndarray:
     return values
 
 
-def _Int(element, name, default, path) -> int:
+def _Int(element, name, default, path, lo: int, hi: int) -> int:
+    """An integer attribute within [lo, hi], or a MeshError naming it."""
     value = element.get(name, default)
     try:
-        return int(value)
+        number = int(value)
     except ValueError:
+        number = None
+    if number is None or not lo <= number <= hi:
         raise MeshError(
-            f"{path}: <{element.tag} {name}={value!r}>: not an integer"
-        ) from None
+            f"{path}: <{element.tag} {name}={value!r}>: not an integer in "
+            f"[{lo}, {hi}]"
+        )
+    return number
 
 
 def _Sized(element, path, size) -> np.ndarray:
@@ -431,6 +202,11 @@ def _NodeTransform(node, path) -> np.ndarray:
             T[:3, :3] = _AxisAngle(r[:3], r[3])
         elif child.tag == "scale":
             T = np.diag([*_Sized(child, path, 3), 1.0])
+        elif child.tag in ("lookat", "skew"):
+            raise MeshError(
+                f"{path}: a node's <{child.tag}> is not read (matrix, "
+                "translate, rotate and scale are)"
+            )
         X = X @ T
     return X
 
@@ -466,43 +242,52 @@ class _Collada:
             raise MeshError(f"{self.path}: {what} {url!r} is not in the file")
         return element
 
-    def Sources(self, mesh) -> dict:
-        """{id: (n, 3) points} of a <mesh>'s sources and <vertices>."""
-        points = {}
-        for source in mesh.findall("source"):
-            array = source.find("float_array")
-            accessor = source.find("technique_common/accessor")
-            stride = (
-                3
-                if accessor is None
-                else _Int(accessor, "stride", "3", self.path)
-            )
-            values = _Numbers(
-                "" if array is None else array.text, self.path, "<float_array>"
-            )
-            if stride < 3 or values.size % stride:
-                raise MeshError(
-                    f"{self.path}: <source id={source.get('id')!r}>: "
-                    f"{values.size} values in rows of {stride}"
-                )
-            points[source.get("id")] = values.reshape(-1, stride)[:, :3]
+    def Positions(self, mesh, key: str) -> np.ndarray:
+        """The (n, 3) points a VERTEX input names: a <vertices> (its
+        POSITION source) or a <source> of ``mesh``. Only sources used as
+        positions are read (texture coordinates have rows of 2)."""
         for vertices in mesh.findall("vertices"):
-            for i in vertices.findall("input"):
-                key = i.get("source", "").lstrip("#")
-                if i.get("semantic") == "POSITION":
-                    if key not in points:
-                        raise MeshError(
-                            f"{self.path}: POSITION source {key!r} is missing"
-                        )
-                    points[vertices.get("id")] = points[key]
-        return points
+            if vertices.get("id") == key:
+                position = [
+                    i
+                    for i in vertices.findall("input")
+                    if i.get("semantic") == "POSITION"
+                ]
+                if not position:
+                    raise MeshError(
+                        f"{self.path}: <vertices id={key!r}> has no POSITION"
+                    )
+                key = position[0].get("source", "").lstrip("#")
+                break
+        for source in mesh.findall("source"):
+            if source.get("id") == key:
+                return self._Points(source)
+        raise MeshError(f"{self.path}: position source {key!r} is missing")
 
-    def Primitive(self, primitive, points):
+    def _Points(self, source) -> np.ndarray:
+        array = source.find("float_array")
+        accessor = source.find("technique_common/accessor")
+        stride = (
+            3
+            if accessor is None
+            else _Int(accessor, "stride", "3", self.path, 3, 64)
+        )
+        values = _Numbers(
+            "" if array is None else array.text, self.path, "<float_array>"
+        )
+        if values.size % stride:
+            raise MeshError(
+                f"{self.path}: <source id={source.get('id')!r}>: "
+                f"{values.size} values in rows of {stride}"
+            )
+        return values.reshape(-1, stride)[:, :3]
+
+    def Primitive(self, primitive, mesh):
         """(points, triangles) of a <triangles>, <polylist> or <polygons>
         (each polygon a fan from its first corner)."""
         kind, path = primitive.tag, self.path
         inputs = primitive.findall("input")
-        offsets = [_Int(i, "offset", "0", path) for i in inputs]
+        offsets = [_Int(i, "offset", "0", path, 0, 63) for i in inputs]
         stride = 1 + max(offsets, default=0)
         vertex = [
             (i, o)
@@ -511,14 +296,19 @@ class _Collada:
         ]
         if not vertex:
             raise MeshError(f"{path}: <{kind}> without a VERTEX input")
-        key = vertex[0][0].get("source", "").lstrip("#")
-        if key not in points:
-            raise MeshError(f"{path}: VERTEX source {key!r} is missing")
+        points = self.Positions(
+            mesh, vertex[0][0].get("source", "").lstrip("#")
+        )
         texts = [p.text or "" for p in primitive.findall("p")]
         index = _Numbers(" ".join(texts), path, f"<{kind}>'s <p>", int)
         if index.size % stride:
             raise MeshError(f"{path}: <{kind}>'s <p> is not whole vertices")
         corners = index.reshape(-1, stride)[:, vertex[0][1]]
+        if len(corners) and (corners.min() < 0 or corners.max() >= len(points)):
+            raise MeshError(
+                f"{path}: <{kind}> names vertex {int(corners.max())} of "
+                f"{len(points)}"
+            )
         if kind == "triangles":
             counts = np.full(len(corners) // 3, 3)
         elif kind == "polylist":
@@ -536,18 +326,17 @@ class _Collada:
             for j in range(1, n - 1):
                 triangles.append(corners[[start, start + j, start + j + 1]])
             start += n
-        return points[key], np.array(triangles).reshape(-1, 3)
+        return points, np.array(triangles).reshape(-1, 3)
 
     def Geometry(self, geometry, bound: dict):
         """[(points, triangles, material id)] of a <geometry>'s mesh."""
         mesh = geometry.find("mesh")
         if mesh is None:
             return []
-        points = self.Sources(mesh)
         parts = []
         for primitive in mesh:
             if primitive.tag in ("triangles", "polylist", "polygons"):
-                p, t = self.Primitive(primitive, points)
+                p, t = self.Primitive(primitive, mesh)
                 symbol = primitive.get("material")
                 parts.append((p, t, bound.get(symbol, symbol)))
             elif primitive.tag in ("trifans", "tristrips"):
@@ -625,7 +414,7 @@ def ReadCollada(path, *, max_bytes: int = MAX_MESH_BYTES) -> ColladaMesh:
     """The triangles of a COLLADA (.dae) file as its visual scene places
     them, in metres with z up, and the diffuse colour of the material that
     covers most of them; or a MeshError saying what is wrong."""
-    document = _Collada(path, _ReadBytes(path, max_bytes))
+    document = _Collada(path, ReadBounded(path, max_bytes=max_bytes))
     unit = document.root.find("asset/unit")
     try:
         scale = 1.0 if unit is None else float(unit.get("meter", "1"))

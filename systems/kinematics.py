@@ -204,21 +204,27 @@ def WhyUnreachable(
     plant = planning_scene.plant
     plant_context = plant.GetMyMutableContextFromRoot(context)
     plant.SetPositions(plant_context, result.q)
+    # Every unfiltered pair, as the IK's collision constraint has them;
+    # the robot's named first.
     pairs = CollidingPairs(
-        plant,
-        plant_context,
-        max_distance=problem.min_distance,
-        instance=planning_scene.robot.instance,
+        plant, plant_context, max_distance=problem.min_distance
     )
     if not pairs:
         return (
             "reachable without collision (ignoring collisions, IK found a "
             f"configuration clearing every pair by {problem.min_distance} "
-            "m), but the collision-avoiding IK did not converge from any "
-            f"seed within {IK_MAX_ITERATIONS} iterations; a target a few mm "
-            "away, or another orientation, may solve"
+            "m), but the collision-avoiding IK stopped short of it from "
+            f"every seed (at its {IK_MAX_ITERATIONS}-iteration limit or in a "
+            "local minimum); a target a few mm away, or another "
+            "orientation, may solve"
         )
-    named = "; ".join(map(str, pairs[:3]))
+    robot = CollidingPairs(
+        plant,
+        plant_context,
+        max_distance=problem.min_distance,
+        instance=planning_scene.robot.instance,
+    )
+    named = "; ".join(map(str, (robot or pairs)[:3]))
     return (
         "reachable only in collision (nearest such configuration: "
         f"{named}); move it or change the orientation"

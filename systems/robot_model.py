@@ -27,7 +27,8 @@ from pydrake.multibody.tree import (
 
 from incapability.models import PackageXml
 from incapability.models.grasp import GripperJointPositions
-from incapability.models.meshes import MeshError, ModelFiles, PackageHint
+from incapability.models.meshes import MeshError
+from incapability.models.model_files import ModelFiles, PackageHint
 from incapability.models.robot import (
     FollowMimics,
     FrameSpec,

@@ -253,7 +253,9 @@ def test_plan_and_show_warn_of_the_task_motion_as_simulate_does(
     from incapability.diagrams.cli.main import main
 
     _, planning_scene, nominal = _Checked(ELBOW_INTO_CRATE)
-    (warning,) = mut.PathWarnings(planning_scene, nominal, "crate_push_0389")
+    (warning,) = mut.PathWarnings(
+        planning_scene, nominal, scenario_name="crate_push_0389"
+    )
     assert mut.TASK_FINDING in warning and "field 'rpy_f'" in warning
     html = tmp_path / "show.html"
     assert main(["show", str(ELBOW_INTO_CRATE), "--html", str(html)]) == 0

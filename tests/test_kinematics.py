@@ -108,7 +108,7 @@ def test_a_target_reachable_without_collision_is_not_blamed_on_one(lift):
     assert mut.SolveIk(scene, context, problem).success
     why = mut.WhyUnreachable(scene, context, problem, num_seeds=1)
     assert why.startswith("reachable without collision"), why
-    assert f"within {mut.IK_MAX_ITERATIONS} iterations" in why
+    assert f"at its {mut.IK_MAX_ITERATIONS}-iteration limit" in why
     assert "only in collision" not in why
 
 

@@ -2,8 +2,7 @@
 binary and ASCII, and COLLADA's placed triangles (up axis, unit, node
 transforms, polylists and polygons, the dominant material's colour) give
 the box they were written from; a malformed file is a MeshError naming
-it and the fault (generated damage: tests/integration/test_fuzz.py); the
-mesh references of URDF and SDFormat files are found by role and link."""
+it and the fault (generated damage: tests/integration/test_fuzz.py)."""
 
 import numpy as np
 import pytest
@@ -127,6 +126,36 @@ def test_collada_node_transforms_compose_in_order(tmp_path):
     _SameVertices(mesh.vertices, [[1, 2, 3], [1, 4, 3], [-1, 4, 3]])
 
 
+_TRIANGLE = """<library_geometries><geometry id="g"><mesh>
+<source id="s"><float_array id="a" count="9">1 2 3 4 2 3 1 5 3</float_array>
+</source>
+<source id="uv"><float_array id="t" count="6">0 0 1 0 0 1</float_array>
+<technique_common><accessor source="#t" count="3" stride="2"/>
+</technique_common></source>
+<vertices id="v"><input semantic="POSITION" source="#s"/></vertices>
+<triangles count="1"><input semantic="VERTEX" source="#v" offset="0"/>
+<input semantic="TEXCOORD" source="#uv" offset="1"/><p>0 0 1 1 2 2</p>
+</triangles></mesh></geometry></library_geometries>"""
+
+
+@pytest.mark.parametrize(
+    "up, expected",
+    [
+        # Z_UP as is; Y_UP (right +x, up +y, in +z) and X_UP (right −y, up
+        # +x, in +z) turned to right +x, up +z, in −y (the spec's axes).
+        ("Z_UP", [[1, 2, 3], [4, 2, 3], [1, 5, 3]]),
+        ("Y_UP", [[1, -3, 2], [4, -3, 2], [1, -3, 5]]),
+        ("X_UP", [[-2, -3, 1], [-2, -3, 4], [-5, -3, 1]]),
+    ],
+)
+def test_collada_up_axes_and_texture_coordinates(tmp_path, up, expected):
+    # An off-centre triangle (a centred box is the same under ±90°); its
+    # texture coordinates (rows of 2, interleaved) are not positions.
+    path = tmp_path / "t.dae"
+    path.write_text(_Document(_TRIANGLE, up=up))
+    _SameVertices(mut.ReadCollada(path).vertices, expected)
+
+
 @pytest.mark.parametrize(
     "document, message",
     [
@@ -151,7 +180,7 @@ def test_collada_node_transforms_compose_in_order(tmp_path):
                     'source="#v" offset="0"/><p>0 1 7</p></triangles>'
                 )
             ),
-            "names a vertex that is not there",
+            "<triangles> names vertex 7 of 4",
         ),
         (
             _Document(
@@ -171,6 +200,46 @@ def test_collada_node_transforms_compose_in_order(tmp_path):
             ),
             "geometry '#nowhere' is not in the file",
         ),
+        (
+            _Document(_TRIANGLE.replace('offset="1"', 'offset="-1"')),
+            "offset='-1'>: not an integer in [0, 63]",
+        ),
+        (
+            _Document(_TRIANGLE.replace('offset="1"', f'offset="{10**20}"')),
+            "not an integer in [0, 63]",
+        ),
+        (
+            _Document(
+                _TRIANGLE.replace(
+                    '<float_array id="a" count="9">',
+                    f'<technique_common><accessor stride="{10**20}"/>'
+                    '</technique_common><float_array id="a" count="9">',
+                )
+            ),
+            f"stride='{10**20}'>: not an integer in [3, 64]",
+        ),
+        (
+            # Index 5 of a 3-vertex geometry (a second geometry follows).
+            _Document(
+                _TRIANGLE.replace(
+                    "<p>0 0 1 1 2 2</p>", "<p>0 0 1 1 5 2</p>"
+                ).replace("</library_geometries>", "")
+                + _SQUARE.format(primitive="")
+                .replace("<library_geometries>", "")
+                .replace('id="g"', 'id="g2"')
+            ),
+            "<triangles> names vertex 5 of 3",
+        ),
+        (
+            _Document(
+                _TRIANGLE + "<library_visual_scenes><visual_scene id='S'><node>"
+                "<lookat>0 0 1 0 0 0 0 1 0</lookat>"
+                "<instance_geometry url='#g'/></node></visual_scene>"
+                "</library_visual_scenes><scene>"
+                "<instance_visual_scene url='#S'/></scene>"
+            ),
+            "a node's <lookat> is not read",
+        ),
     ],
 )
 def test_a_malformed_collada_names_the_file_and_the_fault(
@@ -181,73 +250,6 @@ def test_a_malformed_collada_names_the_file_and_the_fault(
     with pytest.raises(mut.MeshError) as e:
         mut.ReadCollada(path)
     assert str(path) in str(e.value) and message in str(e.value)
-
-
-_URDF = """<robot name="r"><link name="a">
-<visual><geometry><mesh filename="package://p/a.dae"/></geometry></visual>
-<collision><geometry><mesh filename="meshes/a.STL" scale="1 1 1"/></geometry>
-</collision><collision><geometry><box size="1 1 1"/></geometry></collision>
-</link><link name="b"><visual><geometry><mesh filename="b.obj"/></geometry>
-</visual></link></robot>"""
-
-_SDF = """<sdf version="1.9"><model name="m"><link name="a"><collision
-name="c"><geometry><mesh><uri>a.stl</uri></mesh></geometry></collision>
-</link><model name="inner"><link name="b"><visual name="v"><geometry><mesh>
-<uri> b.gltf </uri></mesh></geometry></visual></link></model></model></sdf>"""
-
-
-def test_mesh_references_by_role_and_link():
-    found = mut.MeshReferences(mut.ParseModelXml(_URDF, where="r.urdf"))
-    assert [(r.role, r.link, r.uri, r.extension) for r in found] == [
-        ("visual", "a", "package://p/a.dae", ".dae"),
-        ("collision", "a", "meshes/a.STL", ".stl"),
-        ("visual", "b", "b.obj", ".obj"),
-    ]
-    problems = [r.Problem() for r in found]
-    assert "missing from videos (Meshcat draws it)" in problems[0]
-    assert "so the model does not load" in problems[1]
-    assert problems[2] is None
-    # SDFormat: links scoped by their nested models.
-    found = mut.MeshReferences(mut.ParseModelXml(_SDF, where="m.sdf"))
-    assert [(r.role, r.link, r.uri) for r in found] == [
-        ("collision", "m::a", "a.stl"),
-        ("visual", "m::inner::b", "b.gltf"),
-    ]
-    found[0].SetUri("meshes/a.obj")
-    assert found[0].element.text == "meshes/a.obj"
-
-
-def test_a_model_file_that_is_not_a_model_is_named():
-    with pytest.raises(mut.MeshError, match="x.urdf: not well-formed XML"):
-        mut.ParseModelXml("<robot", where="x.urdf")
-    with pytest.raises(mut.MeshError, match="root element is <mujoco>"):
-        mut.ParseModelXml("<mujoco/>", where="x.xml")
-
-
-def test_model_uris_resolve_or_name_the_missing_file(tmp_path):
-    from pydrake.multibody.parsing import PackageMap
-
-    (tmp_path / "a.stl").write_bytes(b"")
-    packages = PackageMap.MakeEmpty()
-    packages.Add("p", str(tmp_path))
-    for uri in ("a.stl", f"file://{tmp_path}/a.stl", "package://p/a.stl"):
-        assert mut.ResolveModelUri(uri, tmp_path, packages) == str(
-            (tmp_path / "a.stl").resolve()
-        )
-    with pytest.raises(mut.MeshError, match="b.stl: no file"):
-        mut.ResolveModelUri("b.stl", tmp_path, packages)
-    with pytest.raises(mut.MeshError) as e:
-        mut.ResolveModelUri("package://q/a.stl", tmp_path, packages)
-    # Drake's words, and the description's fields that would fix it.
-    assert "package://q/a.stl: does not resolve: " in str(e.value)
-    assert "refers to unknown package 'q'; name its folder in the " in str(
-        e.value
-    )
-    assert "packages ({q: FOLDER}) or its package.xml in package_xmls" in str(
-        e.value
-    )
-    with pytest.raises(mut.MeshError, match="only package://"):
-        mut.ResolveModelUri("http://x/a.stl", tmp_path, packages)
 
 
 def test_obj_text_is_one_based_with_face_normals():

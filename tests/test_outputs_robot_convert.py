@@ -20,12 +20,8 @@ from robot_corpus import (
 )
 
 import incapability.diagrams.outputs.robot_convert as mut
-from incapability.models.meshes import (
-    MeshError,
-    MeshReferences,
-    ParseModelXml,
-    ReadStl,
-)
+from incapability.models.meshes import MeshError, ReadStl
+from incapability.models.model_files import MeshReferences, ParseModelXml
 from incapability.models.robot import LoadRobotConfig, RobotConfigError
 from incapability.systems.robot_model import AddRobot
 
@@ -49,7 +45,7 @@ def _CollisionShapes(robot_yaml) -> list:
 
 def test_the_copy_has_obj_meshes_of_the_same_boxes(tmp_path):
     robot = PublishedMeshes(tmp_path / "published")
-    done = mut.ConvertRobot(str(robot), str(tmp_path / "out"))
+    done = mut.ConvertRobot(str(robot), out=str(tmp_path / "out"))
     assert done.robot == (tmp_path / "out" / "published.yaml").resolve()
     assert done.model == (tmp_path / "out" / "published.urdf").resolve()
     # Every mesh of the copy is an OBJ under out/meshes, named relatively.
@@ -98,7 +94,7 @@ def test_a_mesh_it_cannot_read_leaves_no_description(tmp_path):
     broken = sorted((tmp_path / "published" / "meshes").glob("*.stl"))[-1]
     broken.write_bytes(b"solid broken\nvertex 1 2\n")
     with pytest.raises(MeshError) as e:
-        mut.ConvertRobot(str(robot), str(tmp_path / "out"))
+        mut.ConvertRobot(str(robot), out=str(tmp_path / "out"))
     assert str(broken) in str(e.value) and "line 2" in str(e.value)
     assert not (tmp_path / "out" / "published.yaml").exists()
     assert not (tmp_path / "out" / "published.urdf").exists()
@@ -108,7 +104,7 @@ def test_it_never_writes_over_the_original(tmp_path):
     robot = PublishedMeshes(tmp_path / "published")
     before = robot.read_text()
     with pytest.raises(MeshError, match="would replace the original"):
-        mut.ConvertRobot(str(robot), str(tmp_path / "published"))
+        mut.ConvertRobot(str(robot), out=str(tmp_path / "published"))
     assert robot.read_text() == before
 
 
@@ -117,7 +113,7 @@ def test_relative_references_become_absolute(tmp_path):
     # another folder: its relative <uri>s name the originals absolutely,
     # and it loads the same 21 collision meshes.
     done = mut.ConvertRobot(
-        str(CORPUS / "meshed_pr2.yaml"), str(tmp_path / "out")
+        str(CORPUS / "meshed_pr2.yaml"), out=str(tmp_path / "out")
     )
     assert done.meshes == []
     references = _References(done.model)
@@ -134,7 +130,7 @@ def test_an_stl_used_twice_is_converted_once(tmp_path):
     # Two links' collisions name the same file.
     text = urdf.read_text().replace(stls[1].name, stls[0].name)
     urdf.write_text(text)
-    done = mut.ConvertRobot(str(robot), str(tmp_path / "out"))
+    done = mut.ConvertRobot(str(robot), out=str(tmp_path / "out"))
     objs = [obj for role, _, uri, obj in done.meshes if uri.endswith(".stl")]
     assert len(objs) == len(stls) and len(set(objs)) == len(stls) - 1
     vertices, _ = ReadStl(stls[0])
@@ -142,7 +138,7 @@ def test_an_stl_used_twice_is_converted_once(tmp_path):
 
 
 def test_a_builtin_robot_is_copied_by_name(tmp_path):
-    done = mut.ConvertRobot("pr2_like", str(tmp_path / "out"))
+    done = mut.ConvertRobot("pr2_like", out=str(tmp_path / "out"))
     assert done.robot == (tmp_path / "out" / "pr2_like.yaml").resolve()
     assert LoadRobotConfig(str(done.robot)).name == "pr2_like"
     assert _CollisionShapes(done.robot) and done.meshes == []
@@ -153,7 +149,7 @@ def test_a_missing_mesh_names_its_link(tmp_path):
     missing = sorted((tmp_path / "published" / "meshes").glob("*.dae"))[0]
     missing.unlink()
     with pytest.raises(MeshError) as e:
-        mut.ConvertRobot(str(robot), str(tmp_path / "out"))
+        mut.ConvertRobot(str(robot), out=str(tmp_path / "out"))
     assert "visual mesh of link 'r_forearm_roll_link'" in str(e.value)
     assert f"no file {missing}" in str(e.value)
 
@@ -188,7 +184,7 @@ def test_the_files_a_wrapper_includes_are_converted_too(tmp_path):
     with pytest.raises(RobotConfigError) as e:
         _CollisionShapes(robot)
     assert "of link 'torso_lift_link' in published.urdf" in str(e.value)
-    done = mut.ConvertRobot(str(robot), str(tmp_path / "out"))
+    done = mut.ConvertRobot(str(robot), out=str(tmp_path / "out"))
     assert [p.name for p in done.models] == ["wrapper.sdf", "published.urdf"]
     assert f"<uri>{done.models[1]}</uri>" in done.model.read_text()
     assert {link for _, link, _, _ in done.meshes} == set(MESHED_LINKS)
@@ -199,9 +195,33 @@ def test_the_files_a_wrapper_includes_are_converted_too(tmp_path):
 def test_a_package_include_is_followed_and_copied(tmp_path):
     # The corpus wrapper includes package://robot_corpus/mimic_fingers.urdf.
     robot = CORPUS / "wrapped_mimic_fingers.yaml"
-    done = mut.ConvertRobot(str(robot), str(tmp_path / "out"))
+    done = mut.ConvertRobot(str(robot), out=str(tmp_path / "out"))
     assert [p.name for p in done.models] == [
         "wrapped_mimic_fingers.sdf",
         "mimic_fingers.urdf",
     ]
     assert len(_CollisionShapes(done.robot)) == len(_CollisionShapes(robot))
+
+
+def test_an_obj_it_writes_never_replaces_a_file_the_model_names(tmp_path):
+    # The torso column's collision is an OBJ the user keeps in
+    # out/meshes/, and its COLLADA visual, meshes/torso_column.dae, would
+    # be converted to the same name there.
+    robot = PublishedMeshes(tmp_path / "published")
+    urdf = tmp_path / "published" / "published.urdf"
+    kept = tmp_path / "out" / "meshes" / "meshes_torso_column.obj"
+    kept.parent.mkdir(parents=True)
+    kept.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    meshes = tmp_path / "published" / "meshes"
+    (meshes / "torso_lift_link_torso_column.dae").rename(
+        meshes / "torso_column.dae"
+    )
+    text = urdf.read_text()
+    text = text.replace("meshes/torso_lift_link_torso_column.stl", str(kept))
+    text = text.replace(
+        "meshes/torso_lift_link_torso_column.dae", "meshes/torso_column.dae"
+    )
+    urdf.write_text(text)
+    with pytest.raises(MeshError, match="would replace a file the model"):
+        mut.ConvertRobot(str(robot), out=str(tmp_path / "out"))
+    assert kept.read_text().startswith("v 0 0 0")

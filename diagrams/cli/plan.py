@@ -75,9 +75,11 @@ def Run(args) -> int:
     nominal = MakeNominalTask(planning_scene, scenario)
     # What simulate warns of, before the plan (the attempt starts at x_f,
     # which a path that hits the scene may never reach).
-    for warning in PathWarnings(planning_scene, nominal, scenario.name):
+    for warning in PathWarnings(
+        planning_scene, nominal, scenario_name=scenario.name
+    ):
         print(f"warning: {warning}", file=sys.stderr)
-    problem = AttemptProblemFor(planning_scene, scenario, nominal)
+    problem = AttemptProblemFor(planning_scene, scenario, nominal=nominal)
     result = PlanAttempt(problem, options)
     if args.json:
         path = WriteJson(

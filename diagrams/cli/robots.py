@@ -88,7 +88,7 @@ def _Check(args) -> int:
 def _Convert(args) -> int:
     from incapability.diagrams.outputs.robot_convert import ConvertRobot
 
-    done = ConvertRobot(args.file, args.out)
+    done = ConvertRobot(args.file, out=args.out)
     for role, link, uri, obj in done.meshes:
         print(f"{role} mesh of {link}: {uri} -> {obj}")
     for uri, path in done.absolute.items():

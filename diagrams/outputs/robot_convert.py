@@ -3,19 +3,23 @@ description whose STL and COLLADA meshes are OBJ files that Drake reads
 everywhere: its collision queries, Meshcat and the video renderer
 (models/meshes.py says which reads what; README, "Your own robot").
 
-The copy is DIR/<the model file's name>, with each converted mesh in
-DIR/meshes/ and named by a relative path, and a copy beside it of every
-model file it includes (SDFormat ``<include>``s, transitively: a wrapper's
-URDF is converted too), each include naming its copy's absolute path;
-every other file
-the models name by a relative path is named by its absolute path instead
-(package:// and model:// URLs are kept), and DIR/<the YAML's name> is the
-description with ``model`` pointing at the copy and its package paths
-absolute. A COLLADA
-visual without a material of its own in the model takes the diffuse
-colour of the COLLADA material that covers most of its triangles (an OBJ
-carries no colour here). Files are written meshes first, then the model
-files, and the YAML last, each atomically, so that a run that fails
+- DIR/<the model file's name> is the model, each converted mesh named by
+  its path in DIR/meshes/ (relative);
+- beside it is a copy of every model file it includes (SDFormat
+  ``<include>``s, transitively, a model folder through its model.config:
+  a wrapper's URDF is converted too), each include naming its copy's
+  absolute path (Drake's SDFormat parser does not resolve an include's
+  relative path against its file);
+- every other file the models name by a relative path is named by its
+  absolute path (package:// and model:// URLs are kept);
+- DIR/<the YAML's name> is the description, ``model`` the copy and its
+  package paths absolute.
+
+A COLLADA visual without a material of its own in the model takes the
+diffuse colour of the COLLADA material that covers most of its triangles
+(an OBJ carries no colour here). Nothing written replaces a file the
+description or its models name. Files are written meshes first, then the
+model files, and the YAML last, each atomically, so that a run that fails
 leaves no description pointing at a file that is not there.
 """
 
@@ -29,12 +33,11 @@ from incapability.diagrams.outputs.io import WriteAtomically
 from incapability.models.meshes import (
     CONVERTIBLE_FORMATS,
     MeshError,
-    ModelFiles,
     ObjText,
     ReadCollada,
     ReadStl,
-    ResolveModelUri,
 )
+from incapability.models.model_files import ModelFiles, ResolveModelUri
 from incapability.models.robot import LoadRobotConfig
 from incapability.models.yaml_input import LoadYamlText
 from incapability.systems.robot_model import RobotModelFile, RobotPackageMap
@@ -55,20 +58,20 @@ class Converted:
     models: list[Path] = dc.field(default_factory=list)
 
 
-def _Colour(visual, tag_urdf: bool, rgba, name: str):
+def _Colour(visual, *, urdf: bool, rgba, name: str):
     """Gives a visual without a material the colour ``rgba``."""
     if visual is None or rgba is None or visual.find("material") is not None:
         return
     material = ET.SubElement(visual, "material")
     text = " ".join(f"{c:.4g}" for c in rgba)
-    if tag_urdf:
+    if urdf:
         material.set("name", name)
         ET.SubElement(material, "color").set("rgba", text)
     else:
         ET.SubElement(material, "diffuse").text = text
 
 
-def ConvertRobot(robot: str, out: str) -> Converted:
+def ConvertRobot(robot: str, *, out: str) -> Converted:
     """Writes the converted copy of the robot YAML ``robot`` to the folder
     ``out`` (see the module's docstring); a MeshError or RobotConfigError
     names what cannot be read."""
@@ -92,7 +95,14 @@ def ConvertRobot(robot: str, out: str) -> Converted:
                 f"--out {out}: the copy {target} would replace the "
                 "original; give another folder"
             )
-    meshes = _Meshes(out)
+    # Every file the models name, which no OBJ written may replace.
+    named = {
+        Path(ResolveModelUri(r.uri, f.path.parent, package_map))
+        for f in files
+        for r in f.Meshes()
+        if _Resolves(r.uri, f.path.parent, package_map)
+    }
+    meshes = _Meshes(out, originals=originals | named)
     absolute = {}
     for f in files:
         for ref in f.Meshes():
@@ -112,9 +122,13 @@ def ConvertRobot(robot: str, out: str) -> Converted:
         text = ET.tostring(f.tree.getroot(), encoding="unicode")
         WriteAtomically(copies[f.path], '<?xml version="1.0"?>\n' + text + "\n")
     model_out = copies[model_path]
-    description = yaml.safe_load(
-        LoadYamlText(str(source_yaml), error=MeshError)
-    )
+    try:
+        description = yaml.safe_load(
+            LoadYamlText(str(source_yaml), error=MeshError)
+        )
+    except yaml.YAMLError as e:
+        # Drake's loader read it; PyYAML, which writes the copy, does not.
+        raise MeshError(f"{source_yaml}: cannot be copied: {e}") from None
     description["model"] = model_out.name
     if config.package_xmls:
         description["package_xmls"] = list(config.package_xmls)
@@ -142,8 +156,9 @@ def ConvertRobot(robot: str, out: str) -> Converted:
 class _Meshes:
     """The OBJ files written to out/meshes, each source converted once."""
 
-    def __init__(self, out: Path):
+    def __init__(self, out: Path, *, originals: set):
         self.out = out
+        self.originals = {Path(p).resolve() for p in originals}
         self.written: dict[Path, tuple] = {}
         self.names: set[str] = set()
         # (role, link, URI, OBJ) per converted reference.
@@ -179,6 +194,11 @@ class _Meshes:
                 base = f"{source.parent.name}_{base}"
             target = self.out / "meshes" / _Unique(f"{base}.obj", self.names)
             obj = ObjText(vertices, triangles, comment=f"from {source}")
+            if target.resolve() in self.originals:
+                raise MeshError(
+                    f"--out {self.out}: the converted {target} would replace "
+                    "a file the model names; give another folder"
+                )
             WriteAtomically(target, obj)
             self.written[source] = (target.resolve(), rgba)
         target, rgba = self.written[source]
@@ -188,9 +208,16 @@ class _Meshes:
             visual = _Visual(model_file.tree, ref.element)
             link = ref.link.replace("::", "_")
             name = f"converted_{link}_{target.stem}"
-            _Colour(
-                visual, model_file.tree.getroot().tag == "robot", rgba, name
-            )
+            urdf = model_file.tree.getroot().tag == "robot"
+            _Colour(visual, urdf=urdf, rgba=rgba, name=name)
+
+
+def _Resolves(uri, folder, package_map) -> bool:
+    try:
+        ResolveModelUri(uri, folder, package_map)
+    except MeshError:
+        return False
+    return True
 
 
 def _Visual(tree, element):

@@ -101,7 +101,9 @@ def _RecordNominal(scenario, meshcat, view) -> ShownTask:
     # needs it: show refuses what simulate would, and warns as it does.
     planning_scene = MakePlanningScene(scenario)
     nominal = MakeNominalTask(planning_scene, scenario)
-    warnings = PathWarnings(planning_scene, nominal, scenario.name)
+    warnings = PathWarnings(
+        planning_scene, nominal, scenario_name=scenario.name
+    )
     overlay = _Record(scenario, meshcat, nominal.q_s, nominal.q_f, view=view)
     if warnings:
         overlay.subtitle = " ".join(

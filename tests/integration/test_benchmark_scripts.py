@@ -326,7 +326,8 @@ def test_mesh_bounds_compares_a_published_fixtures_meshes(tmp_path):
         [
             "| visual (COLLADA) | triangles | collision (STL) | triangles |",
             f"| {meshes}/torso_lift_link_torso_column.dae | 12 | ",
-            "5 pairs: largest bounds difference median 0.0 mm, largest 0.0",
+            "5 pairs: largest bounds difference median 0.00 mm, largest "
+            "0.00 mm; 5 within 0.5 mm",
         ],
     )
 

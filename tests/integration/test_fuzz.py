@@ -714,6 +714,15 @@ def DamagedBytes(draw, data: bytes):
                         b"\xff\xfe",
                         b'encoding="x"',
                         b"vertex 1 2",
+                        # Attributes the COLLADA reader turns into sizes.
+                        b'offset="-1"',
+                        b'offset="99999999999999999999"',
+                        b'stride="0"',
+                        b'stride="2"',
+                        b'stride="99999999999999999999"',
+                        b'<input semantic="VERTEX" source="#nowhere"/>',
+                        b"<p>0 1 99</p>",
+                        b"<lookat>0 0 1 0 0 0 0 1 0</lookat>",
                     ]
                 ),
                 st.text(alphabet="0123456789 .-e<>/\"'#=", max_size=12).map(
