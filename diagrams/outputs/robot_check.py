@@ -108,7 +108,8 @@ class RobotReport:
     # The description's effort_limits.
     effort_overrides: dict[str, float]
     tasks: list[TaskLine]
-    # The model file's meshes: {(role, extension): count}.
+    # The model's meshes (its included files' too): {(role, extension):
+    # count}.
     mesh_formats: dict = dc.field(default_factory=dict)
     # What Drake will not do with some of them (MeshReference.Problem),
     # and the command that fixes it ("" when nothing).
