@@ -24,11 +24,11 @@ in its error (MeshError).
 import dataclasses as dc
 import math
 import xml.etree.ElementTree as ET
-from pathlib import Path
 
 import numpy as np
 
 from incapability.models import InputError
+from incapability.models.user_files import ReadUserBytes
 
 # What Drake reads, by use (see the module's docstring).
 PROXIMITY_FORMATS = (".obj", ".vtk", ".gltf")
@@ -50,16 +50,7 @@ class MeshError(InputError):
 def ReadBounded(path, *, max_bytes: int, kind: str = "mesh") -> bytes:
     """The bytes of ``path``, or a MeshError when it cannot be read or has
     more than ``max_bytes`` (a ``kind`` may have at most …)."""
-    path = Path(path)
-    try:
-        size = path.stat().st_size
-        if size > max_bytes:
-            raise MeshError(
-                f"{path}: {size} bytes; a {kind} may have at most {max_bytes}"
-            )
-        return path.read_bytes()
-    except OSError as e:
-        raise MeshError(f"{path}: cannot be read: {e.strerror}") from None
+    return ReadUserBytes(path, max_bytes=max_bytes, kind=kind, error=MeshError)
 
 
 def _Checked(path, vertices, triangles):

@@ -187,24 +187,30 @@ def PackageHint(message: str) -> str:
     )
 
 
-def ResolveModelUri(uri: str, folder, package_map) -> str:
-    """The file a model names (a mesh, an include): a package:// or
-    model:// URL through ``package_map`` (a pydrake PackageMap), a file://
-    URL, or a path (relative to the model's ``folder``); a MeshError naming
-    the URI when it does not resolve to a file."""
+def _Named(uri: str, folder, package_map) -> Path:
+    """The path a model's URI names: a package:// or model:// URL through
+    ``package_map`` (a pydrake PackageMap), a file:// URL, or a path
+    (relative to the model's ``folder``); a MeshError naming the URI when
+    it does not resolve."""
     if uri.startswith(("package://", "model://")):
         try:
-            path = Path(package_map.ResolveUrl(uri))
+            return Path(package_map.ResolveUrl(uri))
         except RuntimeError as e:
             raise MeshError(
                 f"{uri}: does not resolve: {e}{PackageHint(str(e))}"
             ) from None
-    elif uri.startswith("file://"):
-        path = Path(uri[len("file://") :])
-    elif "://" in uri:
+    if uri.startswith("file://"):
+        return Path(uri[len("file://") :])
+    if "://" in uri:
         raise MeshError(f"{uri}: only package://, model:// and file:// URLs")
-    else:
-        path = Path(folder) / uri
+    path = Path(uri)
+    return path if path.is_absolute() else Path(folder) / path
+
+
+def ResolveModelUri(uri: str, folder, package_map) -> str:
+    """The file a model names (a mesh): _Named's path, absolute, or a
+    MeshError naming the URI when it is not a file."""
+    path = _Named(uri, folder, package_map)
     if not path.is_file():
         raise MeshError(f"{uri}: no file {path}")
     return str(path.resolve())
@@ -282,16 +288,7 @@ def ModelFiles(
 def _ResolveInclude(uri, folder, package_map) -> Path:
     """The model file an <include> names: a file, or a model folder's file
     (the ``<sdf>`` its model.config names)."""
-    if uri.startswith(("package://", "model://")):
-        try:
-            path = Path(package_map.ResolveUrl(uri))
-        except RuntimeError as e:
-            raise MeshError(
-                f"{uri}: does not resolve: {e}{PackageHint(str(e))}"
-            ) from None
-    else:
-        path = Path(uri[len("file://") :] if uri.startswith("file://") else uri)
-        path = path if path.is_absolute() else Path(folder) / path
+    path = _Named(uri, folder, package_map)
     if path.is_dir():
         path = _ModelConfigFile(uri, path)
     if not path.is_file():

@@ -23,11 +23,11 @@ def DecodeUserBytes(
         ) from None
 
 
-def ReadUserText(
+def ReadUserBytes(
     filename, *, max_bytes: int, kind: str = "file", error=InputError
-) -> str:
-    """The text of ``filename``, or ``error`` saying what is wrong with it
-    (cannot be read, more than ``max_bytes`` bytes, not UTF-8)."""
+) -> bytes:
+    """The bytes of ``filename``, or ``error`` saying what is wrong with it
+    (cannot be read, more than ``max_bytes`` bytes)."""
     path = Path(filename)
     try:
         size = path.stat().st_size
@@ -45,4 +45,13 @@ def ReadUserText(
             f"{filename}: more than {max_bytes} bytes; a {kind} may have at "
             f"most {max_bytes} bytes"
         )
+    return data
+
+
+def ReadUserText(
+    filename, *, max_bytes: int, kind: str = "file", error=InputError
+) -> str:
+    """The text of ``filename``, or ``error`` saying what is wrong with it
+    (cannot be read, more than ``max_bytes`` bytes, not UTF-8)."""
+    data = ReadUserBytes(filename, max_bytes=max_bytes, kind=kind, error=error)
     return DecodeUserBytes(data, where=str(filename), kind=kind, error=error)
