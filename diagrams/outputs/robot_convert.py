@@ -95,28 +95,25 @@ def ConvertRobot(robot: str, *, out: str) -> Converted:
                 f"--out {out}: the copy {target} would replace the "
                 "original; give another folder"
             )
-    # Every file the models name, which no OBJ written may replace.
-    named = {
-        Path(ResolveModelUri(r.uri, f.path.parent, package_map))
+    # Every mesh of every model file, resolved once; no OBJ written may
+    # replace a file the models name.
+    references = [
+        (f, ref, _Source(ref, f, package_map))
         for f in files
-        for r in f.Meshes()
-        if _Resolves(r.uri, f.path.parent, package_map)
-    }
+        for ref in f.Meshes()
+    ]
+    named = {source for _, _, source in references}
     meshes = _Meshes(out, originals=originals | named)
     absolute = {}
+    for f, ref, source in references:
+        meshes.Convert(ref, f, source, absolute)
     for f in files:
-        for ref in f.Meshes():
-            meshes.Convert(ref, f, package_map, absolute)
+        # Every included model file (strict ModelFiles: each resolved) is
+        # copied beside this one, and named by its absolute path (Drake's
+        # SDFormat parser does not resolve an include's relative path
+        # against its file).
         for element, included in f.includes:
-            if included is not None:
-                # Every included model file is copied beside this one, and
-                # named by its absolute path (Drake's SDFormat parser does
-                # not resolve an include's relative path against its file).
-                element.text = str(copies[included])
-            elif not _IsUrl(element.text.strip()):
-                folder = (f.path.parent / element.text.strip()).resolve()
-                absolute[element.text.strip()] = str(folder)
-                element.text = str(folder)
+            element.text = str(copies[included])
     # The model files after the meshes, the YAML last.
     for f in files:
         text = ET.tostring(f.tree.getroot(), encoding="unicode")
@@ -164,17 +161,10 @@ class _Meshes:
         # (role, link, URI, OBJ) per converted reference.
         self.done: list[tuple[str, str, str, Path]] = []
 
-    def Convert(self, ref, model_file, package_map, absolute: dict):
-        """Points ``ref`` at its OBJ copy (written on first use), or, for a
-        format Drake reads, at its absolute path when it was relative."""
-        try:
-            source = Path(
-                ResolveModelUri(ref.uri, model_file.path.parent, package_map)
-            )
-        except MeshError as e:
-            raise MeshError(
-                f"{model_file.path}: {ref.role} mesh of link {ref.link!r}: {e}"
-            ) from None
+    def Convert(self, ref, model_file, source: Path, absolute: dict):
+        """Points ``ref`` (whose file is ``source``) at its OBJ copy
+        (written on first use), or, for a format Drake reads, at its
+        absolute path when it was relative."""
         if ref.extension not in CONVERTIBLE_FORMATS:
             if not _IsUrl(ref.uri) and not Path(ref.uri).is_absolute():
                 absolute[ref.uri] = str(source)
@@ -212,12 +202,16 @@ class _Meshes:
             _Colour(visual, urdf=urdf, rgba=rgba, name=name)
 
 
-def _Resolves(uri, folder, package_map) -> bool:
+def _Source(ref, model_file, package_map) -> Path:
+    """The file a mesh reference names, or a MeshError naming its link."""
     try:
-        ResolveModelUri(uri, folder, package_map)
-    except MeshError:
-        return False
-    return True
+        return Path(
+            ResolveModelUri(ref.uri, model_file.path.parent, package_map)
+        )
+    except MeshError as e:
+        raise MeshError(
+            f"{model_file.path}: {ref.role} mesh of link {ref.link!r}: {e}"
+        ) from None
 
 
 def _Visual(tree, element):
